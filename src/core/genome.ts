@@ -1,0 +1,107 @@
+/**
+ * The genome: for every active bone j ∈ A_B, a burst of χ vertical upward impulses ξ^κ_j (N s)
+ * at times τ_j + κΔt (section 3, Eq. 1). Genes are laid out per active bone as
+ * [τ_j, ξ^1_j, …, ξ^χ_j].
+ */
+import type { Rng } from './rng';
+import type { BoneName } from './skeleton';
+import { ACTIVE_BONES, bone, descendants } from './skeleton';
+
+export interface BurstSettings {
+  /** χ: impulses per burst. */
+  readonly count: number;
+  /** Δt: time between the impulses of a burst (s). */
+  readonly interval: number;
+  /** Latest burst start τ (s); τ_j is a gene in [0, maxStart]. */
+  readonly maxStart: number;
+  /**
+   * Upper impulse bound β_j per unit of the mass the bone's impulse moves (its subtree), in m/s:
+   * β_j = impulseScale · m(φ(b_j)). α_j = 0: forces are upward only.
+   */
+  readonly impulseScale: number;
+}
+
+export const DEFAULT_BURST: BurstSettings = { count: 3, interval: 0.05, maxStart: 0.3, impulseScale: 1.0 };
+
+export type Genome = readonly number[];
+
+export function genesPerBone(burst: BurstSettings): number {
+  return 1 + burst.count;
+}
+
+export function genomeLength(burst: BurstSettings): number {
+  return ACTIVE_BONES.length * genesPerBone(burst);
+}
+
+/** Mass (kg) of a bone's forward sequence, the bone included. */
+export function subtreeMass(name: BoneName): number {
+  return descendants(name).reduce((sum, b) => sum + bone(b).mass, 0);
+}
+
+/** Feasible interval [α_j, β_j] of every gene: seconds for τ_j, N s for the impulses. */
+export function geneBounds(burst: BurstSettings): { readonly min: number[]; readonly max: number[] } {
+  const min: number[] = [];
+  const max: number[] = [];
+  for (const name of ACTIVE_BONES) {
+    min.push(0);
+    max.push(burst.maxStart);
+    const beta = burst.impulseScale * subtreeMass(name);
+    for (let k = 0; k < burst.count; k++) {
+      min.push(0);
+      max.push(beta);
+    }
+  }
+  return { min, max };
+}
+
+/** Initial genome, uniform in the feasible intervals (section 4). */
+export function randomGenome(rng: Rng, burst: BurstSettings): number[] {
+  const { min, max } = geneBounds(burst);
+  return min.map((lo, i) => rng.uniform(lo, max[i]!));
+}
+
+export function zeroGenome(burst: BurstSettings): number[] {
+  return new Array<number>(genomeLength(burst)).fill(0);
+}
+
+/**
+ * Gaussian additive mutation ⊗ (section 3): every gene gets N(0, (σ·range)²) noise, where σ is
+ * a fraction of the gene's feasible range, and the result is clipped back into the range.
+ */
+export function mutate(genome: Genome, rng: Rng, sigma: number, burst: BurstSettings): number[] {
+  const { min, max } = geneBounds(burst);
+  return genome.map((g, i) => {
+    const lo = min[i]!;
+    const hi = max[i]!;
+    const v = g + rng.gaussian() * sigma * (hi - lo);
+    return v < lo ? lo : v > hi ? hi : v;
+  });
+}
+
+/** One impulse of a schedule. */
+export interface ScheduledImpulse {
+  /** s after the start of the evaluation */
+  readonly time: number;
+  readonly bone: BoneName;
+  /** N s, upward */
+  readonly impulse: number;
+}
+
+/** Eq. 1: the impulses of every burst, sorted by time (ties keep Table 1 order). */
+export function burstSchedule(genome: Genome, burst: BurstSettings): ScheduledImpulse[] {
+  const out: ScheduledImpulse[] = [];
+  const per = genesPerBone(burst);
+  ACTIVE_BONES.forEach((name, j) => {
+    const start = genome[j * per]!;
+    for (let k = 1; k <= burst.count; k++) {
+      const impulse = genome[j * per + k]!;
+      if (impulse > 0) out.push({ time: start + k * burst.interval, bone: name, impulse });
+    }
+  });
+  return out.sort((a, b) => a.time - b.time);
+}
+
+/** Sum of all impulses of a genome (N s). */
+export function totalImpulse(genome: Genome, burst: BurstSettings): number {
+  return burstSchedule(genome, burst).reduce((sum, s) => sum + s.impulse, 0);
+}

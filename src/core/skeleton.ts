@@ -1,0 +1,647 @@
+/**
+ * The paper's skeletal model (section 2, Table 1, Fig. 2) as data.
+ *
+ * Coordinates are metres in the skeleton's own frame: y up, the skeleton faces +z, its left
+ * side is +x, and the origin is on the ground under the pelvis of the standing reference pose.
+ * Every rigid body has the identity rotation in the standing reference pose, and every joint's
+ * two local frames coincide there, so a joint angle of 0 on every axis means "standing".
+ *
+ * Joint angle signs (right-hand rule about the world axes of the reference pose):
+ * - x (lateral axis): positive tips a bone that points up forward (spine and neck flexion) and a
+ *   bone that points down backward (knee flexion); hip and shoulder flexion are negative,
+ *   elbow flexion is negative, ankle plantar flexion (toes down) is positive.
+ * - y (vertical axis): twist.
+ * - z (forward axis): positive moves a downward-pointing bone towards +x, i.e. abduction on the
+ *   left side and adduction on the right side.
+ */
+import type { Quat, Vec3 } from './math';
+import { add, quatFromJointAngles, rotateVector, sub } from './math';
+
+/** Bone names exactly as Table 1 writes them, in Table 1 order (index = position + 1). */
+export const BONE_NAMES = [
+  'Spine1',
+  'Spine2',
+  'Spine3',
+  'L-Clavicle',
+  'L-UpperArm',
+  'L-LowerArm',
+  'L-Hand',
+  'L-Hip',
+  'L-UpperLeg',
+  'L-LowerLeg',
+  'L-Foot',
+  'R-Clavicle',
+  'R-UpperArm',
+  'R-LowerArm',
+  'R-Hand',
+  'R-Hip',
+  'R-UpperLeg',
+  'R-LowerLeg',
+  'R-Foot',
+  'Head',
+] as const;
+export type BoneName = (typeof BONE_NAMES)[number];
+
+/** Joint names as Table 1 writes them. "Spine1" is the root's free joint to the world. */
+export const JOINT_NAMES = [
+  'Spine1',
+  'Spine2',
+  'Spine3',
+  'Neck',
+  'L-Shoulder',
+  'L-Elbow',
+  'L-Wrist',
+  'L-Hip',
+  'L-Knee',
+  'L-Ankle',
+  'R-Shoulder',
+  'R-Elbow',
+  'R-Wrist',
+  'R-Hip',
+  'R-Knee',
+  'R-Ankle',
+] as const;
+export type JointName = (typeof JOINT_NAMES)[number];
+
+export type BoneShape =
+  | { readonly kind: 'capsule'; readonly radius: number; readonly from: Vec3; readonly to: Vec3 }
+  | { readonly kind: 'box'; readonly center: Vec3; readonly halfExtents: Vec3 }
+  | { readonly kind: 'sphere'; readonly center: Vec3; readonly radius: number };
+
+export interface BoneDef {
+  /** 1-based index of Table 1 (the paper's j in b_j). */
+  readonly index: number;
+  readonly name: BoneName;
+  readonly parent: BoneName | null;
+  /** Joint point with the parent in the standing reference pose (m). */
+  readonly head: Vec3;
+  /** End point towards the children (m). */
+  readonly tail: Vec3;
+  /** Point reported as "the bone's position": fitness, exports and `final.bones` use it (m). */
+  readonly center: Vec3;
+  /** kg */
+  readonly mass: number;
+  readonly shape: BoneShape;
+  /**
+   * The rigid body that carries the bone. Clavicles and hip bones are rigidly attached to the
+   * chest and pelvis in the human body; simulated as light bodies on fixed joints they sag
+   * (design notes), so they are extra colliders on the Spine3 and Spine1 bodies instead.
+   */
+  readonly body: BoneName;
+}
+
+export type JointKind = 'free' | 'ball' | 'hinge';
+
+/** [min, max] in radians, one pair per joint axis x, y, z. */
+export type AxisLimits = readonly [readonly [number, number], readonly [number, number], readonly [number, number]];
+
+export interface JointDef {
+  readonly name: JointName;
+  readonly kind: JointKind;
+  /** Bone whose body the joint moves (the child side). */
+  readonly child: BoneName;
+  /** Body the joint hangs from; null for the root. */
+  readonly parentBody: BoneName | null;
+  /** Joint centre in the standing reference pose (m). */
+  readonly anchor: Vec3;
+  /** Anatomical range of motion per axis (rad); a hinge uses the x entry only. */
+  readonly limits: AxisLimits;
+  /** Static friction torque of the joint (N m), see the physics host's stiction spring. */
+  readonly friction: number;
+  /** Postural muscle tone towards the standing pose: stiffness (N m/rad) and torque cap (N m). */
+  readonly tone: { readonly stiffness: number; readonly maxTorque: number };
+}
+
+const SIDE_X = { L: 1, R: -1 } as const;
+type Side = keyof typeof SIDE_X;
+
+function mirror(v: Vec3, side: Side): Vec3 {
+  return [v[0] * SIDE_X[side], v[1], v[2]];
+}
+
+function capsule(from: Vec3, to: Vec3, radius: number): BoneShape {
+  return { kind: 'capsule', from, to, radius };
+}
+
+function midpoint(a: Vec3, b: Vec3): Vec3 {
+  return [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2];
+}
+
+/** Standing reference pose landmarks (m), left side; the right side mirrors x. */
+const LANDMARK = {
+  pelvisBase: [0, 0.95, 0] as Vec3,
+  waist: [0, 1.08, 0] as Vec3,
+  chestBase: [0, 1.22, 0] as Vec3,
+  neckBase: [0, 1.46, 0] as Vec3,
+  headTop: [0, 1.75, 0] as Vec3,
+  headCenter: [0, 1.635, 0.01] as Vec3,
+  clavicleInner: [0.03, 1.43, 0] as Vec3,
+  shoulder: [0.2, 1.42, 0] as Vec3,
+  elbow: [0.2, 1.12, 0] as Vec3,
+  wrist: [0.2, 0.86, 0] as Vec3,
+  fingertip: [0.2, 0.68, 0] as Vec3,
+  hipBoneInner: [0.02, 0.97, 0] as Vec3,
+  hipJoint: [0.09, 0.91, 0] as Vec3,
+  knee: [0.09, 0.5, 0] as Vec3,
+  /** Ankle 8 cm above the sole and 7 cm ahead of the heel (design notes). */
+  ankle: [0.09, 0.08, 0] as Vec3,
+  toe: [0.09, 0.0, 0.18] as Vec3,
+};
+
+/** Foot: 25 cm long, 10 cm wide, 6 cm high, heel 7 cm behind the ankle. */
+export const FOOT_SIZE = { length: 0.25, width: 0.1, height: 0.06, heelBehindAnkle: 0.07 } as const;
+
+function footCenter(side: Side): Vec3 {
+  const a = mirror(LANDMARK.ankle, side);
+  return [a[0], FOOT_SIZE.height / 2, a[2] - FOOT_SIZE.heelBehindAnkle + FOOT_SIZE.length / 2];
+}
+
+function limbBones(side: Side): BoneDef[] {
+  const p = (v: Vec3) => mirror(v, side);
+  const n = (suffix: string) => `${side}-${suffix}` as BoneName;
+  const offset = side === 'L' ? 0 : 8;
+  const armOffset = side === 'L' ? 0 : 8;
+  const foot = footCenter(side);
+  return [
+    {
+      index: 4 + armOffset,
+      name: n('Clavicle'),
+      parent: 'Spine3',
+      head: p(LANDMARK.clavicleInner),
+      tail: p(LANDMARK.shoulder),
+      center: midpoint(p(LANDMARK.clavicleInner), p(LANDMARK.shoulder)),
+      mass: 0.6,
+      shape: capsule(p(LANDMARK.clavicleInner), p([0.17, 1.43, 0]), 0.03),
+      body: 'Spine3',
+    },
+    {
+      index: 5 + armOffset,
+      name: n('UpperArm'),
+      parent: n('Clavicle'),
+      head: p(LANDMARK.shoulder),
+      tail: p(LANDMARK.elbow),
+      center: midpoint(p(LANDMARK.shoulder), p(LANDMARK.elbow)),
+      mass: 2.0,
+      shape: capsule(p([0.2, 1.39, 0]), p([0.2, 1.14, 0]), 0.045),
+      body: n('UpperArm'),
+    },
+    {
+      index: 6 + armOffset,
+      name: n('LowerArm'),
+      parent: n('UpperArm'),
+      head: p(LANDMARK.elbow),
+      tail: p(LANDMARK.wrist),
+      center: midpoint(p(LANDMARK.elbow), p(LANDMARK.wrist)),
+      mass: 1.2,
+      shape: capsule(p([0.2, 1.1, 0]), p([0.2, 0.88, 0]), 0.04),
+      body: n('LowerArm'),
+    },
+    {
+      index: 7 + armOffset,
+      name: n('Hand'),
+      parent: n('LowerArm'),
+      head: p(LANDMARK.wrist),
+      tail: p(LANDMARK.fingertip),
+      center: midpoint(p(LANDMARK.wrist), p(LANDMARK.fingertip)),
+      mass: 0.45,
+      shape: { kind: 'box', center: p([0.2, 0.77, 0]), halfExtents: [0.015, 0.09, 0.045] },
+      body: n('Hand'),
+    },
+    {
+      index: 8 + offset,
+      name: n('Hip'),
+      parent: 'Spine1',
+      head: p(LANDMARK.hipBoneInner),
+      tail: p(LANDMARK.hipJoint),
+      center: midpoint(p(LANDMARK.hipBoneInner), p(LANDMARK.hipJoint)),
+      mass: 1.0,
+      shape: capsule(p([0.03, 0.97, 0]), p([0.1, 0.95, 0]), 0.05),
+      body: 'Spine1',
+    },
+    {
+      index: 9 + offset,
+      name: n('UpperLeg'),
+      parent: n('Hip'),
+      head: p(LANDMARK.hipJoint),
+      tail: p(LANDMARK.knee),
+      center: midpoint(p(LANDMARK.hipJoint), p(LANDMARK.knee)),
+      mass: 7.0,
+      shape: capsule(p([0.09, 0.86, 0]), p([0.09, 0.54, 0]), 0.065),
+      body: n('UpperLeg'),
+    },
+    {
+      index: 10 + offset,
+      name: n('LowerLeg'),
+      parent: n('UpperLeg'),
+      head: p(LANDMARK.knee),
+      tail: p(LANDMARK.ankle),
+      center: midpoint(p(LANDMARK.knee), p(LANDMARK.ankle)),
+      mass: 3.2,
+      shape: capsule(p([0.09, 0.46, 0]), p([0.09, 0.15, 0]), 0.05),
+      body: n('LowerLeg'),
+    },
+    {
+      index: 11 + offset,
+      name: n('Foot'),
+      parent: n('LowerLeg'),
+      head: p(LANDMARK.ankle),
+      tail: p(LANDMARK.toe),
+      center: foot,
+      mass: 1.1,
+      shape: {
+        kind: 'box',
+        center: foot,
+        halfExtents: [FOOT_SIZE.width / 2, FOOT_SIZE.height / 2, FOOT_SIZE.length / 2],
+      },
+      body: n('Foot'),
+    },
+  ];
+}
+
+const TRUNK_BONES: BoneDef[] = [
+  {
+    index: 1,
+    name: 'Spine1',
+    parent: null,
+    head: LANDMARK.pelvisBase,
+    tail: LANDMARK.waist,
+    center: midpoint(LANDMARK.pelvisBase, LANDMARK.waist),
+    mass: 9.5,
+    shape: { kind: 'box', center: [0, 0.99, -0.01], halfExtents: [0.14, 0.08, 0.09] },
+    body: 'Spine1',
+  },
+  {
+    index: 2,
+    name: 'Spine2',
+    parent: 'Spine1',
+    head: LANDMARK.waist,
+    tail: LANDMARK.chestBase,
+    center: midpoint(LANDMARK.waist, LANDMARK.chestBase),
+    mass: 10.5,
+    shape: { kind: 'box', center: [0, 1.15, -0.01], halfExtents: [0.13, 0.065, 0.085] },
+    body: 'Spine2',
+  },
+  {
+    index: 3,
+    name: 'Spine3',
+    parent: 'Spine2',
+    head: LANDMARK.chestBase,
+    tail: LANDMARK.neckBase,
+    center: midpoint(LANDMARK.chestBase, LANDMARK.neckBase),
+    mass: 13.0,
+    shape: { kind: 'box', center: [0, 1.335, -0.01], halfExtents: [0.16, 0.11, 0.1] },
+    body: 'Spine3',
+  },
+];
+
+const HEAD_BONE: BoneDef = {
+  index: 20,
+  name: 'Head',
+  parent: 'Spine3',
+  head: LANDMARK.neckBase,
+  tail: LANDMARK.headTop,
+  center: LANDMARK.headCenter,
+  mass: 5.5,
+  shape: { kind: 'sphere', center: LANDMARK.headCenter, radius: 0.11 },
+  body: 'Head',
+};
+
+/** The 20 bones of Table 1, in Table 1 order. */
+export const BONES: readonly BoneDef[] = [...TRUNK_BONES, ...limbBones('L'), ...limbBones('R'), HEAD_BONE].sort(
+  (a, b) => a.index - b.index,
+);
+
+const BONE_BY_NAME = new Map<BoneName, BoneDef>(BONES.map((b) => [b.name, b]));
+
+export function bone(name: BoneName): BoneDef {
+  const found = BONE_BY_NAME.get(name);
+  if (!found) throw new Error(`unknown bone ${name}`);
+  return found;
+}
+
+/** Bones that own a rigid body (16: every bone but the clavicles and hip bones). */
+export const BODY_BONES: readonly BoneName[] = BONES.filter((b) => b.body === b.name).map((b) => b.name);
+
+export const TOTAL_MASS = BONES.reduce((sum, b) => sum + b.mass, 0);
+
+/** Forward sequence φ(b): every bone below `name` in the Fig. 2 tree, `name` included. */
+export function descendants(name: BoneName): BoneName[] {
+  const out: BoneName[] = [name];
+  for (let i = 0; i < out.length; i++) {
+    for (const b of BONES) if (b.parent === out[i]) out.push(b.name);
+  }
+  return out;
+}
+
+/** Backward sequence ϕ(b): the bones from `name`'s parent up to the root Spine1. */
+export function ancestors(name: BoneName): BoneName[] {
+  const out: BoneName[] = [];
+  let parent = bone(name).parent;
+  while (parent) {
+    out.push(parent);
+    parent = bone(parent).parent;
+  }
+  return out;
+}
+
+/** Active bones A_B = [1..7] ∪ [12..15] (section 4): trunk and arms. */
+export const ACTIVE_BONES: readonly BoneName[] = BONES.filter(
+  (b) => (b.index >= 1 && b.index <= 7) || (b.index >= 12 && b.index <= 15),
+).map((b) => b.name);
+
+function limbJoints(side: Side): JointDef[] {
+  const n = (s: string) => `${side}-${s}`;
+  const p = (v: Vec3) => mirror(v, side);
+  // z and y ranges are written for the left side; the right side mirrors them.
+  const zr = (min: number, max: number): readonly [number, number] => (side === 'L' ? [min, max] : [-max, -min]);
+  return [
+    {
+      name: n('Shoulder') as JointName,
+      kind: 'ball',
+      child: n('UpperArm') as BoneName,
+      parentBody: 'Spine3',
+      anchor: p(LANDMARK.shoulder),
+      limits: [[-2.8, 0.9], zr(-1.2, 1.2), zr(-0.3, 2.6)],
+      friction: 15,
+      tone: { stiffness: 300, maxTorque: 40 },
+    },
+    {
+      name: n('Elbow') as JointName,
+      kind: 'hinge',
+      child: n('LowerArm') as BoneName,
+      parentBody: n('UpperArm') as BoneName,
+      anchor: p(LANDMARK.elbow),
+      limits: [[-2.5, 0], [0, 0], [0, 0]],
+      friction: 8,
+      tone: { stiffness: 150, maxTorque: 20 },
+    },
+    {
+      name: n('Wrist') as JointName,
+      kind: 'ball',
+      child: n('Hand') as BoneName,
+      parentBody: n('LowerArm') as BoneName,
+      anchor: p(LANDMARK.wrist),
+      limits: [[-1.2, 1.2], zr(-0.15, 0.15), zr(-0.3, 0.5)],
+      friction: 3,
+      tone: { stiffness: 50, maxTorque: 8 },
+    },
+    {
+      name: n('Hip') as JointName,
+      kind: 'ball',
+      child: n('UpperLeg') as BoneName,
+      parentBody: 'Spine1',
+      anchor: p(LANDMARK.hipJoint),
+      limits: [[-2.45, 0.35], zr(-0.6, 0.6), zr(-0.4, 0.8)],
+      friction: 30,
+      tone: { stiffness: 2500, maxTorque: 250 },
+    },
+    {
+      name: n('Knee') as JointName,
+      kind: 'hinge',
+      child: n('LowerLeg') as BoneName,
+      parentBody: n('UpperLeg') as BoneName,
+      anchor: p(LANDMARK.knee),
+      limits: [[0, 2.4], [0, 0], [0, 0]],
+      friction: 60,
+      tone: { stiffness: 2500, maxTorque: 250 },
+    },
+    {
+      name: n('Ankle') as JointName,
+      kind: 'ball',
+      child: n('Foot') as BoneName,
+      parentBody: n('LowerLeg') as BoneName,
+      anchor: p(LANDMARK.ankle),
+      limits: [[-0.35, 0.9], zr(-0.2, 0.2), zr(-0.35, 0.35)],
+      friction: 40,
+      tone: { stiffness: 1500, maxTorque: 150 },
+    },
+  ];
+}
+
+/** The 16 joints of Table 1: the root's free joint and 15 articulated joints. */
+export const JOINTS: readonly JointDef[] = [
+  {
+    name: 'Spine1',
+    kind: 'free',
+    child: 'Spine1',
+    parentBody: null,
+    anchor: LANDMARK.pelvisBase,
+    limits: [
+      [-Math.PI, Math.PI],
+      [-Math.PI, Math.PI],
+      [-Math.PI, Math.PI],
+    ],
+    friction: 0,
+    tone: { stiffness: 0, maxTorque: 0 },
+  },
+  {
+    name: 'Spine2',
+    kind: 'ball',
+    child: 'Spine2',
+    parentBody: 'Spine1',
+    anchor: LANDMARK.waist,
+    limits: [
+      [-0.35, 0.7],
+      [-0.35, 0.35],
+      [-0.35, 0.35],
+    ],
+    friction: 200,
+    tone: { stiffness: 3000, maxTorque: 300 },
+  },
+  {
+    name: 'Spine3',
+    kind: 'ball',
+    child: 'Spine3',
+    parentBody: 'Spine2',
+    anchor: LANDMARK.chestBase,
+    limits: [
+      [-0.3, 0.5],
+      [-0.5, 0.5],
+      [-0.3, 0.3],
+    ],
+    friction: 200,
+    tone: { stiffness: 3000, maxTorque: 300 },
+  },
+  {
+    name: 'Neck',
+    kind: 'ball',
+    child: 'Head',
+    parentBody: 'Spine3',
+    anchor: LANDMARK.neckBase,
+    limits: [
+      [-0.8, 0.9],
+      [-1.2, 1.2],
+      [-0.6, 0.6],
+    ],
+    friction: 20,
+    tone: { stiffness: 500, maxTorque: 50 },
+  },
+  ...limbJoints('L'),
+  ...limbJoints('R'),
+].sort((a, b) => JOINT_NAMES.indexOf(a.name) - JOINT_NAMES.indexOf(b.name));
+
+/** The 15 joints between bodies (all but the root's free joint). */
+export const ARTICULATED_JOINTS: readonly JointDef[] = JOINTS.filter((j) => j.kind !== 'free');
+
+/**
+ * A pose as data: the root body's position and rotation and each articulated joint's angles
+ * [x, y, z] in radians (see the sign conventions at the top of this file). Missing joints are 0.
+ */
+export interface PoseSpec {
+  readonly rootRotation: Vec3;
+  readonly joints: Partial<Record<JointName, Vec3>>;
+}
+
+export const STANDING_POSE: PoseSpec = { rootRotation: [0, 0, 0], joints: {} };
+
+/**
+ * The seated start pose: where the paper's stored lying-to-seated motion ends (section 3).
+ * Seated on the floor, trunk leaning back 20°, knees drawn up with the feet flat on the ground,
+ * forearms reaching forward towards the knees.
+ */
+export const SEATED_POSE: PoseSpec = {
+  rootRotation: [-0.35, 0, 0],
+  joints: {
+    'Spine2': [0.05, 0, 0],
+    'Spine3': [0.05, 0, 0],
+    'Neck': [0.15, 0, 0],
+    'L-Hip': [-2.3, 0, 0.15],
+    'R-Hip': [-2.3, 0, -0.15],
+    'L-Knee': [1.9, 0, 0],
+    'R-Knee': [1.9, 0, 0],
+    'L-Ankle': [0.75, 0, -0.1],
+    'R-Ankle': [0.75, 0, 0.1],
+    'L-Shoulder': [-0.6, 0, 0.25],
+    'R-Shoulder': [-0.6, 0, -0.25],
+    'L-Elbow': [-0.5, 0, 0],
+    'R-Elbow': [-0.5, 0, 0],
+  },
+};
+
+/**
+ * The squat the get-up reflex tucks into before it rises (joint angles only; the physics finds
+ * the body's placement): hips and knees flexed, ankles dorsiflexed, trunk bent forward, which
+ * keeps the centre of mass over the feet.
+ */
+export const SQUAT_POSE: PoseSpec = {
+  rootRotation: [0, 0, 0],
+  joints: {
+    'Spine2': [0.4, 0, 0],
+    'Spine3': [0.4, 0, 0],
+    'L-Hip': [-1.6, 0, 0],
+    'R-Hip': [-1.6, 0, 0],
+    'L-Knee': [1.6, 0, 0],
+    'R-Knee': [1.6, 0, 0],
+    'L-Ankle': [-0.35, 0, 0],
+    'R-Ankle': [-0.35, 0, 0],
+    'L-Shoulder': [-0.8, 0, 0],
+    'R-Shoulder': [-0.8, 0, 0],
+  },
+};
+
+/** World transform of one rigid body. */
+export interface BodyPose {
+  readonly position: Vec3;
+  readonly rotation: Quat;
+}
+
+/** Body origin: the head point of the bone that owns the body, in the reference pose. */
+export function bodyOrigin(name: BoneName): Vec3 {
+  return bone(name).head;
+}
+
+const JOINT_BY_CHILD = new Map<BoneName, JointDef>(JOINTS.map((j) => [j.child, j]));
+
+export function jointOfBody(name: BoneName): JointDef {
+  const joint = JOINT_BY_CHILD.get(name);
+  if (!joint) throw new Error(`no joint moves body ${name}`);
+  return joint;
+}
+
+/**
+ * Forward kinematics: body transforms for a pose, with the root body's origin placed at
+ * `rootPosition` (m). Bodies come in BODY_BONES order.
+ */
+export function poseBodies(pose: PoseSpec, rootPosition: Vec3): Map<BoneName, BodyPose> {
+  const out = new Map<BoneName, BodyPose>();
+  out.set('Spine1', { position: rootPosition, rotation: quatFromJointAngles(pose.rootRotation) });
+  for (const name of BODY_BONES) {
+    if (name === 'Spine1') continue;
+    const joint = jointOfBody(name);
+    const parent = out.get(joint.parentBody!);
+    if (!parent) throw new Error(`body ${name} listed before its parent`);
+    const local = quatFromJointAngles(pose.joints[joint.name] ?? [0, 0, 0]);
+    const rotation = quatMultiplyPose(parent.rotation, local);
+    // The joint anchor is fixed in both bodies; the child's origin follows from it.
+    const anchorWorld = transformPoint(parent, bodyOrigin(joint.parentBody!), joint.anchor);
+    const originFromAnchor = sub(bodyOrigin(name), joint.anchor);
+    out.set(name, { position: add(anchorWorld, rotateVector(rotation, originFromAnchor)), rotation });
+  }
+  return out;
+}
+
+function quatMultiplyPose(a: Quat, b: Quat): Quat {
+  const [ax, ay, az, aw] = a;
+  const [bx, by, bz, bw] = b;
+  return [
+    aw * bx + ax * bw + ay * bz - az * by,
+    aw * by - ax * bz + ay * bw + az * bx,
+    aw * bz + ax * by - ay * bx + az * bw,
+    aw * bw - ax * bx - ay * by - az * bz,
+  ];
+}
+
+/** Maps a reference-pose point carried by a body (origin `origin`) to world space. */
+export function transformPoint(body: BodyPose, origin: Vec3, referencePoint: Vec3): Vec3 {
+  return add(body.position, rotateVector(body.rotation, sub(referencePoint, origin)));
+}
+
+/** World position of a bone's reported point given its body's transform. */
+export function boneWorldPoint(name: BoneName, bodies: ReadonlyMap<BoneName, BodyPose>, point?: Vec3): Vec3 {
+  const b = bone(name);
+  const body = bodies.get(b.body);
+  if (!body) throw new Error(`missing body ${b.body}`);
+  return transformPoint(body, bodyOrigin(b.body), point ?? b.center);
+}
+
+/** Lowest point (m) of all collision shapes for the given body transforms. */
+export function lowestPoint(bodies: ReadonlyMap<BoneName, BodyPose>): number {
+  let lowest = Infinity;
+  for (const b of BONES) {
+    const body = bodies.get(b.body)!;
+    const origin = bodyOrigin(b.body);
+    const s = b.shape;
+    if (s.kind === 'capsule') {
+      for (const p of [s.from, s.to]) lowest = Math.min(lowest, transformPoint(body, origin, p)[1] - s.radius);
+    } else if (s.kind === 'sphere') {
+      lowest = Math.min(lowest, transformPoint(body, origin, s.center)[1] - s.radius);
+    } else {
+      for (const corner of boxCorners(s.center, s.halfExtents)) {
+        lowest = Math.min(lowest, transformPoint(body, origin, corner)[1]);
+      }
+    }
+  }
+  return lowest;
+}
+
+export function boxCorners(center: Vec3, half: Vec3): Vec3[] {
+  const out: Vec3[] = [];
+  for (const sx of [-1, 1]) for (const sy of [-1, 1]) for (const sz of [-1, 1]) {
+    out.push([center[0] + sx * half[0], center[1] + sy * half[1], center[2] + sz * half[2]]);
+  }
+  return out;
+}
+
+/** The four sole corners of a foot in reference-pose coordinates (Ψ1's point set, Eq. 2). */
+export function soleCorners(side: Side): Vec3[] {
+  const s = bone(`${side}-Foot` as BoneName).shape;
+  if (s.kind !== 'box') throw new Error('foot must be a box');
+  return boxCorners(s.center, s.halfExtents).filter((c) => c[1] < s.center[1]);
+}
+
+/** Body transforms of a pose resting on the ground: lowest point lifted to `clearance` (m). */
+export function poseOnGround(pose: PoseSpec, clearance = 0.002): Map<BoneName, BodyPose> {
+  const trial = poseBodies(pose, bodyOrigin('Spine1'));
+  const lift = clearance - lowestPoint(trial);
+  return poseBodies(pose, add(bodyOrigin('Spine1'), [0, lift, 0]));
+}

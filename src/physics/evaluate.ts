@@ -1,0 +1,158 @@
+/**
+ * One evaluation of one genome: restore the settled seated start, fire the bursts of Eq. 1,
+ * simulate until every body has been static for 5 s (section 3), then score Ψ (Eqs. 2-4).
+ */
+import type { Rapier } from './rapier';
+import { SkeletonWorld } from './skeletonWorld';
+import { PHYSICS } from '../core/physicsModel';
+import type { BodyPose, BoneName } from '../core/skeleton';
+import { BODY_BONES, SEATED_POSE, bone, descendants } from '../core/skeleton';
+import type { BurstSettings, Genome } from '../core/genome';
+import { burstSchedule } from '../core/genome';
+import type { FitnessBoxes, FitnessTerms } from '../core/fitness';
+import { WORST_FITNESS, boxesForSeat, fitness, fitnessPoints } from '../core/fitness';
+import { quatAngleBetween } from '../core/math';
+
+/** How an impulse on a bone acts: the paper's rule (its whole forward sequence) or that bone only. */
+export type Propagation = 'subtree' | 'bone';
+
+export type EvaluationStatus = 'rest' | 'timeout' | 'non-finite';
+
+export interface EvaluationResult {
+  /** Ψ, or WORST_FITNESS when the skeleton never rested or blew up. */
+  readonly fitness: number;
+  readonly terms: FitnessTerms | null;
+  readonly status: EvaluationStatus;
+  readonly steps: number;
+  /** Simulated seconds until rest (or the cap). */
+  readonly seconds: number;
+  /** Body transforms at the end of the evaluation, in BODY_BONES order. */
+  readonly bodies: BodyPose[];
+}
+
+/** Called after every physics step with the step index, for recording or drawing. */
+export type StepObserver = (step: number, world: SkeletonWorld) => void;
+
+interface ImpulseShare {
+  readonly bone: BoneName;
+  readonly fraction: number;
+}
+
+function impulseShares(target: BoneName, propagation: Propagation): ImpulseShare[] {
+  if (propagation === 'bone') return [{ bone: target, fraction: 1 }];
+  // Section 2: a force on a bone also acts on its forward sequence; shared in proportion to mass.
+  const bones = descendants(target);
+  const mass = bones.reduce((sum, b) => sum + bone(b).mass, 0);
+  return bones.map((b) => ({ bone: b, fraction: bone(b).mass / mass }));
+}
+
+/** The settled seated start state, computed once per engine and reused by every evaluation. */
+export interface StartState {
+  readonly bodies: ReadonlyMap<BoneName, BodyPose>;
+  readonly boxes: FitnessBoxes;
+  /** Ψ of the seated start (what "not standing at all" scores). */
+  readonly seatedFitness: number;
+}
+
+export function settleSeatedStart(rapier: Rapier): StartState {
+  const sw = SkeletonWorld.create(rapier, SEATED_POSE);
+  const steps = Math.round(PHYSICS.settleSeconds / PHYSICS.dt);
+  for (let i = 0; i < steps; i++) sw.step();
+  const bodies = sw.readPose();
+  sw.free();
+  const hip = fitnessPoints(bodies).hipCenter;
+  const boxes = boxesForSeat([hip[0], 0, hip[2]]);
+  return { bodies, boxes, seatedFitness: fitness(bodies, boxes).total };
+}
+
+export interface EvaluateOptions {
+  readonly burst: BurstSettings;
+  readonly propagation: Propagation;
+  readonly observer?: StepObserver;
+}
+
+export function evaluateGenome(
+  rapier: Rapier,
+  start: StartState,
+  genome: Genome,
+  options: EvaluateOptions,
+): EvaluationResult {
+  const sw = SkeletonWorld.create(rapier, start.bodies);
+  try {
+    return runEvaluation(sw, start, genome, options);
+  } finally {
+    sw.free();
+  }
+}
+
+function runEvaluation(sw: SkeletonWorld, start: StartState, genome: Genome, options: EvaluateOptions): EvaluationResult {
+  const dt = PHYSICS.dt;
+  const schedule = burstSchedule(genome, options.burst).map((s) => ({
+    step: Math.round(s.time / dt),
+    shares: impulseShares(s.bone, options.propagation),
+    impulse: s.impulse,
+  }));
+  const lastImpulseStep = schedule.length ? schedule[schedule.length - 1]!.step : 0;
+  const windowSteps = Math.round(PHYSICS.restWindow / dt);
+  const restWindowsNeeded = Math.round(PHYSICS.restDuration / PHYSICS.restWindow);
+  const maxSteps = Math.round(PHYSICS.maxSimulatedSeconds / dt);
+
+  let next = 0;
+  let previous = sw.readPose();
+  let stillWindows = 0;
+  let status: EvaluationStatus = 'timeout';
+  let step = 0;
+  while (step < maxSteps) {
+    while (next < schedule.length && schedule[next]!.step <= step) {
+      const s = schedule[next++]!;
+      for (const share of s.shares) sw.applyUpwardImpulse(share.bone, s.impulse * share.fraction);
+    }
+    sw.step();
+    step++;
+    options.observer?.(step, sw);
+    if (step % windowSteps !== 0) continue;
+    const current = sw.readPose();
+    if (!posesFinite(current)) {
+      status = 'non-finite';
+      break;
+    }
+    const still = step > lastImpulseStep && posesStill(previous, current);
+    stillWindows = still ? stillWindows + 1 : 0;
+    previous = current;
+    if (stillWindows >= restWindowsNeeded) {
+      status = 'rest';
+      break;
+    }
+  }
+  const bodies = sw.readPose();
+  if (status !== 'rest') {
+    return { fitness: WORST_FITNESS, terms: null, status, steps: step, seconds: step * dt, bodies: bodyList(bodies) };
+  }
+  const terms = fitness(bodies, start.boxes);
+  return { fitness: terms.total, terms, status, steps: step, seconds: step * dt, bodies: bodyList(bodies) };
+}
+
+function bodyList(bodies: ReadonlyMap<BoneName, BodyPose>): BodyPose[] {
+  return BODY_BONES.map((n) => bodies.get(n)!);
+}
+
+function posesFinite(poses: ReadonlyMap<BoneName, BodyPose>): boolean {
+  for (const p of poses.values()) {
+    for (const v of p.position) if (!Number.isFinite(v)) return false;
+    for (const v of p.rotation) if (!Number.isFinite(v)) return false;
+  }
+  return true;
+}
+
+/** The rest rule: every body moved less than restLinear and turned less than restAngular. */
+function posesStill(a: ReadonlyMap<BoneName, BodyPose>, b: ReadonlyMap<BoneName, BodyPose>): boolean {
+  for (const [name, pa] of a) {
+    const pb = b.get(name)!;
+    const dx = pa.position[0] - pb.position[0];
+    const dy = pa.position[1] - pb.position[1];
+    const dz = pa.position[2] - pb.position[2];
+    if (dx * dx + dy * dy + dz * dz > PHYSICS.restLinear * PHYSICS.restLinear) return false;
+    if (quatAngleBetween(pa.rotation, pb.rotation) > PHYSICS.restAngular) return false;
+  }
+  return true;
+}
