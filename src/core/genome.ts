@@ -5,7 +5,7 @@
  */
 import type { Rng } from './rng';
 import type { BoneName } from './skeleton';
-import { ACTIVE_BONES, bone, descendants } from './skeleton';
+import { ACTIVE_BONES } from './skeleton';
 
 export interface BurstSettings {
   /** χ: impulses per burst. */
@@ -14,14 +14,15 @@ export interface BurstSettings {
   readonly interval: number;
   /** Latest burst start τ (s); τ_j is a gene in [0, maxStart]. */
   readonly maxStart: number;
-  /**
-   * Upper impulse bound β_j per unit of the mass the bone's impulse moves (its subtree), in m/s:
-   * β_j = impulseScale · m(φ(b_j)). α_j = 0: forces are upward only.
-   */
+  /** Multiplies every impulse interval (1 = the table below; 0 = zero forces). */
   readonly impulseScale: number;
 }
 
-export const DEFAULT_BURST: BurstSettings = { count: 3, interval: 0.05, maxStart: 0.3, impulseScale: 1.0 };
+/**
+ * χ = 10 impulses Δt = 0.1 s apart: a burst acts for about a second, long enough to lift the
+ * body over its feet rather than throw it (a throw lands chaotically; see the README).
+ */
+export const DEFAULT_BURST: BurstSettings = { count: 10, interval: 0.1, maxStart: 0.3, impulseScale: 1 };
 
 export type Genome = readonly number[];
 
@@ -33,9 +34,31 @@ export function genomeLength(burst: BurstSettings): number {
   return ACTIVE_BONES.length * genesPerBone(burst);
 }
 
-/** Mass (kg) of a bone's forward sequence, the bone included. */
-export function subtreeMass(name: BoneName): number {
-  return descendants(name).reduce((sum, b) => sum + bone(b).mass, 0);
+
+/**
+ * Feasible interval [α_j, β_j] of one impulse ξ^κ_j per active bone (N s), section 4. The trunk
+ * carries the lift; the arms' intervals are small because an arm weighs 4 kg and a few N s
+ * already fling it. With χ = 10 impulses, Spine2's upper bound lifts its 45 kg subtree with up
+ * to 1100 N for a second, about 1.6 times the body's weight.
+ */
+export const IMPULSE_INTERVALS: Readonly<Partial<Record<BoneName, readonly [number, number]>>> = {
+  'Spine1': [0, 25],
+  'Spine2': [0, 110],
+  'Spine3': [0, 45],
+  'L-Clavicle': [0, 1.5],
+  'R-Clavicle': [0, 1.5],
+  'L-UpperArm': [0, 1],
+  'R-UpperArm': [0, 1],
+  'L-LowerArm': [0, 0.7],
+  'R-LowerArm': [0, 0.7],
+  'L-Hand': [0, 0.3],
+  'R-Hand': [0, 0.3],
+};
+
+/** [α_j, β_j] (N s) for one impulse of a bone's burst, scaled by burst.impulseScale. */
+export function impulseInterval(name: BoneName, burst: BurstSettings): [number, number] {
+  const [alpha, beta] = IMPULSE_INTERVALS[name] ?? [0, 0];
+  return [alpha * burst.impulseScale, beta * burst.impulseScale];
 }
 
 /** Feasible interval [α_j, β_j] of every gene: seconds for τ_j, N s for the impulses. */
@@ -45,9 +68,9 @@ export function geneBounds(burst: BurstSettings): { readonly min: number[]; read
   for (const name of ACTIVE_BONES) {
     min.push(0);
     max.push(burst.maxStart);
-    const beta = burst.impulseScale * subtreeMass(name);
+    const [alpha, beta] = impulseInterval(name, burst);
     for (let k = 0; k < burst.count; k++) {
-      min.push(0);
+      min.push(alpha);
       max.push(beta);
     }
   }

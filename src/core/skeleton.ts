@@ -362,7 +362,7 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: 'Spine3',
       anchor: p(LANDMARK.shoulder),
       limits: [[-2.8, 0.9], zr(-1.2, 1.2), zr(-0.3, 2.6)],
-      friction: 15,
+      friction: 20,
       tone: { stiffness: 300, maxTorque: 40 },
     },
     {
@@ -372,7 +372,7 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: n('UpperArm') as BoneName,
       anchor: p(LANDMARK.elbow),
       limits: [[-2.5, 0], [0, 0], [0, 0]],
-      friction: 8,
+      friction: 10,
       tone: { stiffness: 150, maxTorque: 20 },
     },
     {
@@ -382,7 +382,7 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: n('LowerArm') as BoneName,
       anchor: p(LANDMARK.wrist),
       limits: [[-1.2, 1.2], zr(-0.15, 0.15), zr(-0.3, 0.5)],
-      friction: 3,
+      friction: 4,
       tone: { stiffness: 50, maxTorque: 8 },
     },
     {
@@ -392,7 +392,7 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: 'Spine1',
       anchor: p(LANDMARK.hipJoint),
       limits: [[-2.45, 0.35], zr(-0.6, 0.6), zr(-0.4, 0.8)],
-      friction: 30,
+      friction: 80,
       tone: { stiffness: 2500, maxTorque: 250 },
     },
     {
@@ -402,7 +402,7 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: n('UpperLeg') as BoneName,
       anchor: p(LANDMARK.knee),
       limits: [[0, 2.4], [0, 0], [0, 0]],
-      friction: 60,
+      friction: 100,
       tone: { stiffness: 2500, maxTorque: 250 },
     },
     {
@@ -411,15 +411,14 @@ function limbJoints(side: Side): JointDef[] {
       child: n('Foot') as BoneName,
       parentBody: n('LowerLeg') as BoneName,
       anchor: p(LANDMARK.ankle),
-      limits: [[-0.35, 0.9], zr(-0.2, 0.2), zr(-0.35, 0.35)],
+      limits: [[-0.55, 0.9], zr(-0.2, 0.2), zr(-0.35, 0.35)],
       friction: 40,
       tone: { stiffness: 1500, maxTorque: 150 },
     },
   ];
 }
 
-/** The 16 joints of Table 1: the root's free joint and 15 articulated joints. */
-export const JOINTS: readonly JointDef[] = [
+const TRUNK_JOINTS: JointDef[] = [
   {
     name: 'Spine1',
     kind: 'free',
@@ -476,9 +475,12 @@ export const JOINTS: readonly JointDef[] = [
     friction: 20,
     tone: { stiffness: 500, maxTorque: 50 },
   },
-  ...limbJoints('L'),
-  ...limbJoints('R'),
-].sort((a, b) => JOINT_NAMES.indexOf(a.name) - JOINT_NAMES.indexOf(b.name));
+];
+
+/** The 16 joints of Table 1, in Table 1 order: the root's free joint and 15 articulated joints. */
+export const JOINTS: readonly JointDef[] = [...TRUNK_JOINTS, ...limbJoints('L'), ...limbJoints('R')].sort(
+  (a, b) => JOINT_NAMES.indexOf(a.name) - JOINT_NAMES.indexOf(b.name),
+);
 
 /** The 15 joints between bodies (all but the root's free joint). */
 export const ARTICULATED_JOINTS: readonly JointDef[] = JOINTS.filter((j) => j.kind !== 'free');
@@ -496,8 +498,8 @@ export const STANDING_POSE: PoseSpec = { rootRotation: [0, 0, 0], joints: {} };
 
 /**
  * The seated start pose: where the paper's stored lying-to-seated motion ends (section 3).
- * Seated on the floor, trunk leaning back 20°, knees drawn up with the feet flat on the ground,
- * forearms reaching forward towards the knees.
+ * Seated on the floor, trunk leaning back 20°, knees drawn up (hips flexed 132°, knees 109°)
+ * with the feet flat on the ground, forearms reaching forward towards the knees.
  */
 export const SEATED_POSE: PoseSpec = {
   rootRotation: [-0.35, 0, 0],
@@ -505,12 +507,12 @@ export const SEATED_POSE: PoseSpec = {
     'Spine2': [0.05, 0, 0],
     'Spine3': [0.05, 0, 0],
     'Neck': [0.15, 0, 0],
-    'L-Hip': [-2.3, 0, 0.15],
-    'R-Hip': [-2.3, 0, -0.15],
+    'L-Hip': [-2.3, 0, 0.05],
+    'R-Hip': [-2.3, 0, -0.05],
     'L-Knee': [1.9, 0, 0],
     'R-Knee': [1.9, 0, 0],
-    'L-Ankle': [0.75, 0, -0.1],
-    'R-Ankle': [0.75, 0, 0.1],
+    'L-Ankle': [0.75, 0, -0.03],
+    'R-Ankle': [0.75, 0, 0.03],
     'L-Shoulder': [-0.6, 0, 0.25],
     'R-Shoulder': [-0.6, 0, -0.25],
     'L-Elbow': [-0.5, 0, 0],
@@ -526,14 +528,14 @@ export const SEATED_POSE: PoseSpec = {
 export const SQUAT_POSE: PoseSpec = {
   rootRotation: [0, 0, 0],
   joints: {
-    'Spine2': [0.4, 0, 0],
-    'Spine3': [0.4, 0, 0],
-    'L-Hip': [-1.6, 0, 0],
-    'R-Hip': [-1.6, 0, 0],
+    'Spine2': [0.35, 0, 0],
+    'Spine3': [0.35, 0, 0],
+    'L-Hip': [-1.5, 0, 0],
+    'R-Hip': [-1.5, 0, 0],
     'L-Knee': [1.6, 0, 0],
     'R-Knee': [1.6, 0, 0],
-    'L-Ankle': [-0.35, 0, 0],
-    'R-Ankle': [-0.35, 0, 0],
+    'L-Ankle': [-0.5, 0, 0],
+    'R-Ankle': [-0.5, 0, 0],
     'L-Shoulder': [-0.8, 0, 0],
     'R-Shoulder': [-0.8, 0, 0],
   },

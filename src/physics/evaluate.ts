@@ -8,13 +8,13 @@ import { PHYSICS } from '../core/physicsModel';
 import type { BodyPose, BoneName } from '../core/skeleton';
 import { BODY_BONES, SEATED_POSE, bone, descendants } from '../core/skeleton';
 import type { BurstSettings, Genome } from '../core/genome';
+import type { Propagation } from '../core/settings';
 import { burstSchedule } from '../core/genome';
 import type { FitnessBoxes, FitnessTerms } from '../core/fitness';
 import { WORST_FITNESS, boxesForSeat, fitness, fitnessPoints } from '../core/fitness';
 import { quatAngleBetween } from '../core/math';
 
-/** How an impulse on a bone acts: the paper's rule (its whole forward sequence) or that bone only. */
-export type Propagation = 'subtree' | 'bone';
+export type { Propagation };
 
 export type EvaluationStatus = 'rest' | 'timeout' | 'non-finite';
 
@@ -69,6 +69,8 @@ export interface EvaluateOptions {
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
   readonly observer?: StepObserver;
+  /** Called with the world once the evaluation has ended, before it is freed (tests, recording). */
+  readonly atEnd?: (world: SkeletonWorld) => void;
 }
 
 export function evaluateGenome(
@@ -79,7 +81,9 @@ export function evaluateGenome(
 ): EvaluationResult {
   const sw = SkeletonWorld.create(rapier, start.bodies);
   try {
-    return runEvaluation(sw, start, genome, options);
+    const result = runEvaluation(sw, start, genome, options);
+    options.atEnd?.(sw);
+    return result;
   } finally {
     sw.free();
   }

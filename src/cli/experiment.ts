@@ -1,0 +1,90 @@
+/**
+ * `npm run experiment -- --seeds A..B [--population N] [--strategy paper|random]
+ *  [--replace N|all|both] [--max-generations N] [--sigma X] [--propagation subtree|bone]`
+ * Runs many seeds and prints, per replacement rule, a table (seed, solved, generations) with
+ * the success rate and the median and maximum generations.
+ */
+import { burstForSettings, runEvolution } from '../core/run';
+import type { RunResult } from '../core/run';
+import type { RunSettings } from '../core/settings';
+import { SETTING_SPECS } from '../core/settings';
+import { InProcessEvaluator } from '../physics/inProcessEvaluator';
+import type { OptionSpec } from './args';
+import { UsageError, describeOptions, parseArgs, runMain } from './args';
+
+const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'strategy', 'zero-forces'];
+const EXTRA: OptionSpec[] = [
+  { name: 'seeds', kind: 'value', description: 'seed range A..B (inclusive) or a single seed (default 1..20)' },
+  { name: 'replace', kind: 'value', description: 'replacement rule: a count, "all", or "both" (1 and all; the default)' },
+  { name: 'help', kind: 'switch', description: 'print this help' },
+];
+const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
+
+function parseSeeds(raw: string): number[] {
+  const m = /^(\d+)(?:\.\.(\d+))?$/.exec(raw.trim());
+  if (!m) throw new UsageError(`--seeds: expected A..B or a single seed, got "${raw}"`);
+  const a = Number(m[1]);
+  const b = m[2] === undefined ? a : Number(m[2]);
+  if (b < a) throw new UsageError(`--seeds: the range ${raw} is empty`);
+  if (b - a >= 10000) throw new UsageError(`--seeds: at most 10000 seeds, got ${b - a + 1}`);
+  return Array.from({ length: b - a + 1 }, (_, i) => a + i);
+}
+
+function median(values: number[]): number {
+  const v = [...values].sort((x, y) => x - y);
+  const mid = Math.floor(v.length / 2);
+  return v.length % 2 ? v[mid]! : (v[mid - 1]! + v[mid]!) / 2;
+}
+
+export function summarize(results: RunResult[]): string {
+  const solved = results.filter((r) => r.solved);
+  const gens = solved.map((r) => r.generations);
+  const standing = results.map((r) => r.history[r.history.length - 1]!.standing);
+  const meanStanding = standing.reduce((a, b) => a + b, 0) / results.length;
+  const evals = results.reduce((a, r) => a + r.evaluations, 0) / results.length;
+  return [
+    `success ${solved.length}/${results.length} (${((100 * solved.length) / results.length).toFixed(0)} %)`,
+    `median generations ${gens.length ? median(gens) : '-'}`,
+    `max generations ${gens.length ? Math.max(...gens) : '-'}`,
+    `mean standing at the end ${meanStanding.toFixed(2)}/${results[0]?.populationSize ?? 0}`,
+    `mean evaluations ${evals.toFixed(0)}`,
+  ].join(' | ');
+}
+
+runMain(USAGE, async () => {
+  const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
+  if (args.switches.has('help')) {
+    console.log(USAGE);
+    return;
+  }
+  const seeds = parseSeeds(args.values.get('seeds') ?? '1..20');
+  const replaceRaw = args.values.get('replace') ?? 'both';
+  const replaceSpec = SETTING_SPECS.find((s) => s.key === 'replace')!;
+  const rules: RunSettings['replace'][] =
+    replaceRaw === 'both'
+      ? ['all', 1]
+      : [(() => {
+          try {
+            return replaceSpec.parse(replaceRaw) as RunSettings['replace'];
+          } catch (e) {
+            throw new UsageError(`--${(e as Error).message}`);
+          }
+        })()];
+  for (const replace of rules) {
+    const base: RunSettings = { ...args.settings, replace };
+    const evaluator = await InProcessEvaluator.create(burstForSettings(base), base.propagation);
+    console.log(`\nstrategy ${base.strategy}, replace ${replace}, ${base.populationSize} skeletons, up to ${base.maxGenerations} generations`);
+    console.log('seed | solved | generations | first standing | standing | evaluations | seconds');
+    const results: RunResult[] = [];
+    for (const seed of seeds) {
+      const started = performance.now();
+      const r = await runEvolution({ ...base, seed }, evaluator);
+      results.push(r);
+      const last = r.history[r.history.length - 1]!;
+      console.log(
+        [seed, r.solved ? 'yes' : 'no', r.generations, r.firstStandingGeneration ?? '-', `${last.standing}/${r.populationSize}`, r.evaluations, ((performance.now() - started) / 1000).toFixed(1)].join(' | '),
+      );
+    }
+    console.log(summarize(results));
+  }
+});

@@ -1,0 +1,170 @@
+/**
+ * The evolution loop, independent of where physics runs: it asks the strategy for genomes,
+ * has an evaluator simulate the ones that changed, and tells the fitness back (sections 3-4).
+ * The command line runs it with an in-process evaluator, the page with its physics worker.
+ */
+import type { GenerationRecord, StrategyState } from './evolution';
+import { EvolutionStrategy } from './evolution';
+import type { BurstSettings, Genome } from './genome';
+import { DEFAULT_BURST } from './genome';
+import type { BodyPose } from './skeleton';
+import { BODY_BONES, BONES, boneWorldPoint } from './skeleton';
+import type { RunSettings } from './settings';
+import { Rng } from './rng';
+import type { Vec3 } from './math';
+
+/**
+ * Once any skeleton stands, σ is multiplied by this: the search narrows around a found solution,
+ * which is fragile (design notes: 1 % noise keeps most perturbed copies standing, 10 % few).
+ */
+export const STANDING_SIGMA_FACTOR = Number(process.env.SFACT ?? 0.15);
+
+/** What physics reports for one skeleton. */
+export interface EvaluationOutcome {
+  readonly fitness: number;
+  readonly status: 'rest' | 'timeout' | 'non-finite';
+  /** Simulated seconds until rest. */
+  readonly seconds: number;
+  /** Final body transforms in BODY_BONES order. */
+  readonly bodies: readonly BodyPose[];
+}
+
+export interface EvaluationRequest {
+  /** 0-based skeleton index. */
+  readonly index: number;
+  readonly genome: Genome;
+}
+
+/** Simulates skeletons; results in request order. */
+export interface Evaluator {
+  evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]>;
+}
+
+/** The burst settings a run uses: zero forces pin every impulse bound (and start time) to 0. */
+export function burstForSettings(settings: RunSettings, base: BurstSettings = DEFAULT_BURST): BurstSettings {
+  return settings.zeroForces ? { ...base, impulseScale: 0, maxStart: 0 } : base;
+}
+
+export interface FinalSkeleton {
+  readonly fitness: number;
+  readonly status: EvaluationOutcome['status'];
+  /** Every bone's reported point (its centre), world frame, metres, y up. */
+  readonly bones: Record<string, Vec3>;
+}
+
+export interface RunResult {
+  readonly formatVersion: 1;
+  readonly seed: number;
+  readonly populationSize: number;
+  readonly settings: RunSettings;
+  readonly burst: BurstSettings;
+  /** True when every skeleton stands. */
+  readonly solved: boolean;
+  /** The generation at which all stood, or the number of generations run. */
+  readonly generations: number;
+  readonly firstStandingGeneration: number | null;
+  /** Physics evaluations performed (unchanged skeletons are not simulated again). */
+  readonly evaluations: number;
+  readonly history: GenerationRecord[];
+  /** Every generation's genomes, by skeleton index, as evaluated. */
+  readonly genomes: Genome[][];
+  readonly final: FinalSkeleton[];
+}
+
+export function bonePositions(bodies: readonly BodyPose[]): Record<string, Vec3> {
+  const map = new Map(BODY_BONES.map((n, i) => [n, bodies[i]!]));
+  const out: Record<string, Vec3> = {};
+  for (const b of BONES) out[b.name] = boneWorldPoint(b.name, map);
+  return out;
+}
+
+export interface GenerationEvent {
+  readonly record: GenerationRecord;
+  readonly outcomes: readonly EvaluationOutcome[];
+  readonly genomes: readonly Genome[];
+  /** Indices simulated this generation (0-based). */
+  readonly evaluated: readonly number[];
+  readonly strategyState: StrategyState;
+}
+
+export interface RunOptions {
+  readonly burst?: BurstSettings;
+  readonly onGeneration?: (event: GenerationEvent) => void;
+  /** Checked before each generation; a true value stops the run where it is. */
+  readonly shouldStop?: () => boolean;
+}
+
+function sameGenome(a: Genome, b: Genome): boolean {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
+}
+
+/** Runs evolution until every skeleton stands or the generation limit. */
+export async function runEvolution(settings: RunSettings, evaluator: Evaluator, options: RunOptions = {}): Promise<RunResult> {
+  const burst = burstForSettings(settings, options.burst);
+  const strategy = new EvolutionStrategy(
+    {
+      populationSize: settings.populationSize,
+      sigma: settings.sigma,
+      standingSigmaFactor: STANDING_SIGMA_FACTOR,
+      replace: settings.replace,
+      strategy: settings.strategy,
+      burst,
+    },
+    new Rng(settings.seed),
+  );
+  const history: GenerationRecord[] = [];
+  const genomesLog: Genome[][] = [];
+  let outcomes: (EvaluationOutcome | null)[] = new Array(settings.populationSize).fill(null);
+  let previous: Genome[] = [];
+  let firstStanding: number | null = null;
+  let evaluations = 0;
+  let solved = false;
+
+  for (let g = 1; g <= settings.maxGenerations; g++) {
+    if (options.shouldStop?.()) break;
+    const genomes = strategy.ask().map((x) => [...x]);
+    // An evaluation is deterministic: a skeleton whose impulses did not change keeps its result.
+    const requests: EvaluationRequest[] = [];
+    genomes.forEach((genome, index) => {
+      if (!outcomes[index] || !previous[index] || !sameGenome(previous[index]!, genome)) requests.push({ index, genome });
+    });
+    const results = await evaluator.evaluate(requests);
+    evaluations += requests.length;
+    outcomes = [...outcomes];
+    requests.forEach((r, k) => (outcomes[r.index] = results[k]!));
+    previous = genomes;
+    const current = outcomes as EvaluationOutcome[];
+    const record = strategy.tell(current.map((o) => o.fitness));
+    history.push(record);
+    genomesLog.push(genomes);
+    if (record.standing > 0 && firstStanding === null) firstStanding = record.generation;
+    options.onGeneration?.({
+      record,
+      outcomes: current,
+      genomes,
+      evaluated: requests.map((r) => r.index),
+      strategyState: strategy.state(),
+    });
+    if (record.standing === settings.populationSize) {
+      solved = true;
+      break;
+    }
+  }
+  const last = outcomes as EvaluationOutcome[];
+  return {
+    formatVersion: 1,
+    seed: settings.seed,
+    populationSize: settings.populationSize,
+    settings,
+    burst,
+    solved,
+    generations: history.length,
+    firstStandingGeneration: firstStanding,
+    evaluations,
+    history,
+    genomes: genomesLog,
+    final: last.map((o) => ({ fitness: o.fitness, status: o.status, bones: bonePositions(o.bodies) })),
+  };
+}

@@ -1,0 +1,37 @@
+/** Evaluator that simulates every skeleton in this thread, one Rapier world at a time. */
+import type { EvaluationOutcome, EvaluationRequest, Evaluator } from '../core/run';
+import type { BurstSettings } from '../core/genome';
+import type { Propagation } from '../core/settings';
+import type { Rapier } from './rapier';
+import { loadRapier } from './rapier';
+import type { StartState } from './evaluate';
+import { evaluateGenome, settleSeatedStart } from './evaluate';
+
+export class InProcessEvaluator implements Evaluator {
+  private readonly rapier: Rapier;
+  readonly start: StartState;
+  private readonly burst: BurstSettings;
+  private readonly propagation: Propagation;
+  /** Physics steps simulated so far (for benchmarks). */
+  steps = 0;
+
+  private constructor(rapier: Rapier, start: StartState, burst: BurstSettings, propagation: Propagation) {
+    this.rapier = rapier;
+    this.start = start;
+    this.burst = burst;
+    this.propagation = propagation;
+  }
+
+  static async create(burst: BurstSettings, propagation: Propagation): Promise<InProcessEvaluator> {
+    const rapier = await loadRapier();
+    return new InProcessEvaluator(rapier, settleSeatedStart(rapier), burst, propagation);
+  }
+
+  async evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
+    return requests.map((r) => {
+      const result = evaluateGenome(this.rapier, this.start, r.genome, { burst: this.burst, propagation: this.propagation });
+      this.steps += result.steps;
+      return { fitness: result.fitness, status: result.status, seconds: result.seconds, bodies: result.bodies };
+    });
+  }
+}

@@ -1,0 +1,63 @@
+import { execFile } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { promisify } from 'node:util';
+import { describe, expect, it } from 'vitest';
+import { parseArgs, UsageError } from '../src/cli/args';
+import { BONE_NAMES } from '../src/core/skeleton';
+
+const run = promisify(execFile);
+const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'zero-forces'];
+
+describe('command-line parsing', () => {
+  it('reads every documented option', () => {
+    const a = parseArgs(
+      ['--seed', '7', '--population=4', '--max-generations', '3', '--sigma', '0.05', '--replace', '2', '--propagation', 'bone', '--zero-forces', '--out', 'x.json'],
+      SETTINGS,
+      [{ name: 'out', kind: 'value', description: '' }],
+    );
+    expect(a.settings).toMatchObject({ seed: 7, populationSize: 4, maxGenerations: 3, sigma: 0.05, replace: 2, propagation: 'bone', zeroForces: true });
+    expect(a.values.get('out')).toBe('x.json');
+    expect(parseArgs(['--replace', 'all'], SETTINGS, []).settings.replace).toBe('all');
+  });
+
+  it.each([
+    [['--bogus'], /unknown option --bogus/],
+    [['--seed', 'abc'], /--seed: expected an integer/],
+    [['--population', '1'], /--population: must be between 2/],
+    [['--sigma', '-0.1'], /--sigma: must be between 0/],
+    [['--sigma', 'x'], /--sigma: expected a number/],
+    [['--replace', '0'], /--replace: must be between 1/],
+    [['--replace', '10'], /--replace: must be below the population/],
+    [['--propagation', 'up'], /--propagation: expected one of subtree, bone/],
+    [['--seed'], /--seed needs a value/],
+  ])('rejects %j naming the option', (argv, message) => {
+    expect(() => parseArgs(argv, SETTINGS, [])).toThrowError(UsageError);
+    expect(() => parseArgs(argv, SETTINGS, [])).toThrowError(message);
+  });
+});
+
+describe('npm run evolve', () => {
+  it('exits non-zero with a message naming a bad option', async () => {
+    const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--population', '1']).catch((e) => e);
+    expect(err.code).toBe(2);
+    expect(err.stderr).toMatch(/--population/);
+  });
+
+  it('prints Table 2 rows and writes the run as JSON', async () => {
+    const out = join(mkdtempSync(join(tmpdir(), 'evolve-')), 'run.json');
+    const { stdout } = await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', '2', '--population', '2', '--max-generations', '2', '--out', out]);
+    expect(stdout).toMatch(/g +1 \| best +\d/);
+    const json = JSON.parse(readFileSync(out, 'utf8'));
+    expect(json.seed).toBe(2);
+    expect(json.populationSize).toBe(2);
+    expect(typeof json.solved).toBe('boolean');
+    expect(json.generations).toBe(json.history.length);
+    expect(json.history[0]).toMatchObject({ generation: 1 });
+    for (const key of ['best', 'replaced', 'passed', 'fitness']) expect(json.history[0]).toHaveProperty(key);
+    expect(json.final).toHaveLength(2);
+    expect(Object.keys(json.final[0].bones).sort()).toEqual([...BONE_NAMES].sort());
+    for (const p of Object.values(json.final[0].bones) as number[][]) expect(p).toHaveLength(3);
+  });
+});

@@ -1,0 +1,77 @@
+import { describe, expect, it } from 'vitest';
+import {
+  DEFAULT_BURST,
+  IMPULSE_INTERVALS,
+  burstSchedule,
+  geneBounds,
+  genesPerBone,
+  genomeLength,
+  mutate,
+  randomGenome,
+  totalImpulse,
+  zeroGenome,
+} from '../src/core/genome';
+import { Rng } from '../src/core/rng';
+import { ACTIVE_BONES } from '../src/core/skeleton';
+
+describe('burst genome (Eq. 1)', () => {
+  const burst = DEFAULT_BURST;
+
+  it('has a start time and χ impulses per active bone', () => {
+    expect(genesPerBone(burst)).toBe(1 + burst.count);
+    expect(genomeLength(burst)).toBe(ACTIVE_BONES.length * (1 + burst.count));
+  });
+
+  it('draws initial genomes uniformly inside [α_j, β_j]', () => {
+    const { min, max } = geneBounds(burst);
+    const rng = new Rng(3);
+    for (let n = 0; n < 50; n++) {
+      const g = randomGenome(rng, burst);
+      g.forEach((v, i) => {
+        expect(v).toBeGreaterThanOrEqual(min[i]!);
+        expect(v).toBeLessThanOrEqual(max[i]!);
+      });
+    }
+    // Every active bone has an upward-only interval from the table.
+    for (const name of ACTIVE_BONES) expect(IMPULSE_INTERVALS[name]![0]).toBeGreaterThanOrEqual(0);
+  });
+
+  it('schedules impulse κ of bone j at τ_j + κΔt, sorted by time', () => {
+    const g = zeroGenome(burst);
+    const per = genesPerBone(burst);
+    const spine2 = ACTIVE_BONES.indexOf('Spine2');
+    g[spine2 * per] = 0.2;
+    g[spine2 * per + 1] = 5;
+    g[spine2 * per + 3] = 7;
+    g[0] = 0.05; // Spine1 τ
+    g[2] = 11; // Spine1 κ = 2
+    const s = burstSchedule(g, burst);
+    expect(s).toEqual([
+      { time: 0.05 + 2 * burst.interval, bone: 'Spine1', impulse: 11 },
+      { time: 0.2 + burst.interval, bone: 'Spine2', impulse: 5 },
+      { time: 0.2 + 3 * burst.interval, bone: 'Spine2', impulse: 7 },
+    ]);
+    expect(totalImpulse(g, burst)).toBe(23);
+  });
+
+  it('mutates with Gaussian noise scaled to each range and clipped to it', () => {
+    const { min, max } = geneBounds(burst);
+    const rng = new Rng(11);
+    const parent = randomGenome(rng, burst);
+    const child = mutate(parent, rng, 0.1, burst);
+    expect(child).not.toEqual(parent);
+    child.forEach((v, i) => {
+      expect(v).toBeGreaterThanOrEqual(min[i]!);
+      expect(v).toBeLessThanOrEqual(max[i]!);
+    });
+    const extreme = mutate(max, new Rng(1), 10, burst);
+    extreme.forEach((v, i) => expect(v === min[i] || v === max[i] || (v > min[i]! && v < max[i]!)).toBe(true));
+    expect(mutate(parent, new Rng(1), 0, burst)).toEqual(parent);
+  });
+
+  it('zero forces pin every gene to 0', () => {
+    const zero = { ...burst, impulseScale: 0, maxStart: 0 };
+    expect(randomGenome(new Rng(1), zero).every((v) => v === 0)).toBe(true);
+    expect(burstSchedule(randomGenome(new Rng(2), zero), zero)).toEqual([]);
+  });
+});

@@ -1,0 +1,178 @@
+/**
+ * Physical credibility through the real Rapier engine (issue 2): seated rest, standing still,
+ * zero impulses never standing, real standing (feet-only contact, still standing 5 s later),
+ * impulses conserving momentum, determinism and the worst fitness for blow-ups.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import type { Rapier } from '../src/physics/rapier';
+import { loadRapier } from '../src/physics/rapier';
+import type { StartState } from '../src/physics/evaluate';
+import { evaluateGenome, settleSeatedStart } from '../src/physics/evaluate';
+import { SkeletonWorld } from '../src/physics/skeletonWorld';
+import { DEFAULT_BURST, genesPerBone, zeroGenome } from '../src/core/genome';
+import { WORST_FITNESS, fitness, fitnessPoints } from '../src/core/fitness';
+import type { BodyPose, BoneName } from '../src/core/skeleton';
+import { ACTIVE_BONES, BODY_BONES, BONES, STANDING_POSE, TOTAL_MASS } from '../src/core/skeleton';
+import { PHYSICS } from '../src/core/physicsModel';
+import { quatAngleBetween } from '../src/core/math';
+
+let rapier: Rapier;
+let start: StartState;
+
+beforeAll(async () => {
+  rapier = await loadRapier();
+  start = settleSeatedStart(rapier);
+});
+
+const burst = DEFAULT_BURST;
+const bodyMap = (list: readonly BodyPose[]) => new Map<BoneName, BodyPose>(BODY_BONES.map((n, i) => [n, list[i]!]));
+
+/** A hand-made lift: Spine2 pulled up with 70 N s ten times (700 N for a second). */
+function spine2Lift(perImpulse: number) {
+  const g = zeroGenome(burst);
+  const j = ACTIVE_BONES.indexOf('Spine2');
+  for (let k = 1; k <= burst.count; k++) g[j * genesPerBone(burst) + k] = perImpulse;
+  return g;
+}
+
+function maxMotion(a: ReadonlyMap<BoneName, BodyPose>, b: ReadonlyMap<BoneName, BodyPose>) {
+  let linear = 0;
+  let angular = 0;
+  for (const [name, pa] of a) {
+    const pb = b.get(name)!;
+    linear = Math.max(linear, Math.hypot(pa.position[0] - pb.position[0], pa.position[1] - pb.position[1], pa.position[2] - pb.position[2]));
+    angular = Math.max(angular, quatAngleBetween(pa.rotation, pb.rotation));
+  }
+  return { linear, angular };
+}
+
+/** Colliders of the skeleton touching the ground, by the bone that owns them. */
+function bonesTouchingGround(sw: SkeletonWorld): Set<string> {
+  const touching = new Set<string>();
+  const ground = sw.world.getCollider(0);
+  sw.world.contactPairsWith(ground, (other) => {
+    let inContact = false;
+    sw.world.contactPair(ground, other, (manifold) => {
+      if (manifold.numContacts() > 0) inContact = true;
+    });
+    if (!inContact) return;
+    const body = other.parent();
+    for (const [name, b] of sw.bodies) if (b.handle === body?.handle) touching.add(name);
+  });
+  return touching;
+}
+
+describe('the ragdoll', () => {
+  it('is 16 dynamic bodies of 70 kg joined by 15 impulse joints, nothing kinematic or fixed', () => {
+    const sw = SkeletonWorld.create(rapier, STANDING_POSE);
+    const bodies = [...sw.bodies.values()];
+    expect(bodies).toHaveLength(16);
+    for (const b of bodies) expect(b.isDynamic()).toBe(true);
+    expect(bodies.reduce((m, b) => m + b.mass(), 0)).toBeCloseTo(TOTAL_MASS, 3);
+    expect(sw.world.impulseJoints.len()).toBe(15);
+    sw.free();
+  });
+
+  it('1. rests seated with zero forces, and stays seated', () => {
+    const result = evaluateGenome(rapier, start, zeroGenome(burst), { burst, propagation: 'subtree' });
+    expect(result.status).toBe('rest');
+    // Rest needs 5 s of stillness; the seated start settles its feet within a few seconds.
+    expect(result.seconds).toBeLessThan(PHYSICS.restDuration + 10);
+    const end = bodyMap(result.bodies);
+    // The feet may still turn a little on the ground; every other body stays where it sat.
+    const withoutFeet = (m: Map<BoneName, BodyPose> | ReadonlyMap<BoneName, BodyPose>) =>
+      new Map([...m].filter(([n]) => !n.endsWith('Foot')));
+    const { linear, angular } = maxMotion(withoutFeet(start.bodies), withoutFeet(end));
+    expect(linear).toBeLessThan(0.03);
+    expect(angular).toBeLessThan(0.06);
+    const pts = fitnessPoints(end);
+    const startPts = fitnessPoints(start.bodies);
+    expect(Math.hypot(...pts.hipCenter.map((v, i) => v - startPts.hipCenter[i]!))).toBeLessThan(0.02);
+    expect(Math.hypot(...pts.headCenter.map((v, i) => v - startPts.headCenter[i]!))).toBeLessThan(0.03);
+    expect(pts.hipCenter[1]).toBeLessThan(0.15);
+    expect(pts.headCenter[1]).toBeGreaterThan(0.6);
+  });
+
+  it('2. placed standing, is still standing and at rest after 20 simulated seconds', () => {
+    const sw = SkeletonWorld.create(rapier, STANDING_POSE);
+    sw.holdStanding();
+    const steps = Math.round(20 / PHYSICS.dt);
+    let before = sw.readPose();
+    for (let i = 0; i < steps; i++) {
+      if (i === steps - Math.round(1 / PHYSICS.dt)) before = sw.readPose();
+      sw.step();
+    }
+    const after = sw.readPose();
+    const pts = fitnessPoints(after);
+    expect(pts.hipCenter[1]).toBeGreaterThan(0.85);
+    expect(pts.headCenter[1]).toBeGreaterThan(1.55);
+    // At rest: over the last second every body moved less than 4 rest windows' allowance.
+    const { linear, angular } = maxMotion(before, after);
+    expect(linear).toBeLessThan(4 * PHYSICS.restLinear);
+    expect(angular).toBeLessThan(4 * PHYSICS.restAngular);
+    expect(bonesTouchingGround(sw)).toEqual(new Set(['L-Foot', 'R-Foot']));
+    sw.free();
+  });
+
+  it('3. with all impulses zero, never reaches fitness 0 (either propagation)', () => {
+    for (const propagation of ['subtree', 'bone'] as const) {
+      const r = evaluateGenome(rapier, start, zeroGenome(burst), { burst, propagation });
+      expect(r.fitness).toBeGreaterThan(1);
+    }
+    expect(start.seatedFitness).toBeGreaterThan(1);
+  });
+
+  it('an impulse changes the total momentum by exactly its size (Eq. 1, subtree and bone)', () => {
+    for (const propagation of ['subtree', 'bone'] as const) {
+      const sw = SkeletonWorld.create(rapier, STANDING_POSE);
+      sw.holdStanding();
+      const momentum = () => [...sw.bodies.values()].reduce((p, b) => p + b.mass() * b.linvel().y, 0);
+      const before = momentum();
+      const bones: BoneName[] = propagation === 'subtree' ? ['Spine2', 'L-Hip', 'L-UpperLeg'] : ['Spine2'];
+      // The evaluator splits a subtree impulse over its bones by mass; their sum is the impulse.
+      for (const b of bones) sw.applyUpwardImpulse(b, 10 / bones.length);
+      expect(momentum() - before).toBeCloseTo(10, 6);
+      sw.free();
+    }
+  });
+});
+
+describe('standing is real', () => {
+  it('a lift that stands reaches Ψ = 0 touching the ground with its feet only, and keeps Ψ = 0 for 5 more seconds', () => {
+    const genome = spine2Lift(70);
+    let checkedEnd = false;
+    const r = evaluateGenome(rapier, start, genome, {
+      burst,
+      propagation: 'subtree',
+      atEnd: (sw) => {
+        checkedEnd = true;
+        expect(bonesTouchingGround(sw)).toEqual(new Set(['L-Foot', 'R-Foot']));
+        for (let i = 0; i < Math.round(5 / PHYSICS.dt); i++) sw.step();
+        expect(fitness(sw.readPose(), start.boxes).total).toBe(0);
+      },
+    });
+    expect(r.status).toBe('rest');
+    expect(r.fitness).toBe(0);
+    expect(checkedEnd).toBe(true);
+  });
+
+  it('gives bit-identical results for the same genome', () => {
+    const a = evaluateGenome(rapier, start, spine2Lift(64), { burst, propagation: 'subtree' });
+    const b = evaluateGenome(rapier, start, spine2Lift(64), { burst, propagation: 'subtree' });
+    expect(b).toEqual(a);
+  });
+
+  it('the propagation rule matters: the same burst on that bone only moves the body differently', () => {
+    const a = evaluateGenome(rapier, start, spine2Lift(70), { burst, propagation: 'subtree' });
+    const b = evaluateGenome(rapier, start, spine2Lift(70), { burst, propagation: 'bone' });
+    expect(b.bodies).not.toEqual(a.bodies);
+  });
+
+  it('a skeleton that never comes to rest gets the worst fitness and the run goes on', () => {
+    // 2000 N s on the chest ten times: the skeleton flies off at the engine's speed cap.
+    const r = evaluateGenome(rapier, start, spine2Lift(2000), { burst, propagation: 'subtree' });
+    expect(r.status).not.toBe('rest');
+    expect(r.fitness).toBe(WORST_FITNESS);
+    expect(BONES).toHaveLength(20);
+  });
+});
