@@ -8,6 +8,7 @@ const settings = (over: Partial<EvolutionSettings> = {}): EvolutionSettings => (
   populationSize: 6,
   sigma: 0.1,
   standingSigmaFactor: 0.3,
+  stallSigmaFactor: 1,
   replace: 'all',
   strategy: 'paper',
   burst: DEFAULT_BURST,

@@ -16,6 +16,11 @@ export interface EvolutionSettings {
   readonly sigma: number;
   /** σ is multiplied by this once any skeleton stands (fine search around a found solution). */
   readonly standingSigmaFactor: number;
+  /**
+   * After the first stand, every generation that adds no standing skeleton multiplies σ by this
+   * again (down to a quarter): a fragile solution is searched ever more closely. 1 disables it.
+   */
+  readonly stallSigmaFactor: number;
   /** Skeletons replaced by mutated clones of the best per generation: a count, or every one not standing. */
   readonly replace: ReplaceCount;
   readonly strategy: StrategyName;
@@ -50,6 +55,8 @@ export interface StrategyState {
   readonly population: Genome[];
   readonly generation: number;
   readonly anyStood: boolean;
+  readonly stall: number;
+  readonly lastStanding: number;
   readonly rng: ReturnType<Rng['state']>;
 }
 
@@ -57,6 +64,9 @@ export class EvolutionStrategy {
   private population: Genome[];
   private generation = 0;
   private anyStood = false;
+  /** Generations since the number of standing skeletons last grew (after the first stand). */
+  private stall = 0;
+  private lastStanding = 0;
   private readonly rng: Rng;
   readonly settings: EvolutionSettings;
 
@@ -67,6 +77,8 @@ export class EvolutionStrategy {
       this.population = state.population.map((g) => [...g]);
       this.generation = state.generation;
       this.anyStood = state.anyStood;
+      this.stall = state.stall;
+      this.lastStanding = state.lastStanding;
     } else {
       this.rng = rng;
       // Initial forces uniform in [α_j, β_j] (section 4).
@@ -93,11 +105,14 @@ export class EvolutionStrategy {
     const worst = ranking[n - 1]!;
     const standing = fitness.filter((f) => f === 0).length;
     if (standing > 0) this.anyStood = true;
+    this.stall = standing > this.lastStanding ? 0 : this.stall + 1;
+    this.lastStanding = standing;
 
     const candidates = ranking.filter((i) => i !== best && fitness[i] !== 0).reverse(); // worst first
     const count = this.settings.replace === 'all' ? candidates.length : Math.min(this.settings.replace, candidates.length);
     const replaced = candidates.slice(0, count);
-    const sigma = this.settings.sigma * (this.anyStood ? this.settings.standingSigmaFactor : 1);
+    const narrowing = Math.max(0.25, this.settings.stallSigmaFactor ** this.stall);
+    const sigma = this.settings.sigma * (this.anyStood ? this.settings.standingSigmaFactor * narrowing : 1);
     const bestGenome = this.population[best]!;
     for (const i of replaced) {
       this.population[i] =
@@ -123,6 +138,8 @@ export class EvolutionStrategy {
       population: this.population.map((g) => [...g]),
       generation: this.generation,
       anyStood: this.anyStood,
+      stall: this.stall,
+      lastStanding: this.lastStanding,
       rng: this.rng.state(),
     };
   }

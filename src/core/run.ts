@@ -17,7 +17,9 @@ import type { Vec3 } from './math';
  * Once any skeleton stands, σ is multiplied by this: the search narrows around a found solution,
  * which is fragile (design notes: 1 % noise keeps most perturbed copies standing, 10 % few).
  */
-export const STANDING_SIGMA_FACTOR = Number(process.env.SFACT ?? 0.15);
+export const STANDING_SIGMA_FACTOR = 0.15;
+/** Per generation without a new standing skeleton, σ narrows by this factor (to a quarter at most). */
+export const STALL_SIGMA_FACTOR = 0.7;
 
 /** What physics reports for one skeleton. */
 export interface EvaluationOutcome {
@@ -108,6 +110,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
       populationSize: settings.populationSize,
       sigma: settings.sigma,
       standingSigmaFactor: STANDING_SIGMA_FACTOR,
+      stallSigmaFactor: STALL_SIGMA_FACTOR,
       replace: settings.replace,
       strategy: settings.strategy,
       burst,

@@ -1,0 +1,287 @@
+/**
+ * The live demo: the paper's Fig. 4, alive. The evolution loop (src/core/run.ts, the same code
+ * `npm run evolve` runs) drives a physics worker; three.js draws the row of skeletons.
+ */
+import type { EvaluationOutcome, EvaluationRequest, Evaluator, GenerationEvent } from '../core/run';
+import { burstForSettings, runEvolution } from '../core/run';
+import type { GenerationRecord } from '../core/evolution';
+import type { BodyPose } from '../core/skeleton';
+import { BODY_BONES } from '../core/skeleton';
+import { INTRO_SECONDS, introPose } from '../core/intro';
+import { PHYSICS } from '../core/physicsModel';
+import { FLOATS_PER_BODY } from '../worker/protocol';
+import { StandupView } from './view';
+import { StandupUi } from './ui';
+import type { PageSettings } from './pageSettings';
+import { parsePageSettings, settingsToQuery } from './pageSettings';
+import type { StartInfo } from './workerEvaluator';
+import { WorkerEvaluator } from './workerEvaluator';
+
+type PageState = 'intro' | 'running' | 'paused' | 'solved' | 'error';
+
+/** Physics steps per recorded frame: 30 frames per simulated second, interpolated when drawn. */
+const FRAME_STRIDE = 2;
+const FRAME_SECONDS = FRAME_STRIDE * PHYSICS.dt;
+
+interface Playback {
+  /** Simulated seconds shown so far. */
+  time: number;
+  readonly duration: number;
+  readonly done: () => void;
+}
+
+class StandupApp {
+  private readonly ui = new StandupUi();
+  private readonly view = new StandupView(document.querySelector('#scene')!);
+  private settings: PageSettings;
+  private evaluator: WorkerEvaluator;
+  private start: StartInfo | null = null;
+  private runId = 0;
+  private state: PageState = 'intro';
+  private paused = false;
+  private stepping = false;
+  private resumeWaiters: (() => void)[] = [];
+  private playback: Playback | null = null;
+  private intro: { time: number; done: () => void } | null = null;
+  private generation = 0;
+  private records: GenerationRecord[] = [];
+  private lastFrameTime = performance.now();
+  /** Final body transforms of every skeleton's last evaluation (drawn after playback). */
+  private finals: (readonly BodyPose[] | null)[] = [];
+
+  constructor() {
+    const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
+    this.settings = parsed.settings;
+    for (const e of parsed.errors) this.ui.showMessage(e);
+    this.evaluator = new WorkerEvaluator(burstForSettings(this.settings.run), this.settings.run.propagation);
+    this.evaluator.onWorkerLost = (reason) =>
+      this.ui.showMessage(`${reason}; a new worker was started and generation ${this.generation + 1} is simulated again.`, 'error');
+    this.ui.fillForm(this.settings);
+    this.bindControls();
+    this.exposeForAutomation();
+    requestAnimationFrame((t) => this.frame(t));
+    void this.restart();
+  }
+
+  private setState(state: PageState): void {
+    this.state = state;
+    document.body.dataset.state = state;
+    this.updateStatus();
+  }
+
+  private updateStatus(): void {
+    const n = this.settings.run.populationSize;
+    const last = this.records[this.records.length - 1];
+    const standing = last?.standing ?? 0;
+    document.body.dataset.generation = String(this.generation);
+    document.body.dataset.standing = String(standing);
+    const words: Record<PageState, string> = {
+      intro: 'lying down, sitting up…',
+      running: this.playback ? `showing generation ${this.generation + 1}` : `simulating generation ${this.generation + 1}…`,
+      paused: 'paused',
+      solved: 'all skeletons stand',
+      error: 'stopped by an error',
+    };
+    this.ui.status.textContent = `Generation ${this.generation} done · ${standing}/${n} standing · seed ${this.settings.run.seed} · ${words[this.state]}`;
+  }
+
+  private bindControls(): void {
+    this.ui.form.addEventListener('submit', (event) => {
+      event.preventDefault();
+      const parsed = parsePageSettings((name) => this.ui.formValue(name));
+      this.ui.clearMessages();
+      for (const e of parsed.errors) this.ui.showMessage(e);
+      const bad = parsed.errors.map((e) => e.split(':')[0]!);
+      this.settings = parsed.settings;
+      history.replaceState(null, '', `${location.pathname}${settingsToQuery(this.settings)}`);
+      this.ui.fillForm(this.settings);
+      this.ui.markInvalid(bad);
+      void this.restart();
+    });
+    this.ui.pauseButton.addEventListener('click', () => (this.paused ? this.resume() : this.pause()));
+    this.ui.stepButton.addEventListener('click', () => {
+      this.stepping = true;
+      this.resume();
+    });
+    this.ui.resetButton.addEventListener('click', () => void this.restart());
+  }
+
+  private pause(): void {
+    if (this.state === 'solved' || this.state === 'error') return;
+    this.paused = true;
+    this.ui.pauseButton.textContent = 'Resume';
+    if (this.state === 'running') this.setState('paused');
+  }
+
+  private resume(): void {
+    this.paused = false;
+    this.ui.pauseButton.textContent = 'Pause';
+    if (this.state === 'paused') this.setState('running');
+    const waiters = this.resumeWaiters;
+    this.resumeWaiters = [];
+    for (const w of waiters) w();
+  }
+
+  private whenRunning(): Promise<void> {
+    return this.paused ? new Promise((resolve) => this.resumeWaiters.push(resolve)) : Promise.resolve();
+  }
+
+  private async restart(): Promise<void> {
+    const runId = ++this.runId;
+    this.evaluator.invalidate();
+    this.evaluator.burst = burstForSettings(this.settings.run);
+    this.evaluator.propagation = this.settings.run.propagation;
+    this.evaluator.frameStride = this.settings.speed === 'skip' ? 0 : FRAME_STRIDE;
+    this.evaluator.motions.clear();
+    this.playback?.done();
+    this.playback = null;
+    this.intro?.done();
+    this.intro = null;
+    this.generation = 0;
+    this.records = [];
+    this.paused = false;
+    this.stepping = false;
+    this.ui.pauseButton.textContent = 'Pause';
+    this.ui.reset(this.settings.run.populationSize);
+    this.view.setBalloons(-1, -1);
+    this.setState('intro');
+    try {
+      this.start ??= await this.evaluator.start();
+      if (runId !== this.runId) return;
+      const n = this.settings.run.populationSize;
+      this.finals = new Array(n).fill(this.start.startBodies);
+      this.view.setPopulation(n, this.start.boxes);
+      if (this.settings.speed !== 'skip') await new Promise<void>((done) => (this.intro = { time: 0, done }));
+      this.intro = null;
+      if (runId !== this.runId) return;
+      for (let i = 0; i < n; i++) this.view.setPose(i, this.start.startBodies);
+      this.setState('running');
+      const result = await runEvolution(this.settings.run, this.pacedEvaluator(runId), {
+        shouldStop: () => runId !== this.runId,
+        onGeneration: (event) => this.onGeneration(event, runId),
+      });
+      if (runId !== this.runId) return;
+      if (result.solved) {
+        this.ui.banner.hidden = false;
+        this.ui.banner.textContent = `All ${n} skeletons stand after ${result.generations} generations!`;
+        this.setState('solved');
+      } else {
+        this.ui.showMessage(`Generation limit reached: ${this.records.at(-1)?.standing ?? 0}/${n} standing.`);
+        this.paused = true;
+        this.setState('paused');
+      }
+    } catch (e) {
+      if (runId !== this.runId) return;
+      this.ui.showMessage(`The run stopped: ${e instanceof Error ? e.message : String(e)}`, 'error');
+      this.setState('error');
+    }
+  }
+
+  /** Wraps the worker: waits while paused, then plays the generation back before scoring it. */
+  private pacedEvaluator(runId: number): Evaluator {
+    return {
+      evaluate: async (requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> => {
+        await this.whenRunning();
+        this.updateStatus();
+        const outcomes = await this.evaluator.evaluate(requests);
+        if (runId !== this.runId) return outcomes;
+        requests.forEach((r, k) => (this.finals[r.index] = outcomes[k]!.bodies));
+        if (this.settings.speed !== 'skip') {
+          let frames = 0;
+          for (const m of this.evaluator.motions.values()) frames = Math.max(frames, m.frameCount);
+          await new Promise<void>((done) => {
+            this.playback = { time: 0, duration: frames * FRAME_SECONDS, done };
+            this.updateStatus();
+          });
+          this.playback = null;
+        }
+        return outcomes;
+      },
+    };
+  }
+
+  private onGeneration(event: GenerationEvent, runId: number): void {
+    if (runId !== this.runId) return;
+    this.generation = event.record.generation;
+    this.records.push(event.record);
+    this.ui.addGeneration(event.record);
+    this.view.setBalloons(event.record.best - 1, event.record.worst - 1);
+    event.outcomes.forEach((o, i) => this.view.setPose(i, o.bodies));
+    if (this.stepping) {
+      this.stepping = false;
+      this.pause();
+    }
+    this.updateStatus();
+  }
+
+  private speedFactor(): number {
+    return this.settings.speed === 'skip' ? 1 : Number(this.settings.speed);
+  }
+
+  private frame(now: number): void {
+    const dt = Math.min(0.1, (now - this.lastFrameTime) / 1000);
+    this.lastFrameTime = now;
+    if (this.intro) {
+      this.intro.time += dt;
+      const pose = introPose(Math.min(this.intro.time, INTRO_SECONDS));
+      for (let i = 0; i < this.settings.run.populationSize; i++) this.view.setPose(i, pose);
+      if (this.intro.time >= INTRO_SECONDS) this.intro.done();
+    } else if (this.playback) {
+      if (!this.paused) this.playback.time += dt * this.speedFactor();
+      this.drawPlayback(this.playback.time);
+      if (this.playback.time >= this.playback.duration) {
+        const done = this.playback.done;
+        this.playback = null;
+        done();
+      }
+    }
+    this.view.render();
+    requestAnimationFrame((t) => this.frame(t));
+  }
+
+  /** Every skeleton at simulated time t of its last motion, interpolated between frames. */
+  private drawPlayback(t: number): void {
+    const floatsPerFrame = BODY_BONES.length * FLOATS_PER_BODY;
+    for (let i = 0; i < this.settings.run.populationSize; i++) {
+      const motion = this.evaluator.motions.get(i);
+      if (!motion || motion.frameCount === 0) {
+        const final = this.finals[i];
+        if (final) this.view.setPose(i, final);
+        continue;
+      }
+      const f = Math.min(motion.frameCount - 1, t / FRAME_SECONDS);
+      const a = Math.floor(f);
+      const b = Math.min(motion.frameCount - 1, a + 1);
+      const u = f - a;
+      const bodies: BodyPose[] = [];
+      for (let k = 0; k < BODY_BONES.length; k++) {
+        const oa = a * floatsPerFrame + k * FLOATS_PER_BODY;
+        const ob = b * floatsPerFrame + k * FLOATS_PER_BODY;
+        const fr = motion.frames;
+        const lerp = (o: number) => fr[oa + o]! + (fr[ob + o]! - fr[oa + o]!) * u;
+        // Normalised lerp of the rotation, on the shorter arc.
+        const dot = fr[oa + 3]! * fr[ob + 3]! + fr[oa + 4]! * fr[ob + 4]! + fr[oa + 5]! * fr[ob + 5]! + fr[oa + 6]! * fr[ob + 6]!;
+        const s = dot < 0 ? -1 : 1;
+        const q = [3, 4, 5, 6].map((o) => fr[oa + o]! * (1 - u) + s * fr[ob + o]! * u);
+        const len = Math.hypot(q[0]!, q[1]!, q[2]!, q[3]!);
+        bodies.push({ position: [lerp(0), lerp(1), lerp(2)], rotation: [q[0]! / len, q[1]! / len, q[2]! / len, q[3]! / len] });
+      }
+      this.view.setPose(i, bodies);
+    }
+  }
+
+  /** State for automation (tests, the frame benchmark). */
+  private exposeForAutomation(): void {
+    (window as unknown as { standup: unknown }).standup = {
+      rows: () => this.records.map((r) => ({ generation: r.generation, best: r.best, worst: r.worst, replaced: r.replaced, passed: r.passed })),
+      balloons: () => ({ best: this.view.balloonPosition('best')?.toArray() ?? null, worst: this.view.balloonPosition('worst')?.toArray() ?? null }),
+      heads: () => this.view.heads.map((h) => h.toArray()),
+      killWorker: () => this.evaluator.kill(),
+      crashWorker: () => this.evaluator.crash(),
+      workerRestarts: () => this.evaluator.restarts,
+      renderInfo: () => ({ calls: this.view.renderer.info.render.calls, triangles: this.view.renderer.info.render.triangles }),
+    };
+  }
+}
+
+new StandupApp();

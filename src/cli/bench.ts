@@ -1,0 +1,76 @@
+/**
+ * `npm run bench [-- --json] [-- --skip-run]`
+ * Skeleton-steps per second of the project's evaluator and of a bare Rapier loop stepping the
+ * same skeleton world, their ratio, and the wall time of one default evolution run.
+ */
+import { loadRapier } from '../physics/rapier';
+import { evaluateGenome, settleSeatedStart } from '../physics/evaluate';
+import { SkeletonWorld } from '../physics/skeletonWorld';
+import { DEFAULT_BURST, randomGenome } from '../core/genome';
+import { Rng } from '../core/rng';
+import { DEFAULT_SETTINGS } from '../core/settings';
+import { burstForSettings, runEvolution } from '../core/run';
+import { InProcessEvaluator } from '../physics/inProcessEvaluator';
+import type { OptionSpec } from './args';
+import { describeOptions, parseArgs, runMain } from './args';
+
+const EXTRA: OptionSpec[] = [
+  { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
+  { name: 'skip-run', kind: 'switch', description: 'skip the default evolution run (defaultRunSeconds is null)' },
+  { name: 'evaluations', kind: 'value', description: 'evaluations timed for the steps-per-second figures (default 8)' },
+];
+const USAGE = `usage: npm run bench -- [options]\n${describeOptions([], EXTRA)}`;
+
+runMain(USAGE, async () => {
+  const args = parseArgs(process.argv.slice(2), [], EXTRA);
+  const evaluations = Number(args.values.get('evaluations') ?? 8);
+  const rapier = await loadRapier();
+  const start = settleSeatedStart(rapier);
+  const rng = new Rng(12345);
+  const genomes = Array.from({ length: evaluations }, () => randomGenome(rng, DEFAULT_BURST));
+
+  // Evaluator: the full evaluation (world build, bursts, muscle model, rest rule, scoring).
+  let steps = 0;
+  let t0 = performance.now();
+  for (const g of genomes) steps += evaluateGenome(rapier, start, g, { burst: DEFAULT_BURST, propagation: 'subtree' }).steps;
+  const evaluatorSeconds = (performance.now() - t0) / 1000;
+  const evaluatorStepsPerSecond = steps / evaluatorSeconds;
+
+  // Bare loop: the same skeleton world, built the same way, stepped the same number of times.
+  const perWorld = Math.ceil(steps / evaluations);
+  t0 = performance.now();
+  for (let i = 0; i < evaluations; i++) {
+    const sw = SkeletonWorld.create(rapier, start.bodies);
+    for (let s = 0; s < perWorld; s++) sw.world.step();
+    sw.free();
+  }
+  const bareSeconds = (performance.now() - t0) / 1000;
+  const bareStepsPerSecond = (perWorld * evaluations) / bareSeconds;
+
+  let defaultRunSeconds: number | null = null;
+  let defaultRunGenerations: number | null = null;
+  if (!args.switches.has('skip-run')) {
+    const evaluator = await InProcessEvaluator.create(burstForSettings(DEFAULT_SETTINGS), DEFAULT_SETTINGS.propagation);
+    t0 = performance.now();
+    const result = await runEvolution(DEFAULT_SETTINGS, evaluator);
+    defaultRunSeconds = (performance.now() - t0) / 1000;
+    defaultRunGenerations = result.generations;
+  }
+  const figures = {
+    evaluatorStepsPerSecond: Math.round(evaluatorStepsPerSecond),
+    bareStepsPerSecond: Math.round(bareStepsPerSecond),
+    ratio: Number((evaluatorStepsPerSecond / bareStepsPerSecond).toFixed(3)),
+    defaultRunSeconds: defaultRunSeconds === null ? null : Number(defaultRunSeconds.toFixed(1)),
+    defaultRunGenerations,
+  };
+  if (args.switches.has('json')) {
+    console.log(JSON.stringify(figures));
+    return;
+  }
+  console.log(`evaluator: ${figures.evaluatorStepsPerSecond} skeleton-steps/s (${steps} steps, ${evaluations} evaluations)`);
+  console.log(`bare Rapier loop, same world: ${figures.bareStepsPerSecond} skeleton-steps/s`);
+  console.log(`ratio evaluator / bare: ${figures.ratio}`);
+  if (defaultRunSeconds !== null) {
+    console.log(`default run (seed ${DEFAULT_SETTINGS.seed}, ${DEFAULT_SETTINGS.populationSize} skeletons): ${figures.defaultRunSeconds} s, ${defaultRunGenerations} generations`);
+  }
+});

@@ -1,0 +1,135 @@
+/**
+ * End-to-end tests of the live demo in Debian's Chromium (headless, software WebGL) against the
+ * built app served by `vite preview`. They are never skipped in CI: without Chromium they fail.
+ */
+import { execFile } from 'node:child_process';
+import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { promisify } from 'node:util';
+import type { Browser, Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Served } from './harness';
+import { chromiumAvailable, launch, openPage, servePreview } from './harness';
+
+const run = promisify(execFile);
+let served: Served;
+let browser: Browser;
+
+beforeAll(async () => {
+  if (!chromiumAvailable()) throw new Error('Chromium is missing: install it with `apt-get install -y chromium` (see README)');
+  served = await servePreview();
+  browser = await launch();
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await served?.stop();
+});
+
+interface Row {
+  generation: number;
+  best: number;
+  replaced: number[];
+  passed: number[];
+}
+
+const rows = (page: Page) => page.evaluate(() => (window as unknown as { standup: { rows: () => Row[] } }).standup.rows());
+
+async function waitForGeneration(page: Page, n: number, timeout = 90_000) {
+  await page.waitForFunction((g) => Number(document.body.dataset.generation) >= g, n, { timeout });
+}
+
+/** Fraction of distinct colours in a screenshot: a blank canvas has one. */
+async function canvasIsDrawn(page: Page): Promise<boolean> {
+  return page.evaluate(() => {
+    const canvas = document.querySelector('#scene canvas') as HTMLCanvasElement;
+    const probe = document.createElement('canvas');
+    probe.width = 64;
+    probe.height = 40;
+    const ctx = probe.getContext('2d')!;
+    ctx.drawImage(canvas, 0, 0, 64, 40);
+    const data = ctx.getImageData(0, 0, 64, 40).data;
+    const colours = new Set<number>();
+    for (let i = 0; i < data.length; i += 4) colours.add((data[i]! << 16) | (data[i + 1]! << 8) | data[i + 2]!);
+    return colours.size > 20;
+  });
+}
+
+describe('the live demo', () => {
+  it('runs the same evolution as `npm run evolve`: Table 2 rows are equal', async () => {
+    const query = { seed: 2, population: 4, gens: 3 };
+    const dir = mkdtempSync(join(tmpdir(), 'demo-'));
+    const out = join(dir, 'run.json');
+    const cli = run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', String(query.seed), '--population', String(query.population), '--max-generations', String(query.gens), '--out', out, '--quiet']);
+    const { page, errors } = await openPage(browser, `${served.url}?seed=${query.seed}&population=${query.population}&max-generations=${query.gens}&speed=skip`);
+    await cli;
+    const expected = JSON.parse(readFileSync(out, 'utf8')).history as Row[];
+    await waitForGeneration(page, expected.length);
+    const got = await rows(page);
+    expect(got.map(({ generation, best, replaced, passed }) => ({ generation, best, replaced, passed }))).toEqual(
+      expected.map(({ generation, best, replaced, passed }) => ({ generation, best, replaced, passed })),
+    );
+    expect(await page.locator('#table2 tbody tr').count()).toBe(expected.length);
+    expect(await canvasIsDrawn(page)).toBe(true);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('plays the intro and the motion, advances the generation counter, and puts the balloons over the best and worst', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&speed=16`);
+    expect(await page.evaluate(() => document.body.dataset.state)).toBe('intro');
+    await page.waitForFunction(() => document.body.dataset.state === 'running', null, { timeout: 30_000 });
+    await waitForGeneration(page, 1);
+    await page.locator('#pause').click();
+    await page.waitForFunction(() => ['paused', 'solved'].includes(document.body.dataset.state!));
+    const state = await page.evaluate(() => {
+      const s = (window as unknown as { standup: { rows: () => Row[]; balloons: () => { best: number[] | null; worst: number[] | null }; heads: () => number[][] } }).standup;
+      return { rows: s.rows(), balloons: s.balloons(), heads: s.heads() };
+    });
+    const last = state.rows[state.rows.length - 1]! as Row & { worst: number };
+    const bestHead = state.heads[last.best - 1]!;
+    const worstHead = state.heads[last.worst - 1]!;
+    expect(state.balloons.best).not.toBeNull();
+    expect(Math.abs(state.balloons.best![0]! - bestHead[0]!)).toBeLessThan(0.2);
+    expect(state.balloons.best![1]!).toBeGreaterThan(bestHead[1]!);
+    expect(Math.abs(state.balloons.worst![0]! - worstHead[0]!)).toBeLessThan(0.2);
+    expect(await page.locator('#table2 tbody tr.current').count()).toBe(1);
+    expect(await page.locator('#status').textContent()).toMatch(/Generation \d+ done · \d+\/4 standing/);
+    mkdirSync('test-results', { recursive: true });
+    await page.screenshot({ path: 'test-results/demo.png' });
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('names an invalid URL setting, falls back to its default and keeps working', async () => {
+    const { page } = await openPage(browser, `${served.url}?population=abc&sigma=-1&seed=4&max-generations=2&speed=skip`);
+    const messages = page.locator('#messages');
+    await expect.poll(() => messages.textContent()).toMatch(/population: expected an integer, got "abc"; using the default 10/);
+    expect(await messages.textContent()).toMatch(/sigma: must be between 0 and 1, got -1/);
+    await waitForGeneration(page, 1);
+    expect(await page.locator('#table2 tbody tr').count()).toBeGreaterThan(0);
+    const population = await page.locator('input[name=population]').inputValue();
+    expect(population).toBe('10');
+    await page.context().close();
+  });
+
+  it('replaces a killed or crashed worker and goes on with the same run', async () => {
+    const query = 'seed=5&population=3&max-generations=3&speed=skip';
+    const { page: reference } = await openPage(browser, `${served.url}?${query}`);
+    await waitForGeneration(reference, 3);
+    const expected = await rows(reference);
+    await reference.context().close();
+
+    const { page } = await openPage(browser, `${served.url}?${query}`);
+    await page.waitForFunction(() => document.body.dataset.state === 'running');
+    await page.evaluate(() => (window as unknown as { standup: { killWorker: () => void } }).standup.killWorker());
+    await waitForGeneration(page, 1);
+    await page.evaluate(() => (window as unknown as { standup: { crashWorker: () => void } }).standup.crashWorker());
+    await waitForGeneration(page, 3);
+    expect(await page.evaluate(() => (window as unknown as { standup: { workerRestarts: () => number } }).standup.workerRestarts())).toBeGreaterThanOrEqual(1);
+    await expect.poll(() => page.locator('#messages').textContent()).toMatch(/physics worker/);
+    expect(await rows(page)).toEqual(expected);
+    await page.context().close();
+  });
+});
