@@ -5,6 +5,7 @@
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import type { FitnessBoxes } from '../core/fitness';
 import { fitnessFromPoints, fitnessPoints } from '../core/fitness';
 import type { BodyPose, BoneName } from '../core/skeleton';
@@ -21,57 +22,75 @@ const BOX_OK = 0x2fbf4f;
 const BEST_COLOR = 0xe53935;
 const WORST_COLOR = 0x1e63d6;
 
-interface SkeletonView {
-  readonly root: THREE.Group;
-  readonly bodies: Map<BoneName, THREE.Group>;
-  readonly boxes: { feet: THREE.LineSegments; hips: THREE.LineSegments; head: THREE.LineSegments };
-  readonly offsetX: number;
-}
-
-function boneMaterial() {
-  return new THREE.MeshStandardMaterial({ color: BONE_COLOR, roughness: 0.55, metalness: 0.05 });
-}
-
-/** Meshes of every bone carried by a body, in that body's local frame (origin at its joint). */
-function buildBody(name: BoneName, material: THREE.Material, jointMaterial: THREE.Material): THREE.Group {
-  const group = new THREE.Group();
+/**
+ * One geometry for everything a body carries (its bones and the joint it hangs from), in the
+ * body's local frame, coloured per vertex, so that a body of every skeleton is one instance of
+ * one InstancedMesh: 16 draw calls for the whole row, whatever its length.
+ */
+function bodyGeometry(name: BoneName): THREE.BufferGeometry {
   const origin = bodyOrigin(name);
+  const parts: THREE.BufferGeometry[] = [];
+  const paint = (g: THREE.BufferGeometry, hex: number) => {
+    const c = new THREE.Color(hex);
+    const n = g.getAttribute('position').count;
+    const colors = new Float32Array(n * 3);
+    for (let i = 0; i < n; i++) colors.set([c.r, c.g, c.b], i * 3);
+    g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+    return g;
+  };
   for (const b of BONES.filter((x) => x.body === name)) {
     const s = b.shape;
-    let mesh: THREE.Mesh;
+    let g: THREE.BufferGeometry;
     if (s.kind === 'capsule') {
       const axis = sub(s.to, s.from);
       const length = Math.hypot(axis[0], axis[1], axis[2]);
-      mesh = new THREE.Mesh(new THREE.CapsuleGeometry(s.radius * 0.8, length, 4, 10), material);
-      mesh.position.set((s.from[0] + s.to[0]) / 2 - origin[0], (s.from[1] + s.to[1]) / 2 - origin[1], (s.from[2] + s.to[2]) / 2 - origin[2]);
-      mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), new THREE.Vector3(axis[0], axis[1], axis[2]).normalize());
+      g = new THREE.CapsuleGeometry(s.radius * 0.8, length, 4, 10);
+      g.applyQuaternion(new THREE.Quaternion().setFromUnitVectors(new THREE.Vector3(0, 1, 0), new THREE.Vector3(axis[0], axis[1], axis[2]).normalize()));
+      g.translate((s.from[0] + s.to[0]) / 2 - origin[0], (s.from[1] + s.to[1]) / 2 - origin[1], (s.from[2] + s.to[2]) / 2 - origin[2]);
     } else if (s.kind === 'sphere') {
-      mesh = new THREE.Mesh(new THREE.SphereGeometry(s.radius, 20, 14), material);
-      mesh.position.set(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
+      g = new THREE.SphereGeometry(s.radius, 20, 14);
+      g.translate(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
     } else {
       const h = s.halfExtents;
-      mesh = new THREE.Mesh(new THREE.BoxGeometry(h[0] * 2, h[1] * 2, h[2] * 2), material);
-      mesh.position.set(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
+      g = new THREE.BoxGeometry(h[0] * 2, h[1] * 2, h[2] * 2);
+      g.translate(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
     }
-    mesh.castShadow = true;
-    mesh.receiveShadow = true;
-    group.add(mesh);
+    parts.push(paint(g.index ? g.toNonIndexed() : g, BONE_COLOR));
   }
   // Readable joints: a dark sphere at every joint this body hangs from.
   for (const j of ARTICULATED_JOINTS.filter((x) => x.child === name)) {
-    const ball = new THREE.Mesh(new THREE.SphereGeometry(0.035, 12, 8), jointMaterial);
-    ball.position.set(j.anchor[0] - origin[0], j.anchor[1] - origin[1], j.anchor[2] - origin[2]);
-    ball.castShadow = true;
-    group.add(ball);
+    const g = new THREE.SphereGeometry(0.035, 12, 8);
+    g.translate(j.anchor[0] - origin[0], j.anchor[1] - origin[1], j.anchor[2] - origin[2]);
+    parts.push(paint(g.toNonIndexed(), JOINT_COLOR));
   }
-  return group;
+  return mergeGeometries(parts)!;
 }
 
-function boxLines(min: readonly number[], max: readonly number[]): THREE.LineSegments {
-  const size = new THREE.Vector3(max[0]! - min[0]!, Math.max(0.004, max[1]! - min[1]!), max[2]! - min[2]!);
-  const geometry = new THREE.EdgesGeometry(new THREE.BoxGeometry(size.x, size.y, size.z));
-  const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: BOX_IDLE, transparent: true, opacity: 0.75 }));
-  lines.position.set((min[0]! + max[0]!) / 2, (min[1]! + max[1]!) / 2, (min[2]! + max[2]!) / 2);
+type BoxKind = 'feet' | 'hips' | 'head';
+const BOX_KINDS: readonly BoxKind[] = ['feet', 'hips', 'head'];
+
+/** The edges of one box kind for every skeleton, as one LineSegments with per-vertex colours. */
+function boxRow(box: { min: readonly number[]; max: readonly number[] }, offsets: readonly number[]): THREE.LineSegments {
+  const size = new THREE.Vector3(box.max[0]! - box.min[0]!, Math.max(0.004, box.max[1]! - box.min[1]!), box.max[2]! - box.min[2]!);
+  const edges = new THREE.EdgesGeometry(new THREE.BoxGeometry(size.x, size.y, size.z));
+  const one = edges.getAttribute('position');
+  const positions = new Float32Array(one.count * 3 * offsets.length);
+  const colors = new Float32Array(one.count * 3 * offsets.length);
+  const idle = new THREE.Color(BOX_IDLE);
+  offsets.forEach((dx, k) => {
+    for (let v = 0; v < one.count; v++) {
+      const o = (k * one.count + v) * 3;
+      positions[o] = one.getX(v) + (box.min[0]! + box.max[0]!) / 2 + dx;
+      positions[o + 1] = one.getY(v) + (box.min[1]! + box.max[1]!) / 2;
+      positions[o + 2] = one.getZ(v) + (box.min[2]! + box.max[2]!) / 2;
+      colors.set([idle.r, idle.g, idle.b], o);
+    }
+  });
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+  g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+  const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.8 }));
+  lines.userData.verticesPerBox = one.count;
   return lines;
 }
 
@@ -109,18 +128,27 @@ function balloon(color: number): THREE.Group {
 export class StandupView {
   readonly renderer: THREE.WebGLRenderer;
   readonly scene = new THREE.Scene();
-  readonly camera = new THREE.PerspectiveCamera(40, 1, 0.05, 200);
+  readonly camera = new THREE.PerspectiveCamera(40, 1, 0.05, 300);
   readonly controls: OrbitControls;
-  private skeletons: SkeletonView[] = [];
   readonly bestBalloon = balloon(BEST_COLOR);
   readonly worstBalloon = balloon(WORST_COLOR);
   private bestIndex = -1;
   private worstIndex = -1;
-  private readonly material = boneMaterial();
-  private readonly jointMaterial = new THREE.MeshStandardMaterial({ color: JOINT_COLOR, roughness: 0.6 });
+  private readonly material = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.55, metalness: 0.05 });
+  private readonly geometries = new Map<BoneName, THREE.BufferGeometry>(BODY_BONES.map((n) => [n, bodyGeometry(n)]));
+  private row = new THREE.Group();
+  private bodyMeshes = new Map<BoneName, THREE.InstancedMesh>();
+  private boxLines: Partial<Record<BoxKind, THREE.LineSegments>> = {};
+  /** Last drawn box state per skeleton, 3 bits (feet, hips, head), to touch colours only on change. */
+  private boxState: number[] = [];
+  private offsets: { x: number; z: number }[] = [];
   private boxes: FitnessBoxes | null = null;
   /** Head centre of every skeleton as last drawn (world frame), for the balloons and tests. */
   readonly heads: THREE.Vector3[] = [];
+  private readonly matrix = new THREE.Matrix4();
+  private readonly position = new THREE.Vector3();
+  private readonly quaternion = new THREE.Quaternion();
+  private readonly unit = new THREE.Vector3(1, 1, 1);
 
   constructor(container: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -129,38 +157,34 @@ export class StandupView {
     this.renderer.shadowMap.type = THREE.PCFSoftShadowMap;
     container.appendChild(this.renderer.domElement);
     this.scene.background = new THREE.Color(0xdfe8f1);
-    this.scene.fog = new THREE.Fog(0xdfe8f1, 25, 70);
+    this.scene.fog = new THREE.Fog(0xdfe8f1, 40, 120);
 
-    const hemi = new THREE.HemisphereLight(0xffffff, 0x8a8070, 1.4);
-    this.scene.add(hemi);
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8070, 1.4));
     const sun = new THREE.DirectionalLight(0xffffff, 2.2);
     sun.position.set(-6, 12, 8);
     sun.castShadow = true;
     sun.shadow.mapSize.set(2048, 2048);
     sun.shadow.radius = 4;
-    sun.shadow.camera.left = -12;
-    sun.shadow.camera.right = 12;
-    sun.shadow.camera.top = 10;
-    sun.shadow.camera.bottom = -10;
-    this.scene.add(sun);
+    this.sun = sun;
+    this.scene.add(sun, sun.target);
 
-    const ground = new THREE.Mesh(new THREE.PlaneGeometry(120, 120), new THREE.MeshStandardMaterial({ color: 0xc9c2b4, roughness: 0.95 }));
+    const ground = new THREE.Mesh(new THREE.PlaneGeometry(300, 300), new THREE.MeshStandardMaterial({ color: 0xc9c2b4, roughness: 0.95 }));
     ground.rotation.x = -Math.PI / 2;
     ground.receiveShadow = true;
     this.scene.add(ground);
-    const grid = new THREE.GridHelper(120, 120, 0xb0a898, 0xbdb5a6);
+    const grid = new THREE.GridHelper(300, 300, 0xb0a898, 0xbdb5a6);
     (grid.material as THREE.Material).opacity = 0.5;
     (grid.material as THREE.Material).transparent = true;
     grid.position.y = 0.001;
-    this.scene.add(grid);
-    this.scene.add(this.bestBalloon, this.worstBalloon);
+    this.scene.add(grid, this.row, this.bestBalloon, this.worstBalloon);
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = true;
-    this.controls.target.set(0, 0.8, 0);
     new ResizeObserver(() => this.resize(container)).observe(container);
     this.resize(container);
   }
+
+  private readonly sun: THREE.DirectionalLight;
 
   private resize(container: HTMLElement): void {
     const w = Math.max(1, container.clientWidth);
@@ -170,65 +194,123 @@ export class StandupView {
     this.camera.updateProjectionMatrix();
   }
 
-  /** (Re)builds the row for `count` skeletons, numbered 1..count left to right. */
+  /**
+   * (Re)builds the row for `count` skeletons, numbered 1..count left to right; past 20 the row
+   * wraps into several rows (numbering continues left to right, front row first).
+   */
   setPopulation(count: number, boxes: FitnessBoxes): void {
-    for (const s of this.skeletons) this.scene.remove(s.root);
-    this.skeletons = [];
-    this.heads.length = 0;
+    this.scene.remove(this.row);
+    this.row.traverse((o) => {
+      if (o instanceof THREE.LineSegments || o instanceof THREE.Sprite) o.geometry.dispose();
+      if (o instanceof THREE.InstancedMesh) o.dispose();
+    });
+    this.row = new THREE.Group();
+    this.scene.add(this.row);
     this.boxes = boxes;
-    for (let i = 0; i < count; i++) {
-      const offsetX = (i - (count - 1) / 2) * SPACING;
-      const root = new THREE.Group();
-      root.position.x = offsetX;
-      const bodies = new Map<BoneName, THREE.Group>();
-      for (const name of BODY_BONES) {
-        const g = buildBody(name, this.material, this.jointMaterial);
-        bodies.set(name, g);
-        root.add(g);
-      }
-      const feet = boxLines(boxes.feet.min, boxes.feet.max);
-      const hips = boxLines(boxes.hips.min, boxes.hips.max);
-      const head = boxLines(boxes.head.min, boxes.head.max);
-      const label = numberSprite(String(i + 1));
-      label.position.set(boxes.feet.min[0] + 0.15, 0.15, boxes.feet.max[2] + 0.2);
-      root.add(feet, hips, head, label);
-      this.scene.add(root);
-      this.skeletons.push({ root, bodies, boxes: { feet, hips, head }, offsetX });
-      this.heads.push(new THREE.Vector3(offsetX, 1, 0));
+    const perRow = count <= 20 ? count : Math.ceil(Math.sqrt(count * 2.5));
+    const rows = Math.ceil(count / perRow);
+    const depth = boxes.feet.max[2] - boxes.head.min[2] + 1.2;
+    this.offsets = Array.from({ length: count }, (_, i) => {
+      const r = Math.floor(i / perRow);
+      const c = i % perRow;
+      const inRow = Math.min(perRow, count - r * perRow);
+      return { x: (c - (inRow - 1) / 2) * SPACING, z: -r * depth };
+    });
+    this.bodyMeshes = new Map();
+    for (const name of BODY_BONES) {
+      const mesh = new THREE.InstancedMesh(this.geometries.get(name)!, this.material, count);
+      mesh.castShadow = true;
+      mesh.receiveShadow = true;
+      mesh.frustumCulled = false;
+      this.bodyMeshes.set(name, mesh);
+      this.row.add(mesh);
     }
+    this.boxLines = {};
+    for (const kind of BOX_KINDS) {
+      const lines = boxRow(boxes[kind], this.offsets.map((o) => o.x));
+      // Rows behind the first: shift their vertices back.
+      const pos = lines.geometry.getAttribute('position') as THREE.BufferAttribute;
+      const per = lines.userData.verticesPerBox as number;
+      this.offsets.forEach((o, k) => {
+        for (let v = 0; v < per; v++) pos.setZ(k * per + v, pos.getZ(k * per + v) + o.z);
+      });
+      this.boxLines[kind] = lines;
+      this.row.add(lines);
+    }
+    this.boxState = new Array(count).fill(0);
+    this.heads.length = 0;
+    this.offsets.forEach((o, i) => {
+      const label = numberSprite(String(i + 1));
+      label.position.set(o.x + boxes.feet.min[0] + 0.15, 0.15, o.z + boxes.feet.max[2] + 0.2);
+      this.row.add(label);
+      this.heads.push(new THREE.Vector3(o.x, 1, o.z));
+    });
+    const span = Math.max(6, perRow * SPACING, rows * depth);
+    const cam = this.sun.shadow.camera;
+    cam.left = -span;
+    cam.right = span;
+    cam.top = span;
+    cam.bottom = -span;
+    cam.far = 100;
+    cam.updateProjectionMatrix();
+    this.sun.target.position.set(0, 0, -((rows - 1) * depth) / 2);
+    this.sun.position.set(-6, 14, 8 - ((rows - 1) * depth) / 2);
     this.frameAll();
   }
 
-  /** Places the camera so that the whole row is in view. */
+  /** Places the camera so that the whole population is in view. */
   frameAll(): void {
-    const count = this.skeletons.length;
-    const width = Math.max(3, count * SPACING);
+    if (!this.offsets.length) return;
+    const xs = this.offsets.map((o) => o.x);
+    const zs = this.offsets.map((o) => o.z);
+    const width = Math.max(...xs) - Math.min(...xs) + SPACING;
+    const depth = Math.max(...zs) - Math.min(...zs);
+    const centerZ = (Math.max(...zs) + Math.min(...zs)) / 2 + 0.2;
     const fov = (this.camera.fov * Math.PI) / 180;
     const horizontal = 2 * Math.atan(Math.tan(fov / 2) * this.camera.aspect);
-    const distance = Math.max((width / 2 + 0.8) / Math.tan(horizontal / 2), 2.2 / Math.tan(fov / 2));
-    this.camera.position.set(0, 1.6 + distance * 0.28, 0.2 + distance);
-    this.controls.target.set(0, 0.75, 0.2);
+    const distance = Math.max((width / 2 + 0.2) / Math.tan(horizontal / 2), (2.2 + depth * 0.5) / Math.tan(fov / 2)) + depth * 0.5;
+    this.camera.position.set(0, 1.2 + distance * 0.3, centerZ + distance);
+    this.controls.target.set(0, 0.75, centerZ);
     this.controls.update();
   }
 
-  /** Draws skeleton `index` in the given body transforms (BODY_BONES order). */
+  /** Draws skeleton `index` in the given body transforms (BODY_BONES order, or a map). */
   setPose(index: number, bodies: readonly BodyPose[] | ReadonlyMap<BoneName, BodyPose>): void {
-    const s = this.skeletons[index];
-    if (!s) return;
-    const map = bodies instanceof Map ? (bodies as ReadonlyMap<BoneName, BodyPose>) : new Map(BODY_BONES.map((n, i) => [n, (bodies as readonly BodyPose[])[i]!]));
-    for (const [name, group] of s.bodies) {
-      const p = map.get(name)!;
-      group.position.set(p.position[0], p.position[1], p.position[2]);
-      group.quaternion.set(p.rotation[0], p.rotation[1], p.rotation[2], p.rotation[3]);
+    const offset = this.offsets[index];
+    if (!offset) return;
+    const list = bodies instanceof Map ? BODY_BONES.map((n) => (bodies as ReadonlyMap<BoneName, BodyPose>).get(n)!) : (bodies as readonly BodyPose[]);
+    BODY_BONES.forEach((name, k) => {
+      const p = list[k]!;
+      this.position.set(p.position[0] + offset.x, p.position[1], p.position[2] + offset.z);
+      this.quaternion.set(p.rotation[0], p.rotation[1], p.rotation[2], p.rotation[3]);
+      this.matrix.compose(this.position, this.quaternion, this.unit);
+      const mesh = this.bodyMeshes.get(name)!;
+      mesh.setMatrixAt(index, this.matrix);
+      mesh.instanceMatrix.needsUpdate = true;
+    });
+    if (!this.boxes) return;
+    const map = bodies instanceof Map ? (bodies as ReadonlyMap<BoneName, BodyPose>) : new Map(BODY_BONES.map((n, k) => [n, list[k]!]));
+    const pts = fitnessPoints(map);
+    const f = fitnessFromPoints(pts, this.boxes);
+    const state = (f.feet === 0 ? 1 : 0) | (f.hips === 0 ? 2 : 0) | (f.head === 0 ? 4 : 0);
+    if (state !== this.boxState[index]) {
+      this.boxState[index] = state;
+      BOX_KINDS.forEach((kind, bit) => {
+        const lines = this.boxLines[kind]!;
+        const colour = new THREE.Color(state & (1 << bit) ? BOX_OK : BOX_IDLE);
+        const attr = lines.geometry.getAttribute('color') as THREE.BufferAttribute;
+        const per = lines.userData.verticesPerBox as number;
+        for (let v = 0; v < per; v++) attr.setXYZ(index * per + v, colour.r, colour.g, colour.b);
+        attr.needsUpdate = true;
+      });
     }
-    if (this.boxes) {
-      const pts = fitnessPoints(map);
-      const f = fitnessFromPoints(pts, this.boxes);
-      (s.boxes.feet.material as THREE.LineBasicMaterial).color.setHex(f.feet === 0 ? BOX_OK : BOX_IDLE);
-      (s.boxes.hips.material as THREE.LineBasicMaterial).color.setHex(f.hips === 0 ? BOX_OK : BOX_IDLE);
-      (s.boxes.head.material as THREE.LineBasicMaterial).color.setHex(f.head === 0 ? BOX_OK : BOX_IDLE);
-      this.heads[index]!.set(pts.headCenter[0] + s.offsetX, pts.headCenter[1], pts.headCenter[2]);
-    }
+    this.heads[index]!.set(pts.headCenter[0] + offset.x, pts.headCenter[1], pts.headCenter[2] + offset.z);
+  }
+
+  /** Box state of a skeleton: which of B1, B2, B3 hold (for automation). */
+  boxesHold(index: number): { feet: boolean; hips: boolean; head: boolean } {
+    const s = this.boxState[index] ?? 0;
+    return { feet: (s & 1) !== 0, hips: (s & 2) !== 0, head: (s & 4) !== 0 };
   }
 
   /** Red balloon over the best skeleton, blue over the worst (0-based indices; -1 hides). */
@@ -247,7 +329,8 @@ export class StandupView {
     const place = (b: THREE.Group, index: number, side: number) => {
       const head = this.heads[index];
       b.visible = !!head;
-      if (head) b.position.set(head.x + side * (index === this.bestIndex && index === this.worstIndex ? 0.18 : 0), head.y + 0.12, head.z);
+      // Best and worst can be the same skeleton (all equal): then the two balloons sit side by side.
+      if (head) b.position.set(head.x + side * (this.bestIndex === this.worstIndex ? 0.16 : 0), head.y + 0.12, head.z);
     };
     place(this.bestBalloon, this.bestIndex, -1);
     place(this.worstBalloon, this.worstIndex, 1);

@@ -48,9 +48,13 @@ export interface Served {
 export async function servePreview(): Promise<Served> {
   if (!existsSync('dist/index.html')) throw new Error('dist/ is missing: run `npm run build` before the browser tests');
   const port = await freePort();
-  const child: ChildProcess = spawn('npx', ['vite', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1'], {
-    stdio: ['ignore', 'pipe', 'pipe'],
-  });
+  // The vite binary itself (not npx) in its own process group, so that stop() ends it; the lock
+  // bypass lets several previews of this project (parallel test files, a benchmark) coexist.
+  const child: ChildProcess = spawn(
+    process.execPath,
+    ['node_modules/vite/bin/vite.js', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1', '--bypass-lock'],
+    { stdio: 'ignore', detached: true },
+  );
   const url = `http://127.0.0.1:${port}/`;
   const deadline = Date.now() + 30_000;
   for (;;) {
@@ -66,7 +70,7 @@ export async function servePreview(): Promise<Served> {
   return {
     url,
     stop: async () => {
-      child.kill('SIGTERM');
+      if (child.pid) process.kill(-child.pid, 'SIGTERM');
       await new Promise((r) => setTimeout(r, 100));
     },
   };
