@@ -99,3 +99,12 @@ export function describeOptions(settingNames: readonly string[], extra: readonly
   for (const o of extra) lines.push(`  --${(o.kind === 'value' ? `${o.name} X` : o.name).padEnd(22)} ${o.description}`);
   return lines.join('\n');
 }
+
+/** Parses --workers: an integer from 1 to 64, or the default when absent. */
+export function parseWorkers(raw: string | undefined, fallback: number): number {
+  if (raw === undefined) return fallback;
+  if (!/^\d+$/.test(raw) || Number(raw) < 1 || Number(raw) > 64) {
+    throw new UsageError(`--workers: expected an integer from 1 to 64, got "${raw}"`);
+  }
+  return Number(raw);
+}

@@ -5,7 +5,8 @@
  */
 import { writeFileSync } from 'node:fs';
 import { burstForSettings, runEvolution } from '../core/run';
-import { InProcessEvaluator } from '../physics/inProcessEvaluator';
+import { createCliEvaluator, defaultWorkerCount } from './nodePool';
+import { parseWorkers } from './args';
 import { formatGenerationRow } from './format';
 import type { OptionSpec } from './args';
 import { describeOptions, parseArgs, runMain } from './args';
@@ -14,14 +15,15 @@ const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', '
 const EXTRA: OptionSpec[] = [
   { name: 'out', kind: 'value', description: 'write the run as JSON to this file' },
   { name: 'quiet', kind: 'switch', description: 'print only the final summary' },
+  { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
 ];
 const USAGE = `usage: npm run evolve -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
 runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
-  if (args.switches.has('help')) return;
   const s = args.settings;
-  const evaluator = await InProcessEvaluator.create(burstForSettings(s), s.propagation);
+  const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
+  const { evaluator, close } = await createCliEvaluator(workers, { burst: burstForSettings(s), propagation: s.propagation });
   const quiet = args.switches.has('quiet');
   const started = performance.now();
   if (!quiet) {
@@ -35,6 +37,7 @@ runMain(USAGE, async () => {
       if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
     },
   });
+  await close();
   const seconds = (performance.now() - started) / 1000;
   const last = result.history[result.history.length - 1]!;
   console.log(

@@ -1,5 +1,5 @@
 /**
- * `npm run experiment -- --seeds A..B [--population N] [--strategy paper|random]
+ * `npm run experiment -- --seeds A..B [--population N] [--strategy paper|random|compare]
  *  [--replace N|all|both] [--max-generations N] [--sigma X] [--propagation subtree|bone]`
  * Runs many seeds and prints, per replacement rule, a table (seed, solved, generations) with
  * the success rate and the median and maximum generations.
@@ -8,14 +8,21 @@ import { burstForSettings, runEvolution } from '../core/run';
 import type { RunResult } from '../core/run';
 import type { RunSettings } from '../core/settings';
 import { SETTING_SPECS } from '../core/settings';
-import { InProcessEvaluator } from '../physics/inProcessEvaluator';
+import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
-import { UsageError, describeOptions, parseArgs, runMain } from './args';
+import { UsageError, describeOptions, parseArgs, parseWorkers, runMain } from './args';
 
-const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'strategy', 'zero-forces'];
+const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
+  {
+    name: 'strategy',
+    kind: 'value',
+    description:
+      '"paper", "random" (random search, at most population × max-generations evaluations) or "compare" (paper, then random search with the evaluations the paper run spent on the same seed)',
+  },
   { name: 'seeds', kind: 'value', description: 'seed range A..B (inclusive) or a single seed (default 1..20)' },
   { name: 'replace', kind: 'value', description: 'replacement rule: a count, "all", or "both" (1 and all; the default)' },
+  { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
   { name: 'help', kind: 'switch', description: 'print this help' },
 ];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
@@ -70,21 +77,42 @@ runMain(USAGE, async () => {
             throw new UsageError(`--${(e as Error).message}`);
           }
         })()];
+  const strategy = args.values.get('strategy') ?? 'paper';
+  if (!['paper', 'random', 'compare'].includes(strategy)) throw new UsageError(`--strategy: expected one of paper, random, compare, got "${strategy}"`);
   for (const replace of rules) {
-    const base: RunSettings = { ...args.settings, replace };
-    const evaluator = await InProcessEvaluator.create(burstForSettings(base), base.propagation);
-    console.log(`\nstrategy ${base.strategy}, replace ${replace}, ${base.populationSize} skeletons, up to ${base.maxGenerations} generations`);
-    console.log('seed | solved | generations | first standing | standing | evaluations | seconds');
+    const base: RunSettings = { ...args.settings, replace, strategy: strategy === 'random' ? 'random' : 'paper' };
+    const { evaluator, close } = await createCliEvaluator(parseWorkers(args.values.get('workers'), defaultWorkerCount()), {
+      burst: burstForSettings(base),
+      propagation: base.propagation,
+    });
+    console.log(`\nstrategy ${strategy}, replace ${replace}, ${base.populationSize} skeletons, up to ${base.maxGenerations} generations`);
+    console.log(
+      strategy === 'compare'
+        ? 'seed | paper: solved | generations | standing | evaluations | random search: standing | evaluations'
+        : 'seed | solved | generations | first standing | standing | evaluations | seconds',
+    );
     const results: RunResult[] = [];
+    const randomResults: RunResult[] = [];
     for (const seed of seeds) {
       const started = performance.now();
-      const r = await runEvolution({ ...base, seed }, evaluator);
+      const r = await runEvolution({ ...base, seed }, evaluator, {
+        maxEvaluations: strategy === 'random' ? base.populationSize * base.maxGenerations : undefined,
+      });
       results.push(r);
       const last = r.history[r.history.length - 1]!;
+      if (strategy === 'compare') {
+        const rs = await runEvolution({ ...base, seed, strategy: 'random', maxGenerations: 100000 }, evaluator, { maxEvaluations: r.evaluations });
+        randomResults.push(rs);
+        const lastRandom = rs.history[rs.history.length - 1]!;
+        console.log([seed, r.solved ? 'yes' : 'no', r.generations, `${last.standing}/${r.populationSize}`, r.evaluations, `${lastRandom.standing}/${rs.populationSize}`, rs.evaluations].join(' | '));
+        continue;
+      }
       console.log(
         [seed, r.solved ? 'yes' : 'no', r.generations, r.firstStandingGeneration ?? '-', `${last.standing}/${r.populationSize}`, r.evaluations, ((performance.now() - started) / 1000).toFixed(1)].join(' | '),
       );
     }
-    console.log(summarize(results));
+    console.log(`${strategy === 'compare' ? 'paper: ' : ''}${summarize(results)}`);
+    if (strategy === 'compare') console.log(`random search, same evaluations: ${summarize(randomResults)}`);
+    await close();
   }
 });

@@ -113,13 +113,15 @@ export class EvolutionStrategy {
     const replaced = candidates.slice(0, count);
     const narrowing = Math.max(0.25, this.settings.stallSigmaFactor ** this.stall);
     const sigma = this.settings.sigma * (this.anyStood ? this.settings.standingSigmaFactor * narrowing : 1);
-    const bestGenome = this.population[best]!;
-    for (const i of replaced) {
+    // Every skeleton tied with the best (several stand, Ψ = 0) is a best: clones are taken from
+    // them in turn, so that one fragile solution does not father every clone.
+    const bests = ranking.filter((i) => fitness[i] === fitness[best]).map((i) => this.population[i]!);
+    replaced.forEach((i, k) => {
       this.population[i] =
         this.settings.strategy === 'random'
           ? randomGenome(this.rng, this.settings.burst)
-          : mutate(bestGenome, this.rng, sigma, this.settings.burst);
-    }
+          : mutate(bests[k % bests.length]!, this.rng, sigma, this.settings.burst);
+    });
     const replacedSet = new Set(replaced);
     const passed = ranking.filter((i) => i !== best && !replacedSet.has(i)).sort((a, b) => a - b);
     return {

@@ -94,6 +94,8 @@ export interface RunOptions {
   readonly onGeneration?: (event: GenerationEvent) => void;
   /** Checked before each generation; a true value stops the run where it is. */
   readonly shouldStop?: () => boolean;
+  /** Stop before a generation once this many evaluations have been spent (an evaluation budget). */
+  readonly maxEvaluations?: number;
 }
 
 function sameGenome(a: Genome, b: Genome): boolean {
@@ -127,6 +129,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
 
   for (let g = 1; g <= settings.maxGenerations; g++) {
     if (options.shouldStop?.()) break;
+    if (options.maxEvaluations !== undefined && evaluations >= options.maxEvaluations) break;
     const genomes = strategy.ask().map((x) => [...x]);
     // An evaluation is deterministic: a skeleton whose impulses did not change keeps its result.
     const requests: EvaluationRequest[] = [];

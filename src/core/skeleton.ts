@@ -15,7 +15,7 @@
  *   left side and adduction on the right side.
  */
 import type { Quat, Vec3 } from './math';
-import { add, quatFromJointAngles, rotateVector, sub } from './math';
+import { add, quatFromJointAngles, quatMultiply, rotateVector, sub } from './math';
 
 /** Bone names exactly as Table 1 writes them, in Table 1 order (index = position + 1). */
 export const BONE_NAMES = [
@@ -573,7 +573,7 @@ export function poseBodies(pose: PoseSpec, rootPosition: Vec3): Map<BoneName, Bo
     const parent = out.get(joint.parentBody!);
     if (!parent) throw new Error(`body ${name} listed before its parent`);
     const local = quatFromJointAngles(pose.joints[joint.name] ?? [0, 0, 0]);
-    const rotation = quatMultiplyPose(parent.rotation, local);
+    const rotation = quatMultiply(parent.rotation, local);
     // The joint anchor is fixed in both bodies; the child's origin follows from it.
     const anchorWorld = transformPoint(parent, bodyOrigin(joint.parentBody!), joint.anchor);
     const originFromAnchor = sub(bodyOrigin(name), joint.anchor);
@@ -582,16 +582,6 @@ export function poseBodies(pose: PoseSpec, rootPosition: Vec3): Map<BoneName, Bo
   return out;
 }
 
-function quatMultiplyPose(a: Quat, b: Quat): Quat {
-  const [ax, ay, az, aw] = a;
-  const [bx, by, bz, bw] = b;
-  return [
-    aw * bx + ax * bw + ay * bz - az * by,
-    aw * by - ax * bz + ay * bw + az * bx,
-    aw * bz + ax * by - ay * bx + az * bw,
-    aw * bw - ax * bx - ay * by - az * bz,
-  ];
-}
 
 /** Maps a reference-pose point carried by a body (origin `origin`) to world space. */
 export function transformPoint(body: BodyPose, origin: Vec3, referencePoint: Vec3): Vec3 {
