@@ -53,7 +53,7 @@ class StandupApp {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
     this.settings = parsed.settings;
     for (const e of parsed.errors) this.ui.showMessage(e);
-    this.evaluator = new WorkerEvaluator(burstForSettings(this.settings.run), this.settings.run.propagation);
+    this.evaluator = new WorkerEvaluator(burstForSettings(this.settings.run), this.settings.run.propagation, this.settings.workers);
     this.evaluator.onWorkerLost = (reason) =>
       this.ui.showMessage(`${reason}; a new worker was started and generation ${this.generation + 1} is simulated again.`, 'error');
     this.ui.fillForm(this.settings);
@@ -88,7 +88,8 @@ class StandupApp {
   private bindControls(): void {
     this.ui.form.addEventListener('submit', (event) => {
       event.preventDefault();
-      const parsed = parsePageSettings((name) => this.ui.formValue(name));
+      const url = new URLSearchParams(location.search);
+      const parsed = parsePageSettings((name) => this.ui.formValue(name) ?? url.get(name));
       this.ui.clearMessages();
       for (const e of parsed.errors) this.ui.showMessage(e);
       const bad = parsed.errors.map((e) => e.split(':')[0]!);
@@ -279,6 +280,7 @@ class StandupApp {
       killWorker: () => this.evaluator.kill(),
       crashWorker: () => this.evaluator.crash(),
       workerRestarts: () => this.evaluator.restarts,
+      workers: () => this.evaluator.size,
       renderInfo: () => ({ calls: this.view.renderer.info.render.calls, triangles: this.view.renderer.info.render.triangles }),
     };
   }

@@ -15,9 +15,13 @@ export type Speed = (typeof SPEEDS)[number];
 export interface PageSettings {
   readonly run: RunSettings;
   readonly speed: Speed;
+  /** Physics workers in the pool (URL `workers`, 1 to 16; default: the number of cores). */
+  readonly workers: number;
 }
 
-export const DEFAULT_PAGE_SETTINGS: PageSettings = { run: DEFAULT_SETTINGS, speed: '1' };
+const cores = typeof navigator !== 'undefined' ? Math.min(16, Math.max(1, navigator.hardwareConcurrency || 2)) : 2;
+
+export const DEFAULT_PAGE_SETTINGS: PageSettings = { run: DEFAULT_SETTINGS, speed: '1', workers: cores };
 
 /** URL parameters the page reads, with their setting spec names. */
 const URL_SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation'] as const;
@@ -59,7 +63,13 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
     if ((SPEEDS as readonly string[]).includes(rawSpeed)) speed = rawSpeed as Speed;
     else errors.push(`speed: expected one of ${SPEEDS.join(', ')}, got "${rawSpeed}"; using the default 1`);
   }
-  return { settings: { run, speed }, errors };
+  let workers = DEFAULT_PAGE_SETTINGS.workers;
+  const rawWorkers = get('workers');
+  if (rawWorkers !== null) {
+    if (/^\d+$/.test(rawWorkers) && Number(rawWorkers) >= 1 && Number(rawWorkers) <= 16) workers = Number(rawWorkers);
+    else errors.push(`workers: expected an integer from 1 to 16, got "${rawWorkers}"; using the default ${workers}`);
+  }
+  return { settings: { run, speed, workers }, errors };
 }
 
 /** The URL query for a page's settings (only values that differ from the defaults). */
@@ -73,6 +83,7 @@ export function settingsToQuery(s: PageSettings): string {
   if (s.run.replace !== d.replace) params.set('replace', String(s.run.replace));
   if (s.run.propagation !== d.propagation) params.set('propagation', s.run.propagation);
   if (s.speed !== DEFAULT_PAGE_SETTINGS.speed) params.set('speed', s.speed);
+  if (s.workers !== DEFAULT_PAGE_SETTINGS.workers) params.set('workers', String(s.workers));
   const q = params.toString();
   return q ? `?${q}` : '';
 }

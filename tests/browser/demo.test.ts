@@ -114,14 +114,15 @@ describe('the live demo', () => {
     await page.context().close();
   });
 
-  it('replaces a killed or crashed worker and goes on with the same run', async () => {
+  it('replaces a killed or crashed worker and goes on with the same run, whatever the pool size', async () => {
     const query = 'seed=5&population=3&max-generations=3&speed=skip';
-    const { page: reference } = await openPage(browser, `${served.url}?${query}`);
+    // The reference runs on one worker, the killed run on a pool of two: the same Table 2.
+    const { page: reference } = await openPage(browser, `${served.url}?${query}&workers=1`);
     await waitForGeneration(reference, 3);
     const expected = await rows(reference);
     await reference.context().close();
 
-    const { page } = await openPage(browser, `${served.url}?${query}`);
+    const { page } = await openPage(browser, `${served.url}?${query}&workers=2`);
     await page.waitForFunction(() => document.body.dataset.state === 'running');
     await page.evaluate(() => (window as unknown as { standup: { killWorker: () => void } }).standup.killWorker());
     await waitForGeneration(page, 1);
