@@ -11,13 +11,18 @@ import { Rng } from '../core/rng';
 import { DEFAULT_SETTINGS } from '../core/settings';
 import { burstForSettings, runEvolution } from '../core/run';
 import { InProcessEvaluator } from '../physics/inProcessEvaluator';
+import { NodePoolEvaluator, createCliEvaluator, defaultWorkerCount } from './nodePool';
+import type { EvaluationRequest } from '../core/run';
 import type { OptionSpec } from './args';
-import { describeOptions, parseArgs, runMain } from './args';
+import { describeOptions, parseArgs, parseWorkers, runMain } from './args';
 
 const EXTRA: OptionSpec[] = [
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
   { name: 'skip-run', kind: 'switch', description: 'skip the default evolution run (defaultRunSeconds is null)' },
   { name: 'evaluations', kind: 'value', description: 'evaluations timed for the steps-per-second figures (default 8)' },
+  { name: 'skip-pool', kind: 'switch', description: 'skip the pool speedup (poolSpeedup is null)' },
+  { name: 'pool-skeletons', kind: 'value', description: 'skeletons in the generation timed for the pool speedup (default 100)' },
+  { name: 'workers', kind: 'value', description: 'pool size for the speedup and the default run (default: the number of cores)' },
 ];
 const USAGE = `usage: npm run bench -- [options]\n${describeOptions([], EXTRA)}`;
 
@@ -47,14 +52,38 @@ runMain(USAGE, async () => {
   const bareSeconds = (performance.now() - t0) / 1000;
   const bareStepsPerSecond = (perWorld * evaluations) / bareSeconds;
 
+  const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
+  const setup = { burst: burstForSettings(DEFAULT_SETTINGS), propagation: DEFAULT_SETTINGS.propagation };
+
+  // Pool speedup: one generation of many skeletons, in-process against the pool.
+  let poolSpeedup: number | null = null;
+  if (!args.switches.has('skip-pool')) {
+    const count = Number(args.values.get('pool-skeletons') ?? 100);
+    const requests: EvaluationRequest[] = Array.from({ length: count }, (_, index) => ({ index, genome: randomGenome(rng, DEFAULT_BURST) }));
+    const single = await InProcessEvaluator.create(setup.burst, setup.propagation);
+    t0 = performance.now();
+    const a = await single.evaluate(requests);
+    const singleSeconds = (performance.now() - t0) / 1000;
+    const pool = NodePoolEvaluator.create(workers, setup);
+    await pool.evaluate(requests.slice(0, workers)); // start-up (loading Rapier) is not timed
+    t0 = performance.now();
+    const b = await pool.evaluate(requests);
+    const poolSeconds = (performance.now() - t0) / 1000;
+    await pool.close();
+    if (JSON.stringify(a) !== JSON.stringify(b)) throw new Error('the pool gave different results from one thread');
+    poolSpeedup = singleSeconds / poolSeconds;
+  }
+
   let defaultRunSeconds: number | null = null;
   let defaultRunGenerations: number | null = null;
   if (!args.switches.has('skip-run')) {
-    const evaluator = await InProcessEvaluator.create(burstForSettings(DEFAULT_SETTINGS), DEFAULT_SETTINGS.propagation);
+    const { evaluator, close } = await createCliEvaluator(workers, setup);
+    await evaluator.evaluate([]);
     t0 = performance.now();
     const result = await runEvolution(DEFAULT_SETTINGS, evaluator);
     defaultRunSeconds = (performance.now() - t0) / 1000;
     defaultRunGenerations = result.generations;
+    await close();
   }
   const figures = {
     evaluatorStepsPerSecond: Math.round(evaluatorStepsPerSecond),
@@ -62,6 +91,8 @@ runMain(USAGE, async () => {
     ratio: Number((evaluatorStepsPerSecond / bareStepsPerSecond).toFixed(3)),
     defaultRunSeconds: defaultRunSeconds === null ? null : Number(defaultRunSeconds.toFixed(1)),
     defaultRunGenerations,
+    workers,
+    poolSpeedup: poolSpeedup === null ? null : Number(poolSpeedup.toFixed(2)),
   };
   if (args.switches.has('json')) {
     console.log(JSON.stringify(figures));
@@ -70,7 +101,10 @@ runMain(USAGE, async () => {
   console.log(`evaluator: ${figures.evaluatorStepsPerSecond} skeleton-steps/s (${steps} steps, ${evaluations} evaluations)`);
   console.log(`bare Rapier loop, same world: ${figures.bareStepsPerSecond} skeleton-steps/s`);
   console.log(`ratio evaluator / bare: ${figures.ratio}`);
+  if (poolSpeedup !== null) console.log(`pool speedup, ${workers} workers against 1, one generation: ${figures.poolSpeedup}`);
   if (defaultRunSeconds !== null) {
-    console.log(`default run (seed ${DEFAULT_SETTINGS.seed}, ${DEFAULT_SETTINGS.populationSize} skeletons): ${figures.defaultRunSeconds} s, ${defaultRunGenerations} generations`);
+    console.log(
+      `default run (seed ${DEFAULT_SETTINGS.seed}, ${DEFAULT_SETTINGS.populationSize} skeletons, ${workers} worker(s)): ${figures.defaultRunSeconds} s, ${defaultRunGenerations} generations`,
+    );
   }
 });
