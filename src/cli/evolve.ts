@@ -9,13 +9,21 @@ import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import { parseWorkers } from './args';
 import { formatGenerationRow } from './format';
 import type { OptionSpec } from './args';
-import { describeOptions, parseArgs, runMain } from './args';
+import { UsageError, describeOptions, parseArgs, runMain } from './args';
+import { loadRapier } from '../physics/rapier';
+import { settleSeatedStart } from '../physics/evaluate';
+import { recordMotion } from '../physics/record';
+import { writeBvh } from '../core/bvh';
 
 const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   { name: 'out', kind: 'value', description: 'write the run as JSON to this file' },
   { name: 'quiet', kind: 'switch', description: 'print only the final summary' },
   { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
+  { name: 'bvh', kind: 'value', description: "write the chosen skeleton's motion (seated start to rest) as BVH to this file" },
+  { name: 'export-skeleton', kind: 'value', description: 'skeleton (1-based) whose motion --bvh writes (default: the best of the last generation)' },
+  { name: 'fps', kind: 'value', description: 'frames per second of the --bvh motion: 30 or 60 (default 30)' },
+  { name: 'with-intro', kind: 'switch', description: 'start the --bvh motion with the lying-to-seated intro' },
 ];
 const USAGE = `usage: npm run evolve -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
@@ -23,6 +31,12 @@ runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
   const s = args.settings;
   const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
+  const fpsRaw = args.values.get('fps') ?? '30';
+  if (fpsRaw !== '30' && fpsRaw !== '60') throw new UsageError(`--fps: expected 30 or 60, got "${fpsRaw}"`);
+  const exportRaw = args.values.get('export-skeleton');
+  if (exportRaw !== undefined && (!/^\d+$/.test(exportRaw) || Number(exportRaw) < 1 || Number(exportRaw) > s.populationSize)) {
+    throw new UsageError(`--export-skeleton: expected a skeleton from 1 to ${s.populationSize}, got "${exportRaw}"`);
+  }
   const { evaluator, close } = await createCliEvaluator(workers, { burst: burstForSettings(s), propagation: s.propagation });
   const quiet = args.switches.has('quiet');
   const started = performance.now();
@@ -45,6 +59,21 @@ runMain(USAGE, async () => {
       `generation(s); first standing at ${result.firstStandingGeneration ?? 'never'}; ` +
       `${result.evaluations} evaluations; ${seconds.toFixed(1)} s`,
   );
+  const bvh = args.values.get('bvh');
+  if (bvh) {
+    const last = result.history[result.history.length - 1]!;
+    const which = exportRaw !== undefined ? Number(exportRaw) : last.best;
+    const genome = result.genomes[result.genomes.length - 1]![which - 1]!;
+    const rapier = await loadRapier();
+    const motion = recordMotion(rapier, settleSeatedStart(rapier), genome, {
+      burst: result.burst,
+      propagation: s.propagation,
+      fps: Number(fpsRaw) as 30 | 60,
+      withIntro: args.switches.has('with-intro'),
+    });
+    writeFileSync(bvh, writeBvh(motion));
+    console.log(`wrote ${bvh}: skeleton ${which}, ${motion.frames.length} frames at ${fpsRaw} fps (offsets in cm)`);
+  }
   const out = args.values.get('out');
   if (out) {
     writeFileSync(out, `${JSON.stringify(result, null, 1)}\n`);
