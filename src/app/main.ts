@@ -16,6 +16,12 @@ import type { PageSettings } from './pageSettings';
 import { parsePageSettings, settingsToQuery } from './pageSettings';
 import type { StartInfo } from './workerEvaluator';
 import { WorkerEvaluator } from './workerEvaluator';
+import type { RecordedMotion } from './workerEvaluator';
+import type { Genome } from '../core/genome';
+import type { BoneName } from '../core/skeleton';
+import type { Motion } from '../core/bvh';
+import { writeBvh } from '../core/bvh';
+import { writeGlb } from '../export/glb';
 
 type PageState = 'intro' | 'running' | 'paused' | 'solved' | 'error';
 
@@ -48,6 +54,10 @@ class StandupApp {
   private lastFrameTime = performance.now();
   /** Final body transforms of every skeleton's last evaluation (drawn after playback). */
   private finals: (readonly BodyPose[] | null)[] = [];
+  /** The genomes of the last generation, by skeleton index (what an export re-simulates). */
+  private genomes: readonly Genome[] = [];
+  /** Skeleton picked for export (0-based), or null for the best. */
+  private picked: number | null = null;
 
   constructor() {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
@@ -105,6 +115,53 @@ class StandupApp {
       this.resume();
     });
     this.ui.resetButton.addEventListener('click', () => void this.restart());
+    const canvas = this.view.renderer.domElement;
+    let down: { x: number; y: number } | null = null;
+    canvas.addEventListener('pointerdown', (e) => (down = { x: e.clientX, y: e.clientY }));
+    canvas.addEventListener('pointerup', (e) => {
+      // A click, not an orbit drag, picks the skeleton to export.
+      if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < 5) {
+        const index = this.view.pick(e.clientX, e.clientY);
+        if (index !== null) this.setPicked(index);
+      }
+      down = null;
+    });
+    document.querySelector('#download-bvh')!.addEventListener('click', () => void this.download('bvh'));
+    document.querySelector('#download-glb')!.addEventListener('click', () => void this.download('glb'));
+  }
+
+  private setPicked(index: number | null): void {
+    this.picked = index;
+    document.querySelector('#export-target')!.textContent =
+      index === null ? 'Skeleton: the best (click a skeleton to pick another)' : `Skeleton ${index + 1} (picked; click another to change)`;
+  }
+
+  /** Re-simulates the chosen skeleton with frames and downloads its motion. */
+  private async download(format: 'bvh' | 'glb'): Promise<void> {
+    const last = this.records[this.records.length - 1];
+    if (!last) {
+      this.ui.showMessage('Export: no generation has finished yet.');
+      return;
+    }
+    const index = this.picked ?? last.best - 1;
+    const genome = this.genomes[index];
+    if (!genome) return;
+    const fps = (document.querySelector('#export-fps') as HTMLSelectElement).value === '60' ? 60 : 30;
+    const withIntro = (document.querySelector('#export-intro') as HTMLInputElement).checked;
+    try {
+      const { motion } = await this.evaluator.record(genome, fps === 60 ? 1 : 2);
+      const m = toMotion(motion, fps === 60 ? PHYSICS.dt : 2 * PHYSICS.dt, this.start!.startBodies, withIntro);
+      const name = `standup-seed${this.settings.run.seed}-g${last.generation}-skeleton${index + 1}`;
+      const blob =
+        format === 'bvh' ? new Blob([writeBvh(m)], { type: 'text/plain' }) : new Blob([await writeGlb(m)], { type: 'model/gltf-binary' });
+      const a = document.createElement('a');
+      a.href = URL.createObjectURL(blob);
+      a.download = `${name}.${format}`;
+      a.click();
+      setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+    } catch (e) {
+      this.ui.showMessage(`Export failed: ${e instanceof Error ? e.message : String(e)}`, 'error');
+    }
   }
 
   private pause(): void {
@@ -140,6 +197,8 @@ class StandupApp {
     this.intro = null;
     this.generation = 0;
     this.records = [];
+    this.genomes = [];
+    this.setPicked(null);
     this.paused = false;
     this.stepping = false;
     this.ui.pauseButton.textContent = 'Pause';
@@ -205,6 +264,7 @@ class StandupApp {
     if (runId !== this.runId) return;
     this.generation = event.record.generation;
     this.records.push(event.record);
+    this.genomes = event.genomes;
     this.ui.addGeneration(event.record);
     this.view.setBalloons(event.record.best - 1, event.record.worst - 1);
     event.outcomes.forEach((o, i) => this.view.setPose(i, o.bodies));
@@ -281,9 +341,28 @@ class StandupApp {
       crashWorker: () => this.evaluator.crash(),
       workerRestarts: () => this.evaluator.restarts,
       workers: () => this.evaluator.size,
+      pick: (index: number | null) => this.setPicked(index),
       renderInfo: () => ({ calls: this.view.renderer.info.render.calls, triangles: this.view.renderer.info.render.triangles }),
     };
   }
+}
+
+/** A worker recording as a motion: the seated start, then one frame per recorded step. */
+function toMotion(rec: RecordedMotion, frameTime: number, startBodies: readonly BodyPose[], withIntro: boolean): Motion {
+  const frames: Map<BoneName, BodyPose>[] = [];
+  if (withIntro) for (let t = 0; t < INTRO_SECONDS; t += frameTime) frames.push(introPose(t));
+  frames.push(new Map(BODY_BONES.map((n, k) => [n, startBodies[k]!])));
+  const per = BODY_BONES.length * FLOATS_PER_BODY;
+  for (let f = 0; f < rec.frameCount; f++) {
+    const map = new Map<BoneName, BodyPose>();
+    BODY_BONES.forEach((name, k) => {
+      const o = f * per + k * FLOATS_PER_BODY;
+      const v = rec.frames;
+      map.set(name, { position: [v[o]!, v[o + 1]!, v[o + 2]!], rotation: [v[o + 3]!, v[o + 4]!, v[o + 5]!, v[o + 6]!] });
+    });
+    frames.push(map);
+  }
+  return { frameTime, frames };
 }
 
 new StandupApp();

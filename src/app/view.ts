@@ -307,6 +307,16 @@ export class StandupView {
     this.heads[index]!.set(pts.headCenter[0] + offset.x, pts.headCenter[1], pts.headCenter[2] + offset.z);
   }
 
+  /** The skeleton (0-based) under a point of the canvas, or null. */
+  pick(clientX: number, clientY: number): number | null {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    const ray = new THREE.Raycaster();
+    ray.setFromCamera(ndc, this.camera);
+    const hit = ray.intersectObjects([...this.bodyMeshes.values()], false)[0];
+    return hit?.instanceId ?? null;
+  }
+
   /** Box state of a skeleton: which of B1, B2, B3 hold (for automation). */
   boxesHold(index: number): { feet: boolean; hips: boolean; head: boolean } {
     const s = this.boxState[index] ?? 0;

@@ -182,7 +182,34 @@ export class WorkerEvaluator implements Evaluator {
     b?.reject(new Error('cancelled'));
   }
 
-  async evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
+  /** Batches run one after another: the run's generations and the page's export recordings. */
+  private queue: Promise<unknown> = Promise.resolve();
+
+  evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
+    const run = this.queue.then(() => this.evaluateNow(requests));
+    this.queue = run.catch(() => undefined);
+    return run;
+  }
+
+  /** Simulates one genome again with frames at `stride` steps, for export (index -1 is private). */
+  async record(genome: readonly number[], stride: number): Promise<{ outcome: EvaluationOutcome; motion: RecordedMotion }> {
+    const run = this.queue.then(async () => {
+      const saved = this.frameStride;
+      this.frameStride = stride;
+      try {
+        const [outcome] = await this.evaluateNow([{ index: -1, genome }]);
+        const motion = this.motions.get(-1)!;
+        this.motions.delete(-1);
+        return { outcome: outcome!, motion };
+      } finally {
+        this.frameStride = saved;
+      }
+    });
+    this.queue = run.catch(() => undefined);
+    return run;
+  }
+
+  private async evaluateNow(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
     if (!requests.length) return [];
     await this.start();
     const results = new Map<number, EvaluationOutcome>();

@@ -14,6 +14,7 @@ import { loadRapier } from '../physics/rapier';
 import { settleSeatedStart } from '../physics/evaluate';
 import { recordMotion } from '../physics/record';
 import { writeBvh } from '../core/bvh';
+import { writeGlb } from '../export/glb';
 
 const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
@@ -21,9 +22,10 @@ const EXTRA: OptionSpec[] = [
   { name: 'quiet', kind: 'switch', description: 'print only the final summary' },
   { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
   { name: 'bvh', kind: 'value', description: "write the chosen skeleton's motion (seated start to rest) as BVH to this file" },
-  { name: 'export-skeleton', kind: 'value', description: 'skeleton (1-based) whose motion --bvh writes (default: the best of the last generation)' },
-  { name: 'fps', kind: 'value', description: 'frames per second of the --bvh motion: 30 or 60 (default 30)' },
-  { name: 'with-intro', kind: 'switch', description: 'start the --bvh motion with the lying-to-seated intro' },
+  { name: 'glb', kind: 'value', description: "write the chosen skeleton's motion as binary glTF to this file" },
+  { name: 'export-skeleton', kind: 'value', description: 'skeleton (1-based) whose motion --bvh/--glb write (default: the best of the last generation)' },
+  { name: 'fps', kind: 'value', description: 'frames per second of the exported motion: 30 or 60 (default 30)' },
+  { name: 'with-intro', kind: 'switch', description: 'start the exported motion with the lying-to-seated intro' },
 ];
 const USAGE = `usage: npm run evolve -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
@@ -60,7 +62,8 @@ runMain(USAGE, async () => {
       `${result.evaluations} evaluations; ${seconds.toFixed(1)} s`,
   );
   const bvh = args.values.get('bvh');
-  if (bvh) {
+  const glb = args.values.get('glb');
+  if (bvh || glb) {
     const last = result.history[result.history.length - 1]!;
     const which = exportRaw !== undefined ? Number(exportRaw) : last.best;
     const genome = result.genomes[result.genomes.length - 1]![which - 1]!;
@@ -71,8 +74,15 @@ runMain(USAGE, async () => {
       fps: Number(fpsRaw) as 30 | 60,
       withIntro: args.switches.has('with-intro'),
     });
-    writeFileSync(bvh, writeBvh(motion));
-    console.log(`wrote ${bvh}: skeleton ${which}, ${motion.frames.length} frames at ${fpsRaw} fps (offsets in cm)`);
+    const what = `skeleton ${which}, ${motion.frames.length} frames at ${fpsRaw} fps`;
+    if (bvh) {
+      writeFileSync(bvh, writeBvh(motion));
+      console.log(`wrote ${bvh}: ${what} (offsets in centimetres)`);
+    }
+    if (glb) {
+      writeFileSync(glb, new Uint8Array(await writeGlb(motion)));
+      console.log(`wrote ${glb}: ${what} (metres)`);
+    }
   }
   const out = args.values.get('out');
   if (out) {

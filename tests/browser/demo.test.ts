@@ -4,6 +4,10 @@
  */
 import { execFile } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
+import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { BONE_NAMES } from '../../src/core/skeleton';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
@@ -131,6 +135,26 @@ describe('the live demo', () => {
     expect(await page.evaluate(() => (window as unknown as { standup: { workerRestarts: () => number } }).standup.workerRestarts())).toBeGreaterThanOrEqual(1);
     await expect.poll(() => page.locator('#messages').textContent()).toMatch(/physics worker/);
     expect(await rows(page)).toEqual(expected);
+    await page.context().close();
+  });
+
+  it('downloads a picked skeleton and the best one as BVH and glTF that three reads back', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=3&max-generations=1&speed=skip`);
+    await waitForGeneration(page, 1);
+    const [bvhDownload] = await Promise.all([page.waitForEvent('download'), page.locator('#download-bvh').click()]);
+    expect(bvhDownload.suggestedFilename()).toMatch(/^standup-seed2-g1-skeleton\d\.bvh$/);
+    const bvh = new BVHLoader().parse(readFileSync((await bvhDownload.path())!, 'utf8'));
+    expect(bvh.skeleton.bones.filter((b) => (BONE_NAMES as readonly string[]).includes(b.name))).toHaveLength(20);
+    expect(bvh.clip.duration).toBeGreaterThan(5);
+    await page.evaluate(() => (window as unknown as { standup: { pick: (i: number) => void } }).standup.pick(2));
+    expect(await page.locator('#export-target').textContent()).toMatch(/Skeleton 3/);
+    const [glbDownload] = await Promise.all([page.waitForEvent('download'), page.locator('#download-glb').click()]);
+    expect(glbDownload.suggestedFilename()).toBe('standup-seed2-g1-skeleton3.glb');
+    const bytes = readFileSync((await glbDownload.path())!);
+    const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+    const gltf = await new Promise<GLTF>((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
+    expect(gltf.animations).toHaveLength(1);
+    expect(errors).toEqual([]);
     await page.context().close();
   });
 });

@@ -1,0 +1,59 @@
+/**
+ * glTF round trip: three's GLTFLoader reads the exported .glb back, and every bone node's world
+ * position at sampled frames matches the recorded simulation within 1 cm.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { loadRapier } from '../src/physics/rapier';
+import { settleSeatedStart } from '../src/physics/evaluate';
+import { recordMotion } from '../src/physics/record';
+import { jointPositions } from '../src/core/bvh';
+import type { Motion } from '../src/core/bvh';
+import { DEFAULT_BURST, genesPerBone, zeroGenome } from '../src/core/genome';
+import { ACTIVE_BONES, BONE_NAMES } from '../src/core/skeleton';
+import { writeGlb } from '../src/export/glb';
+
+let motion: Motion;
+
+beforeAll(async () => {
+  const rapier = await loadRapier();
+  const start = settleSeatedStart(rapier);
+  const genome = zeroGenome(DEFAULT_BURST);
+  const j = ACTIVE_BONES.indexOf('Spine2');
+  for (let k = 1; k <= DEFAULT_BURST.count; k++) genome[j * genesPerBone(DEFAULT_BURST) + k] = 68;
+  motion = recordMotion(rapier, start, genome, { burst: DEFAULT_BURST, propagation: 'subtree', fps: 30, withIntro: false });
+});
+
+describe('binary glTF export', () => {
+  it("reads back in three's GLTFLoader with one clip and every bone within 1 cm of the simulation", async () => {
+    const glb = await writeGlb(motion);
+    expect(new TextDecoder().decode(new Uint8Array(glb, 0, 4))).toBe('glTF');
+    const gltf = await new Promise<GLTF>((resolve, reject) => new GLTFLoader().parse(glb, '', resolve, reject));
+    expect(gltf.animations).toHaveLength(1);
+    const nodes = new Map<string, THREE.Object3D>();
+    gltf.scene.traverse((o) => nodes.set(o.name, o));
+    for (const name of BONE_NAMES) expect(nodes.has(name)).toBe(true);
+    const mixer = new THREE.AnimationMixer(gltf.scene);
+    const action = mixer.clipAction(gltf.animations[0]!);
+    action.setLoop(THREE.LoopOnce, 1);
+    action.clampWhenFinished = true;
+    action.play();
+    const v = new THREE.Vector3();
+    let worst = 0;
+    for (let k = 0; k < 12; k++) {
+      const f = Math.round((k * (motion.frames.length - 1)) / 11);
+      mixer.setTime(f * motion.frameTime);
+      gltf.scene.updateMatrixWorld(true);
+      const expected = jointPositions(motion.frames[f]!);
+      for (const name of BONE_NAMES) {
+        nodes.get(name)!.getWorldPosition(v);
+        const e = expected.get(name)!;
+        worst = Math.max(worst, Math.hypot(v.x - e[0], v.y - e[1], v.z - e[2]));
+      }
+    }
+    console.log(`glTF round trip: ${glb.byteLength} bytes, largest bone error ${(worst * 1000).toFixed(3)} mm`);
+    expect(worst).toBeLessThan(0.01);
+  });
+});
