@@ -52,6 +52,8 @@ class StandupApp {
   private generation = 0;
   private records: GenerationRecord[] = [];
   private lastFrameTime = performance.now();
+  /** The run ended (all stand, the generation limit, or an error). */
+  private finished = false;
   /** Final body transforms of every skeleton's last evaluation (drawn after playback). */
   private finals: (readonly BodyPose[] | null)[] = [];
   /** The genomes of the last generation, by skeleton index (what an export re-simulates). */
@@ -63,10 +65,12 @@ class StandupApp {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
     this.settings = parsed.settings;
     for (const e of parsed.errors) this.ui.showMessage(e);
+    const badFromUrl = parsed.errors.map((e) => e.split(':')[0]!);
     this.evaluator = new WorkerEvaluator(burstForSettings(this.settings.run), this.settings.run.propagation, this.settings.workers);
     this.evaluator.onWorkerLost = (reason) =>
       this.ui.showMessage(`${reason}; a new worker was started and generation ${this.generation + 1} is simulated again.`, 'error');
     this.ui.fillForm(this.settings);
+    this.ui.markInvalid(badFromUrl);
     this.bindControls();
     this.exposeForAutomation();
     requestAnimationFrame((t) => this.frame(t));
@@ -76,6 +80,9 @@ class StandupApp {
   private setState(state: PageState): void {
     this.state = state;
     document.body.dataset.state = state;
+    const over = state === 'solved' || state === 'error' || (state === 'paused' && this.finished);
+    this.ui.pauseButton.disabled = over;
+    this.ui.stepButton.disabled = over;
     this.updateStatus();
   }
 
@@ -204,6 +211,7 @@ class StandupApp {
     this.ui.pauseButton.textContent = 'Pause';
     this.ui.reset(this.settings.run.populationSize);
     this.view.setBalloons(-1, -1);
+    this.finished = false;
     this.setState('intro');
     try {
       this.start ??= await this.evaluator.start();
@@ -221,6 +229,7 @@ class StandupApp {
         onGeneration: (event) => this.onGeneration(event, runId),
       });
       if (runId !== this.runId) return;
+      this.finished = true;
       if (result.solved) {
         this.ui.banner.hidden = false;
         this.ui.banner.textContent = `All ${n} skeletons stand after ${result.generations} generations!`;
@@ -232,6 +241,7 @@ class StandupApp {
       }
     } catch (e) {
       if (runId !== this.runId) return;
+      this.finished = true;
       this.ui.showMessage(`The run stopped: ${e instanceof Error ? e.message : String(e)}`, 'error');
       this.setState('error');
     }
