@@ -23,6 +23,11 @@ const EXTRA: OptionSpec[] = [
   { name: 'skip-pool', kind: 'switch', description: 'skip the pool speedup (poolSpeedup is null)' },
   { name: 'pool-skeletons', kind: 'value', description: 'skeletons in the generation timed for the pool speedup (default 100)' },
   { name: 'workers', kind: 'value', description: 'pool size for the speedup and the default run (default: the number of cores)' },
+  {
+    name: 'memory-generations',
+    kind: 'value',
+    description: 'also run this many generations (2 skeletons, one replaced a generation, in-process) and report the memory growth from generation 10 (default 0: skipped)',
+  },
 ];
 const USAGE = `usage: npm run bench -- [options]\n${describeOptions([], EXTRA)}`;
 
@@ -85,6 +90,29 @@ runMain(USAGE, async () => {
     defaultRunGenerations = result.generations;
     await close();
   }
+  // Long-run memory: resident memory at generation 10 against the last generation.
+  let memoryGrowthMB: number | null = null;
+  const memoryGenerations = Number(args.values.get('memory-generations') ?? 0);
+  if (memoryGenerations > 10) {
+    const settings = { ...DEFAULT_SETTINGS, populationSize: 2, replace: 1 as const, maxGenerations: memoryGenerations, seed: 8 };
+    const evaluator = await InProcessEvaluator.create(burstForSettings(settings), settings.propagation);
+    const rss = () => {
+      (globalThis as { gc?: () => void }).gc?.();
+      return process.memoryUsage().rss / 1048576;
+    };
+    let atTen = 0;
+    // A standing pair would end the run early: keep replacing by scoring standing as not quite 0.
+    const result = await runEvolution(settings, {
+      evaluate: async (requests) => (await evaluator.evaluate(requests)).map((o) => ({ ...o, fitness: o.fitness === 0 ? 1e-9 : o.fitness })),
+    }, {
+      onGeneration: ({ record }) => {
+        if (record.generation === 10) atTen = rss();
+      },
+    });
+    memoryGrowthMB = rss() - atTen;
+    if (result.generations !== memoryGenerations) throw new Error('the memory run stopped early');
+  }
+
   const figures = {
     evaluatorStepsPerSecond: Math.round(evaluatorStepsPerSecond),
     bareStepsPerSecond: Math.round(bareStepsPerSecond),
@@ -93,6 +121,8 @@ runMain(USAGE, async () => {
     defaultRunGenerations,
     workers,
     poolSpeedup: poolSpeedup === null ? null : Number(poolSpeedup.toFixed(2)),
+    memoryGrowthMB: memoryGrowthMB === null ? null : Number(memoryGrowthMB.toFixed(1)),
+    memoryGenerations: memoryGrowthMB === null ? null : memoryGenerations,
   };
   if (args.switches.has('json')) {
     console.log(JSON.stringify(figures));
@@ -101,6 +131,7 @@ runMain(USAGE, async () => {
   console.log(`evaluator: ${figures.evaluatorStepsPerSecond} skeleton-steps/s (${steps} steps, ${evaluations} evaluations)`);
   console.log(`bare Rapier loop, same world: ${figures.bareStepsPerSecond} skeleton-steps/s`);
   console.log(`ratio evaluator / bare: ${figures.ratio}`);
+  if (memoryGrowthMB !== null) console.log(`memory after ${memoryGenerations} generations against after 10: ${figures.memoryGrowthMB} MB`);
   if (poolSpeedup !== null) console.log(`pool speedup, ${workers} workers against 1, one generation: ${figures.poolSpeedup}`);
   if (defaultRunSeconds !== null) {
     console.log(

@@ -3,7 +3,9 @@
  *  [--propagation subtree|bone] [--zero-forces] [--out run.json]`
  * Runs the paper's evolution headless and prints one Table 2 row per generation.
  */
-import { writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
+import { RunFileError, parseRunFile } from '../core/runFile';
+import type { RunResult } from '../core/run';
 import { burstForSettings, runEvolution } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import { parseWorkers } from './args';
@@ -19,6 +21,7 @@ import { writeGlb } from '../export/glb';
 const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   { name: 'out', kind: 'value', description: 'write the run as JSON to this file' },
+  { name: 'resume', kind: 'value', description: 'continue a run saved with --out (its settings; --max-generations may raise the limit)' },
   { name: 'quiet', kind: 'switch', description: 'print only the final summary' },
   { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
   { name: 'bvh', kind: 'value', description: "write the chosen skeleton's motion (seated start to rest) as BVH to this file" },
@@ -31,7 +34,25 @@ const USAGE = `usage: npm run evolve -- [options]\n${describeOptions(SETTINGS, E
 
 runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
-  const s = args.settings;
+  let s = args.settings;
+  let resume: RunResult | undefined;
+  const resumePath = args.values.get('resume');
+  if (resumePath) {
+    let text: string;
+    try {
+      text = readFileSync(resumePath, 'utf8');
+    } catch (e) {
+      throw new UsageError(`--resume: cannot read ${resumePath} (${(e as Error).message})`);
+    }
+    try {
+      resume = parseRunFile(text);
+    } catch (e) {
+      if (e instanceof RunFileError) throw new UsageError(`--resume: ${resumePath} is not a usable run: ${e.message}`);
+      throw e;
+    }
+    const limit = process.argv.some((a) => a.startsWith('--max-generations')) ? s.maxGenerations : resume.settings.maxGenerations;
+    s = { ...resume.settings, maxGenerations: limit };
+  }
   const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
   const fpsRaw = args.values.get('fps') ?? '30';
   if (fpsRaw !== '30' && fpsRaw !== '60') throw new UsageError(`--fps: expected 30 or 60, got "${fpsRaw}"`);
@@ -48,7 +69,11 @@ runMain(USAGE, async () => {
         `replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}`,
     );
   }
+  if (resume && !quiet) {
+    for (const record of resume.history) console.log(formatGenerationRow(record, s.populationSize));
+  }
   const result = await runEvolution(s, evaluator, {
+    resume,
     onGeneration: ({ record }) => {
       if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
     },

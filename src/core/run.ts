@@ -71,6 +71,15 @@ export interface RunResult {
   /** Every generation's genomes, by skeleton index, as evaluated. */
   readonly genomes: Genome[][];
   readonly final: FinalSkeleton[];
+  /** Everything needed to continue the run exactly where it stopped (`--resume`). */
+  readonly checkpoint: RunCheckpoint;
+}
+
+export interface RunCheckpoint {
+  /** The strategy after the last generation: the next population and the generator's state. */
+  readonly strategy: StrategyState;
+  /** The last evaluation of every skeleton (reused for skeletons that do not change). */
+  readonly outcomes: EvaluationOutcome[];
 }
 
 export function bonePositions(bodies: readonly BodyPose[]): Record<string, Vec3> {
@@ -96,6 +105,8 @@ export interface RunOptions {
   readonly shouldStop?: () => boolean;
   /** Stop before a generation once this many evaluations have been spent (an evaluation budget). */
   readonly maxEvaluations?: number;
+  /** A saved run to continue from its last generation (same settings but the generation limit). */
+  readonly resume?: RunResult;
 }
 
 function sameGenome(a: Genome, b: Genome): boolean {
@@ -107,6 +118,7 @@ function sameGenome(a: Genome, b: Genome): boolean {
 /** Runs evolution until every skeleton stands or the generation limit. */
 export async function runEvolution(settings: RunSettings, evaluator: Evaluator, options: RunOptions = {}): Promise<RunResult> {
   const burst = burstForSettings(settings, options.burst);
+  const saved = options.resume;
   const strategy = new EvolutionStrategy(
     {
       populationSize: settings.populationSize,
@@ -118,16 +130,17 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
       burst,
     },
     new Rng(settings.seed),
+    saved?.checkpoint.strategy,
   );
-  const history: GenerationRecord[] = [];
-  const genomesLog: Genome[][] = [];
-  let outcomes: (EvaluationOutcome | null)[] = new Array(settings.populationSize).fill(null);
-  let previous: Genome[] = [];
-  let firstStanding: number | null = null;
-  let evaluations = 0;
-  let solved = false;
+  const history: GenerationRecord[] = saved ? [...saved.history] : [];
+  const genomesLog: Genome[][] = saved ? [...saved.genomes] : [];
+  let outcomes: (EvaluationOutcome | null)[] = saved ? [...saved.checkpoint.outcomes] : new Array(settings.populationSize).fill(null);
+  let previous: Genome[] = saved ? [...saved.genomes[saved.genomes.length - 1]!] : [];
+  let firstStanding: number | null = saved?.firstStandingGeneration ?? null;
+  let evaluations = saved?.evaluations ?? 0;
+  let solved = saved?.solved ?? false;
 
-  for (let g = 1; g <= settings.maxGenerations; g++) {
+  for (let g = history.length + 1; g <= settings.maxGenerations && !solved; g++) {
     if (options.shouldStop?.()) break;
     if (options.maxEvaluations !== undefined && evaluations >= options.maxEvaluations) break;
     const genomes = strategy.ask().map((x) => [...x]);
@@ -172,5 +185,6 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
     history,
     genomes: genomesLog,
     final: last.map((o) => ({ fitness: o.fitness, status: o.status, bones: bonePositions(o.bodies) })),
+    checkpoint: { strategy: strategy.state(), outcomes: last },
   };
 }
