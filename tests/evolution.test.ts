@@ -9,6 +9,7 @@ const settings = (over: Partial<EvolutionSettings> = {}): EvolutionSettings => (
   sigma: 0.1,
   standingSigmaFactor: 0.3,
   stallSigmaFactor: 1,
+  stallSigmaFloor: 1,
   replace: 'all',
   strategy: 'paper',
   burst: DEFAULT_BURST,

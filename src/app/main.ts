@@ -22,6 +22,11 @@ import type { BoneName } from '../core/skeleton';
 import type { Motion } from '../core/bvh';
 import { writeBvh } from '../core/bvh';
 import { writeGlb } from '../export/glb';
+import type { RunResult } from '../core/run';
+import { RunFileError, parseRunFile } from '../core/runFile';
+
+/** localStorage key of the autosaved run (written after every generation). */
+const AUTOSAVE_KEY = 'standup-evolution:autosave';
 
 type PageState = 'intro' | 'running' | 'paused' | 'solved' | 'error';
 
@@ -60,6 +65,9 @@ class StandupApp {
   private genomes: readonly Genome[] = [];
   /** Skeleton picked for export (0-based), or null for the best. */
   private picked: number | null = null;
+  /** The run so far, as a saved run. */
+  private current: (() => RunResult) | null = null;
+  private autosaveFailed = false;
 
   constructor() {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
@@ -74,7 +82,63 @@ class StandupApp {
     this.bindControls();
     this.exposeForAutomation();
     requestAnimationFrame((t) => this.frame(t));
-    void this.restart();
+    void this.restart(this.autosaved());
+  }
+
+  /** The autosaved run, if it is a valid run with the settings this page was opened with. */
+  private autosaved(): RunResult | undefined {
+    let text: string | null = null;
+    try {
+      text = localStorage.getItem(AUTOSAVE_KEY);
+    } catch {
+      return undefined;
+    }
+    if (!text) return undefined;
+    try {
+      const saved = parseRunFile(text);
+      if (JSON.stringify(saved.settings) !== JSON.stringify(this.settings.run)) return undefined;
+      return saved;
+    } catch (e) {
+      this.ui.showMessage(`The autosaved run was not resumed: ${(e as Error).message}`);
+      return undefined;
+    }
+  }
+
+  private clearAutosave(): void {
+    try {
+      localStorage.removeItem(AUTOSAVE_KEY);
+    } catch {
+      // storage unavailable: nothing to clear
+    }
+  }
+
+  private saveRun(): void {
+    if (!this.current) {
+      this.ui.showMessage('Save: no generation has finished yet.');
+      return;
+    }
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(new Blob([JSON.stringify(this.current())], { type: 'application/json' }));
+    a.download = `standup-seed${this.settings.run.seed}-g${this.generation}.json`;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+  }
+
+  private async loadRun(file: File): Promise<void> {
+    let saved: RunResult;
+    try {
+      saved = parseRunFile(await file.text());
+    } catch (e) {
+      // The current run goes on untouched.
+      this.ui.showMessage(`${file.name} was not loaded: ${e instanceof RunFileError ? e.message : String(e)}`, 'error');
+      return;
+    }
+    this.ui.clearMessages();
+    this.settings = { ...this.settings, run: saved.settings };
+    history.replaceState(null, '', `${location.pathname}${settingsToQuery(this.settings)}`);
+    this.ui.fillForm(this.settings);
+    this.ui.showMessage(`Loaded ${file.name}: generation ${saved.history.length}, continuing.`);
+    void this.restart(saved);
   }
 
   private setState(state: PageState): void {
@@ -114,6 +178,7 @@ class StandupApp {
       history.replaceState(null, '', `${location.pathname}${settingsToQuery(this.settings)}`);
       this.ui.fillForm(this.settings);
       this.ui.markInvalid(bad);
+      this.clearAutosave();
       void this.restart();
     });
     this.ui.pauseButton.addEventListener('click', () => (this.paused ? this.resume() : this.pause()));
@@ -121,7 +186,17 @@ class StandupApp {
       this.stepping = true;
       this.resume();
     });
-    this.ui.resetButton.addEventListener('click', () => void this.restart());
+    this.ui.resetButton.addEventListener('click', () => {
+      this.clearAutosave();
+      void this.restart();
+    });
+    document.querySelector('#save-run')!.addEventListener('click', () => this.saveRun());
+    const loader = document.querySelector('#load-run') as HTMLInputElement;
+    loader.addEventListener('change', () => {
+      const file = loader.files?.[0];
+      loader.value = '';
+      if (file) void this.loadRun(file);
+    });
     const canvas = this.view.renderer.domElement;
     let down: { x: number; y: number } | null = null;
     canvas.addEventListener('pointerdown', (e) => (down = { x: e.clientX, y: e.clientY }));
@@ -191,7 +266,7 @@ class StandupApp {
     return this.paused ? new Promise((resolve) => this.resumeWaiters.push(resolve)) : Promise.resolve();
   }
 
-  private async restart(): Promise<void> {
+  private async restart(resume?: RunResult): Promise<void> {
     const runId = ++this.runId;
     this.evaluator.invalidate();
     this.evaluator.burst = burstForSettings(this.settings.run);
@@ -205,6 +280,7 @@ class StandupApp {
     this.generation = 0;
     this.records = [];
     this.genomes = [];
+    this.current = null;
     this.setPicked(null);
     this.paused = false;
     this.stepping = false;
@@ -219,12 +295,30 @@ class StandupApp {
       const n = this.settings.run.populationSize;
       this.finals = new Array(n).fill(this.start.startBodies);
       this.view.setPopulation(n, this.start.boxes);
-      if (this.settings.speed !== 'skip') await new Promise<void>((done) => (this.intro = { time: 0, done }));
-      this.intro = null;
-      if (runId !== this.runId) return;
-      for (let i = 0; i < n; i++) this.view.setPose(i, this.start.startBodies);
+      if (resume) {
+        // Continue a saved run: its Table 2, its last poses, then the next generation.
+        for (const record of resume.history) {
+          this.records.push(record);
+          this.ui.addGeneration(record);
+        }
+        this.generation = resume.history.length;
+        this.genomes = resume.genomes[resume.genomes.length - 1]!;
+        this.current = () => resume;
+        const last = resume.history[resume.history.length - 1]!;
+        this.view.setBalloons(last.best - 1, last.worst - 1);
+        resume.checkpoint.outcomes.forEach((o, i) => {
+          this.finals[i] = o.bodies;
+          this.view.setPose(i, o.bodies);
+        });
+      } else {
+        if (this.settings.speed !== 'skip') await new Promise<void>((done) => (this.intro = { time: 0, done }));
+        this.intro = null;
+        if (runId !== this.runId) return;
+        for (let i = 0; i < n; i++) this.view.setPose(i, this.start.startBodies);
+      }
       this.setState('running');
       const result = await runEvolution(this.settings.run, this.pacedEvaluator(runId), {
+        resume,
         shouldStop: () => runId !== this.runId,
         onGeneration: (event) => this.onGeneration(event, runId),
       });
@@ -275,6 +369,13 @@ class StandupApp {
     this.generation = event.record.generation;
     this.records.push(event.record);
     this.genomes = event.genomes;
+    this.current = event.result;
+    try {
+      localStorage.setItem(AUTOSAVE_KEY, JSON.stringify(event.result()));
+    } catch (e) {
+      if (!this.autosaveFailed) this.ui.showMessage(`Autosave failed (${(e as Error).message}); save the run by hand.`);
+      this.autosaveFailed = true;
+    }
     this.ui.addGeneration(event.record);
     this.view.setBalloons(event.record.best - 1, event.record.worst - 1);
     event.outcomes.forEach((o, i) => this.view.setPose(i, o.bodies));
@@ -351,6 +452,7 @@ class StandupApp {
       crashWorker: () => this.evaluator.crash(),
       workerRestarts: () => this.evaluator.restarts,
       workers: () => this.evaluator.size,
+      autosaveBytes: () => localStorage.getItem(AUTOSAVE_KEY)?.length ?? 0,
       pick: (index: number | null) => this.setPicked(index),
       renderInfo: () => ({ calls: this.view.renderer.info.render.calls, triangles: this.view.renderer.info.render.triangles }),
     };

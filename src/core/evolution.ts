@@ -18,9 +18,12 @@ export interface EvolutionSettings {
   readonly standingSigmaFactor: number;
   /**
    * After the first stand, every generation that adds no standing skeleton multiplies σ by this
-   * again (down to a quarter): a fragile solution is searched ever more closely. 1 disables it.
+   * again (down to stallSigmaFloor): a fragile solution is searched ever more closely, until its
+   * clones stand. 1 disables it.
    */
   readonly stallSigmaFactor: number;
+  /** Smallest multiplier the narrowing reaches. */
+  readonly stallSigmaFloor: number;
   /** Skeletons replaced by mutated clones of the best per generation: a count, or every one not standing. */
   readonly replace: ReplaceCount;
   readonly strategy: StrategyName;
@@ -111,7 +114,7 @@ export class EvolutionStrategy {
     const candidates = ranking.filter((i) => i !== best && fitness[i] !== 0).reverse(); // worst first
     const count = this.settings.replace === 'all' ? candidates.length : Math.min(this.settings.replace, candidates.length);
     const replaced = candidates.slice(0, count);
-    const narrowing = Math.max(0.25, this.settings.stallSigmaFactor ** this.stall);
+    const narrowing = Math.max(this.settings.stallSigmaFloor, this.settings.stallSigmaFactor ** this.stall);
     const sigma = this.settings.sigma * (this.anyStood ? this.settings.standingSigmaFactor * narrowing : 1);
     // Every skeleton tied with the best (several stand, Ψ = 0) is a best: clones are taken from
     // them in turn, so that one fragile solution does not father every clone.

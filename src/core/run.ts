@@ -18,8 +18,9 @@ import type { Vec3 } from './math';
  * which is fragile (design notes: 1 % noise keeps most perturbed copies standing, 10 % few).
  */
 export const STANDING_SIGMA_FACTOR = 0.15;
-/** Per generation without a new standing skeleton, σ narrows by this factor (to a quarter at most). */
+/** Per generation without a new standing skeleton, σ narrows by this factor, down to the floor. */
 export const STALL_SIGMA_FACTOR = 0.7;
+export const STALL_SIGMA_FLOOR = 0.01;
 
 /** What physics reports for one skeleton. */
 export interface EvaluationOutcome {
@@ -96,6 +97,8 @@ export interface GenerationEvent {
   /** Indices simulated this generation (0-based). */
   readonly evaluated: readonly number[];
   readonly strategyState: StrategyState;
+  /** The run so far as a saved run (what `--out`, the page's save and autosave write). */
+  readonly result: () => RunResult;
 }
 
 export interface RunOptions {
@@ -125,6 +128,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
       sigma: settings.sigma,
       standingSigmaFactor: STANDING_SIGMA_FACTOR,
       stallSigmaFactor: STALL_SIGMA_FACTOR,
+      stallSigmaFloor: STALL_SIGMA_FLOOR,
       replace: settings.replace,
       strategy: settings.strategy,
       burst,
@@ -159,32 +163,38 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
     history.push(record);
     genomesLog.push(genomes);
     if (record.standing > 0 && firstStanding === null) firstStanding = record.generation;
+    const done = record.standing === settings.populationSize;
     options.onGeneration?.({
       record,
       outcomes: current,
       genomes,
       evaluated: requests.map((r) => r.index),
       strategyState: strategy.state(),
+      result: () => snapshot(done),
     });
-    if (record.standing === settings.populationSize) {
+    if (done) {
       solved = true;
       break;
     }
   }
-  const last = outcomes as EvaluationOutcome[];
-  return {
-    formatVersion: 1,
-    seed: settings.seed,
-    populationSize: settings.populationSize,
-    settings,
-    burst,
-    solved,
-    generations: history.length,
-    firstStandingGeneration: firstStanding,
-    evaluations,
-    history,
-    genomes: genomesLog,
-    final: last.map((o) => ({ fitness: o.fitness, status: o.status, bones: bonePositions(o.bodies) })),
-    checkpoint: { strategy: strategy.state(), outcomes: last },
-  };
+  return snapshot(solved);
+
+  function snapshot(isSolved: boolean): RunResult {
+    const last = outcomes as EvaluationOutcome[];
+    return {
+      formatVersion: 1,
+      seed: settings.seed,
+      populationSize: settings.populationSize,
+      settings,
+      burst,
+      solved: isSolved,
+      generations: history.length,
+      firstStandingGeneration: firstStanding,
+      evaluations,
+      history: [...history],
+      genomes: [...genomesLog],
+      final: last.map((o) => ({ fitness: o.fitness, status: o.status, bones: bonePositions(o.bodies) })),
+      checkpoint: { strategy: strategy.state(), outcomes: [...last] },
+    };
+  }
 }

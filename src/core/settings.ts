@@ -29,7 +29,7 @@ export const DEFAULT_SETTINGS: RunSettings = {
   seed: 1,
   populationSize: 10,
   maxGenerations: 50,
-  sigma: 0.2,
+  sigma: 0.3,
   replace: 'all',
   propagation: 'subtree',
   zeroForces: false,

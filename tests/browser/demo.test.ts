@@ -8,6 +8,7 @@ import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { BONE_NAMES } from '../../src/core/skeleton';
+import { parseRunFile } from '../../src/core/runFile';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
@@ -156,5 +157,56 @@ describe('the live demo', () => {
     expect(gltf.animations).toHaveLength(1);
     expect(errors).toEqual([]);
     await page.context().close();
+  });
+
+  it('autosaves every generation: a reload resumes at the same generation and ends as an uninterrupted run', async () => {
+    const args = ['--seed', '4', '--population', '3', '--max-generations', '3', '--quiet'];
+    const dir = mkdtempSync(join(tmpdir(), 'autosave-'));
+    const out = join(dir, 'run.json');
+    const cli = run('npx', ['tsx', 'src/cli/evolve.ts', ...args, '--out', out]);
+    const { page, errors } = await openPage(browser, `${served.url}?seed=4&population=3&max-generations=3&speed=skip`);
+    await waitForGeneration(page, 1);
+    const before = await rows(page);
+    await page.reload();
+    // Right after the reload, before any new generation: the saved Table 2 is back.
+    await page.waitForFunction((n) => Number(document.body.dataset.generation) >= n, before.length);
+    expect((await rows(page)).slice(0, before.length)).toEqual(before);
+    await cli;
+    const expected = JSON.parse(readFileSync(out, 'utf8')).history as Row[];
+    await waitForGeneration(page, expected.length);
+    expect((await rows(page)).map((r) => r.best)).toEqual(expected.map((r) => r.best));
+    expect((await rows(page)).map((r) => r.replaced)).toEqual(expected.map((r) => r.replaced));
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('saves a run and loads it back; a bad file names what is wrong and leaves the run untouched', async () => {
+    const { page } = await openPage(browser, `${served.url}?seed=6&population=3&max-generations=2&speed=skip`);
+    await waitForGeneration(page, 2);
+    const [download] = await Promise.all([page.waitForEvent('download'), page.locator('#save-run').click()]);
+    const text = readFileSync((await download.path())!, 'utf8');
+    const saved = parseRunFile(text);
+    expect(saved.history).toHaveLength(2);
+    const table = await rows(page);
+    const bad: [string, string, RegExp][] = [
+      ['empty.json', '', /not valid JSON/],
+      ['truncated.json', text.slice(0, 200), /not valid JSON/],
+      ['foreign.json', JSON.stringify({ hello: 'world' }), /formatVersion: missing/],
+      ['future.json', text.replace('"formatVersion":1', '"formatVersion":3'), /version 3 is newer/],
+      ['corrupt.json', text.replace(/"sigma":[0-9.]+/, '"sigma":"lots"'), /settings\.sigma/],
+    ];
+    for (const [name, content, message] of bad) {
+      await page.setInputFiles('#load-run', { name, mimeType: 'application/json', buffer: Buffer.from(content) });
+      await expect.poll(() => page.locator('#messages').textContent()).toMatch(message);
+      expect(await page.locator('#messages').textContent()).toContain(`${name} was not loaded`);
+      expect(await rows(page)).toEqual(table);
+    }
+    const { page: fresh } = await openPage(browser, `${served.url}?speed=skip`);
+    await fresh.setInputFiles('#load-run', { name: 'run.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+    await fresh.waitForFunction(() => document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro');
+    expect(await rows(fresh)).toEqual(table);
+    expect(await fresh.locator('input[name=seed]').inputValue()).toBe('6');
+    await page.context().close();
+    await fresh.context().close();
   });
 });
