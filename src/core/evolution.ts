@@ -18,8 +18,8 @@ export interface EvolutionSettings {
   readonly standingSigmaFactor: number;
   /**
    * After the first stand, every generation that adds no standing skeleton multiplies σ by this
-   * again (down to stallSigmaFloor): a fragile solution is searched ever more closely, until its
-   * clones stand. 1 disables it.
+   * once more, for good (down to stallSigmaFloor): a fragile solution is searched ever more
+   * closely, until its clones stand. 1 disables it.
    */
   readonly stallSigmaFactor: number;
   /** Smallest multiplier the narrowing reaches. */
@@ -67,7 +67,7 @@ export class EvolutionStrategy {
   private population: Genome[];
   private generation = 0;
   private anyStood = false;
-  /** Generations since the number of standing skeletons last grew (after the first stand). */
+  /** Generations since the first stand in which the number of standing skeletons did not grow. */
   private stall = 0;
   private lastStanding = 0;
   private readonly rng: Rng;
@@ -108,7 +108,9 @@ export class EvolutionStrategy {
     const worst = ranking[n - 1]!;
     const standing = fitness.filter((f) => f === 0).length;
     if (standing > 0) this.anyStood = true;
-    this.stall = standing > this.lastStanding ? 0 : this.stall + 1;
+    // After the first stand the narrowing only grows: a generation without a new standing
+    // skeleton narrows σ for good (widening again would throw the next clones off the edge).
+    if (this.anyStood && standing <= this.lastStanding) this.stall++;
     this.lastStanding = standing;
 
     const candidates = ranking.filter((i) => i !== best && fitness[i] !== 0).reverse(); // worst first
