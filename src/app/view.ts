@@ -10,7 +10,7 @@ import type { FitnessBoxes } from '../core/fitness';
 import { fitnessFromPoints, fitnessPoints } from '../core/fitness';
 import type { BodyPose, BoneName } from '../core/skeleton';
 import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin } from '../core/skeleton';
-import { sub } from '../core/math';
+import { shapeGeometry } from '../export/shapeGeometry';
 
 /** Distance between neighbouring skeletons in the row (m). */
 export const SPACING = 1.3;
@@ -39,22 +39,7 @@ function bodyGeometry(name: BoneName): THREE.BufferGeometry {
     return g;
   };
   for (const b of BONES.filter((x) => x.body === name)) {
-    const s = b.shape;
-    let g: THREE.BufferGeometry;
-    if (s.kind === 'capsule') {
-      const axis = sub(s.to, s.from);
-      const length = Math.hypot(axis[0], axis[1], axis[2]);
-      g = new THREE.CapsuleGeometry(s.radius * 0.8, length, 4, 10);
-      g.applyQuaternion(new THREE.Quaternion().setFromUnitVectors(new THREE.Vector3(0, 1, 0), new THREE.Vector3(axis[0], axis[1], axis[2]).normalize()));
-      g.translate((s.from[0] + s.to[0]) / 2 - origin[0], (s.from[1] + s.to[1]) / 2 - origin[1], (s.from[2] + s.to[2]) / 2 - origin[2]);
-    } else if (s.kind === 'sphere') {
-      g = new THREE.SphereGeometry(s.radius, 20, 14);
-      g.translate(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
-    } else {
-      const h = s.halfExtents;
-      g = new THREE.BoxGeometry(h[0] * 2, h[1] * 2, h[2] * 2);
-      g.translate(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
-    }
+    const g = shapeGeometry(b.shape, origin, 0.8);
     parts.push(paint(g.index ? g.toNonIndexed() : g, BONE_COLOR));
   }
   // Readable joints: a dark sphere at every joint this body hangs from.

@@ -10,7 +10,8 @@ import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
 import type { Motion } from '../core/bvh';
 import type { BoneName } from '../core/skeleton';
 import { BONES, bone, boneWorldPoint } from '../core/skeleton';
-import { quatConjugate, quatMultiply, sub } from '../core/math';
+import { quatConjugate, quatMultiply } from '../core/math';
+import { shapeGeometry } from './shapeGeometry';
 
 /** Node has Blob but no FileReader, which GLTFExporter uses to read its binary chunks. */
 function ensureFileReader(): void {
@@ -30,20 +31,7 @@ function ensureFileReader(): void {
 
 function shapeMesh(name: BoneName, material: THREE.Material): THREE.Mesh {
   const b = bone(name);
-  const s = b.shape;
-  let g: THREE.BufferGeometry;
-  if (s.kind === 'capsule') {
-    const axis = sub(s.to, s.from);
-    g = new THREE.CapsuleGeometry(s.radius, Math.hypot(axis[0], axis[1], axis[2]), 3, 8);
-    g.applyQuaternion(new THREE.Quaternion().setFromUnitVectors(new THREE.Vector3(0, 1, 0), new THREE.Vector3(...axis).normalize()));
-    g.translate((s.from[0] + s.to[0]) / 2 - b.head[0], (s.from[1] + s.to[1]) / 2 - b.head[1], (s.from[2] + s.to[2]) / 2 - b.head[2]);
-  } else if (s.kind === 'sphere') {
-    g = new THREE.SphereGeometry(s.radius, 16, 12);
-    g.translate(s.center[0] - b.head[0], s.center[1] - b.head[1], s.center[2] - b.head[2]);
-  } else {
-    g = new THREE.BoxGeometry(s.halfExtents[0] * 2, s.halfExtents[1] * 2, s.halfExtents[2] * 2);
-    g.translate(s.center[0] - b.head[0], s.center[1] - b.head[1], s.center[2] - b.head[2]);
-  }
+  const g = shapeGeometry(b.shape, b.head);
   const mesh = new THREE.Mesh(g, material);
   mesh.name = `${name}-shape`;
   return mesh;

@@ -1,0 +1,23 @@
+/** three.js geometry of a bone's collision shape, in the frame of the point `origin` (m). */
+import * as THREE from 'three';
+import type { BoneShape } from '../core/skeleton';
+import type { Vec3 } from '../core/math';
+import { sub } from '../core/math';
+
+/** `capsuleRadiusScale` thins capsules for display (the view draws limbs a little slimmer). */
+export function shapeGeometry(s: BoneShape, origin: Vec3, capsuleRadiusScale = 1): THREE.BufferGeometry {
+  let g: THREE.BufferGeometry;
+  if (s.kind === 'capsule') {
+    const axis = sub(s.to, s.from);
+    g = new THREE.CapsuleGeometry(s.radius * capsuleRadiusScale, Math.hypot(axis[0], axis[1], axis[2]), 4, 10);
+    g.applyQuaternion(new THREE.Quaternion().setFromUnitVectors(new THREE.Vector3(0, 1, 0), new THREE.Vector3(...axis).normalize()));
+    g.translate((s.from[0] + s.to[0]) / 2 - origin[0], (s.from[1] + s.to[1]) / 2 - origin[1], (s.from[2] + s.to[2]) / 2 - origin[2]);
+  } else if (s.kind === 'sphere') {
+    g = new THREE.SphereGeometry(s.radius, 20, 14);
+    g.translate(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
+  } else {
+    g = new THREE.BoxGeometry(s.halfExtents[0] * 2, s.halfExtents[1] * 2, s.halfExtents[2] * 2);
+    g.translate(s.center[0] - origin[0], s.center[1] - origin[1], s.center[2] - origin[2]);
+  }
+  return g;
+}
