@@ -68,6 +68,8 @@ class StandupApp {
   /** The run so far, as a saved run. */
   private current: (() => RunResult) | null = null;
   private autosaveFailed = false;
+  /** A replay of an earlier generation: its own motions and clock (the run stays paused). */
+  private replaying: { motions: Map<number, RecordedMotion>; time: number; duration: number; generation: number } | null = null;
 
   constructor() {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
@@ -191,6 +193,10 @@ class StandupApp {
       void this.restart();
     });
     document.querySelector('#save-run')!.addEventListener('click', () => this.saveRun());
+    document.querySelector('#table2 tbody')!.addEventListener('click', (e) => {
+      const row = (e.target as HTMLElement).closest('tr');
+      if (row?.dataset.generation) void this.replay(Number(row.dataset.generation));
+    });
     const loader = document.querySelector('#load-run') as HTMLInputElement;
     loader.addEventListener('change', () => {
       const file = loader.files?.[0];
@@ -210,6 +216,30 @@ class StandupApp {
     });
     document.querySelector('#download-bvh')!.addEventListener('click', () => void this.download('bvh'));
     document.querySelector('#download-glb')!.addEventListener('click', () => void this.download('glb'));
+  }
+
+  /**
+   * Replays generation g exactly: every skeleton's genome of that generation is simulated again
+   * (an evaluation is deterministic) and played back; the run pauses meanwhile.
+   */
+  private async replay(g: number): Promise<void> {
+    const result = this.current?.();
+    const genomes = result?.genomes[g - 1];
+    if (!genomes) return;
+    this.pause();
+    const runId = this.runId;
+    this.ui.status.textContent = `Simulating generation ${g} again for its replay…`;
+    const motions = new Map<number, RecordedMotion>();
+    for (let i = 0; i < genomes.length; i++) {
+      const { motion } = await this.evaluator.record(genomes[i]!, FRAME_STRIDE);
+      if (runId !== this.runId) return;
+      motions.set(i, motion);
+    }
+    let frames = 0;
+    for (const m of motions.values()) frames = Math.max(frames, m.frameCount);
+    this.replaying = { motions, time: 0, duration: frames * FRAME_SECONDS, generation: g };
+    document.body.dataset.replay = String(g);
+    this.ui.status.textContent = `Replaying generation ${g} (paused run: Resume to go on)`;
   }
 
   private setPicked(index: number | null): void {
@@ -281,6 +311,8 @@ class StandupApp {
     this.records = [];
     this.genomes = [];
     this.current = null;
+    this.replaying = null;
+    delete document.body.dataset.replay;
     this.setPicked(null);
     this.paused = false;
     this.stepping = false;
@@ -398,6 +430,17 @@ class StandupApp {
       const pose = introPose(Math.min(this.intro.time, INTRO_SECONDS));
       for (let i = 0; i < this.settings.run.populationSize; i++) this.view.setPose(i, pose);
       if (this.intro.time >= INTRO_SECONDS) this.intro.done();
+    } else if (this.replaying) {
+      const r = this.replaying;
+      // "Skip to result" has no real-time pace: its replays play at 16×.
+      r.time += dt * (this.settings.speed === 'skip' ? 16 : this.speedFactor());
+      this.drawPlayback(Math.min(r.time, r.duration), r.motions);
+      if (r.time >= r.duration + 1) {
+        this.replaying = null;
+        delete document.body.dataset.replay;
+        this.finals.forEach((f, i) => f && this.view.setPose(i, f));
+        this.updateStatus();
+      }
     } else if (this.playback) {
       if (!this.paused) this.playback.time += dt * this.speedFactor();
       this.drawPlayback(this.playback.time);
@@ -412,10 +455,10 @@ class StandupApp {
   }
 
   /** Every skeleton at simulated time t of its last motion, interpolated between frames. */
-  private drawPlayback(t: number): void {
+  private drawPlayback(t: number, motions: ReadonlyMap<number, RecordedMotion> = this.evaluator.motions): void {
     const floatsPerFrame = BODY_BONES.length * FLOATS_PER_BODY;
     for (let i = 0; i < this.settings.run.populationSize; i++) {
-      const motion = this.evaluator.motions.get(i);
+      const motion = motions.get(i);
       if (!motion || motion.frameCount === 0) {
         const final = this.finals[i];
         if (final) this.view.setPose(i, final);

@@ -206,6 +206,11 @@ describe('the live demo', () => {
     await fresh.waitForFunction(() => document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro');
     expect(await rows(fresh)).toEqual(table);
     expect(await fresh.locator('input[name=seed]').inputValue()).toBe('6');
+    // Replay generation 1 of the loaded run: re-simulated and played back, then the poses return.
+    await fresh.locator('#table2 tbody tr[data-generation="1"]').click();
+    await fresh.waitForFunction(() => document.body.dataset.replay === '1', null, { timeout: 60_000 });
+    await fresh.waitForFunction(() => document.body.dataset.replay === undefined, null, { timeout: 60_000 });
+    expect(await rows(fresh)).toEqual(table);
     await page.context().close();
     await fresh.context().close();
   });
