@@ -1,7 +1,7 @@
 /** A worker_threads worker of the Node evaluator pool: evaluates the genomes it is sent. */
 import { parentPort, workerData } from 'node:worker_threads';
 import { loadRapier } from '../physics/rapier';
-import { evaluateGenome, settleSeatedStart } from '../physics/evaluate';
+import { evaluateGenome, settleSeatedStart, toOutcome } from '../physics/evaluate';
 import type { PoolJob, PoolReply, PoolSetup } from './nodePool';
 
 const setup = workerData as PoolSetup;
@@ -15,7 +15,7 @@ loadRapier().then((rapier) => {
       id: job.id,
       index: job.index,
       steps: r.steps,
-      outcome: { fitness: r.fitness, status: r.status, seconds: r.seconds, bodies: r.bodies },
+      outcome: toOutcome(r),
     };
     port.postMessage(reply);
   });

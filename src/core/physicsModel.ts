@@ -65,4 +65,3 @@ export const PHYSICS = {
   settleSeconds: 4,
 } as const;
 
-export type PhysicsModel = typeof PHYSICS;

@@ -13,6 +13,7 @@ import { burstSchedule } from '../core/genome';
 import type { FitnessBoxes, FitnessTerms } from '../core/fitness';
 import { WORST_FITNESS, boxesForSeat, fitness, fitnessPoints } from '../core/fitness';
 import { quatAngleBetween } from '../core/math';
+import type { EvaluationOutcome } from '../core/run';
 
 export type { Propagation };
 
@@ -28,6 +29,11 @@ export interface EvaluationResult {
   readonly seconds: number;
   /** Body transforms at the end of the evaluation, in BODY_BONES order. */
   readonly bodies: BodyPose[];
+}
+
+/** What the evolution loop keeps of an evaluation (drops the step count). */
+export function toOutcome(r: EvaluationResult): EvaluationOutcome {
+  return { fitness: r.fitness, status: r.status, seconds: r.seconds, bodies: r.bodies };
 }
 
 /** Called after every physics step with the step index, for recording or drawing. */

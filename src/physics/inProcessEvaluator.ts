@@ -5,7 +5,7 @@ import type { Propagation } from '../core/settings';
 import type { Rapier } from './rapier';
 import { loadRapier } from './rapier';
 import type { StartState } from './evaluate';
-import { evaluateGenome, settleSeatedStart } from './evaluate';
+import { evaluateGenome, settleSeatedStart, toOutcome } from './evaluate';
 
 export class InProcessEvaluator implements Evaluator {
   private readonly rapier: Rapier;
@@ -31,7 +31,7 @@ export class InProcessEvaluator implements Evaluator {
     return requests.map((r) => {
       const result = evaluateGenome(this.rapier, this.start, r.genome, { burst: this.burst, propagation: this.propagation });
       this.steps += result.steps;
-      return { fitness: result.fitness, status: result.status, seconds: result.seconds, bodies: result.bodies };
+      return toOutcome(result);
     });
   }
 }

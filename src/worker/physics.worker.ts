@@ -2,7 +2,7 @@
 /** Physics worker: one Rapier world per skeleton evaluation, results and frames back to the page. */
 import { loadRapier } from '../physics/rapier';
 import type { StartState } from '../physics/evaluate';
-import { evaluateGenome, settleSeatedStart } from '../physics/evaluate';
+import { evaluateGenome, settleSeatedStart, toOutcome } from '../physics/evaluate';
 import type { Rapier } from '../physics/rapier';
 import { BODY_BONES } from '../core/skeleton';
 import type { EvaluateRequest, FromWorker, ToWorker } from './protocol';
@@ -54,7 +54,7 @@ function evaluate(req: EvaluateRequest, rapier: Rapier, start: StartState): void
         token: req.token,
         request: req.request,
         index: job.index,
-        outcome: { fitness: outcome.fitness, status: outcome.status, seconds: outcome.seconds, bodies: outcome.bodies },
+        outcome: toOutcome(outcome),
         frames,
         frameCount,
       },
