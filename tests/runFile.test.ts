@@ -9,6 +9,7 @@ import { burstForSettings, runEvolution } from '../src/core/run';
 import { RunFileError, parseRunFile } from '../src/core/runFile';
 import { DEFAULT_SETTINGS } from '../src/core/settings';
 import { InProcessEvaluator } from '../src/physics/inProcessEvaluator';
+import { MALFORMED_RUN_FILES } from './malformedRunFiles';
 
 const run = promisify(execFile);
 const settings = { ...DEFAULT_SETTINGS, seed: 9, populationSize: 3, maxGenerations: 4 };
@@ -35,25 +36,10 @@ describe('saved runs', () => {
     f(o);
     return JSON.stringify(o);
   };
-  const cases: [string, () => string, RegExp][] = [
-    ['not JSON', () => 'hello', /not valid JSON/],
-    ['truncated', () => partText.slice(0, partText.length / 2), /not valid JSON.*truncated/],
-    ['an array', () => '[1,2,3]', /file: expected an object/],
-    ['a foreign JSON file', () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }), /formatVersion: missing: this is not a stand-up run file/],
-    ['a future version', () => mutate((o) => (o.formatVersion = 2)), /formatVersion: version 2 is newer/],
-    ['a negative σ', () => mutate((o) => (o.settings.sigma = -1)), /settings\.sigma: sigma: must be between 0 and 1/],
-    ['a population that disagrees with its fitness arrays', () => mutate((o) => (o.history[0].fitness = [1, 2])), /history\[0\]\.fitness: expected 3 entries/],
-    ['a gap in the generations', () => mutate((o) => (o.history[1].generation = 5)), /history\[1\]\.generation: expected an integer from 2 to 2/],
-    ['a genome of the wrong length', () => mutate((o) => o.genomes[0][1].pop()), /genomes\[0\]\[1\]: expected \d+ entries/],
-    ['a text where a gene belongs', () => mutate((o) => (o.checkpoint.strategy.population[0][3] = 'x')), /checkpoint\.strategy\.population\[0\]\[3\]: expected a finite number/],
-    ['a missing checkpoint', () => mutate((o) => delete o.checkpoint), /checkpoint: expected an object/],
-    ['a body without rotation', () => mutate((o) => delete o.checkpoint.outcomes[2].bodies[4].rotation), /checkpoint\.outcomes\[2\]\.bodies\[4\]\.rotation: expected an array/],
-    ['an unknown status', () => mutate((o) => (o.checkpoint.outcomes[0].status = 'asleep')), /checkpoint\.outcomes\[0\]\.status: unknown status/],
-    ['a seed that differs from its settings', () => mutate((o) => (o.seed = 10)), /seed: differs from settings\.seed/],
-  ];
-  it.each(cases)('rejects %s with a message naming what is wrong', (_, make, message) => {
-    expect(() => parseRunFile(make())).toThrowError(RunFileError);
-    expect(() => parseRunFile(make())).toThrowError(message);
+  it('has at least ten malformed files to try', () => expect(MALFORMED_RUN_FILES.length).toBeGreaterThanOrEqual(10));
+  it.each(MALFORMED_RUN_FILES)('rejects $name with a message naming what is wrong', ({ make, message }) => {
+    expect(() => parseRunFile(make(partText))).toThrowError(RunFileError);
+    expect(() => parseRunFile(make(partText))).toThrowError(message);
   });
 
   it('npm run evolve -- --resume names the problem of a bad file and exits 2, writing nothing', async () => {

@@ -69,7 +69,16 @@ class StandupApp {
   private current: (() => RunResult) | null = null;
   private autosaveFailed = false;
   /** A replay of an earlier generation: its own motions and clock (the run stays paused). */
-  private replaying: { motions: Map<number, RecordedMotion>; time: number; duration: number; generation: number } | null = null;
+  private replaying: {
+    motions: Map<number, RecordedMotion>;
+    time: number;
+    duration: number;
+    generation: number;
+    /** The one skeleton (0-based) replayed alone, or null for the whole generation. */
+    skeleton: number | null;
+  } | null = null;
+  /** The last replay: which generation and skeleton, and the Ψ each re-simulation gave (automation). */
+  private lastReplay: { generation: number; skeleton: number | null; fitness: Record<number, number> } | null = null;
 
   constructor() {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
@@ -214,32 +223,57 @@ class StandupApp {
       }
       down = null;
     });
+    document.querySelector('#replay-skeleton')!.addEventListener('click', () => this.replayPicked());
     document.querySelector('#download-bvh')!.addEventListener('click', () => void this.download('bvh'));
     document.querySelector('#download-glb')!.addEventListener('click', () => void this.download('glb'));
   }
 
   /**
-   * Replays generation g exactly: every skeleton's genome of that generation is simulated again
-   * (an evaluation is deterministic) and played back; the run pauses meanwhile.
+   * Replays generation g exactly: the genomes of that generation (every skeleton's, or only
+   * skeleton `only`, 0-based, shown alone) are simulated again, an evaluation being
+   * deterministic, and played back; the run pauses meanwhile.
    */
-  private async replay(g: number): Promise<void> {
+  private async replay(g: number, only: number | null = null): Promise<void> {
     const result = this.current?.();
     const genomes = result?.genomes[g - 1];
-    if (!genomes) return;
+    if (!genomes || (only !== null && !genomes[only])) return;
     this.pause();
     const runId = this.runId;
-    this.ui.status.textContent = `Simulating generation ${g} again for its replay…`;
+    const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
+    this.ui.status.textContent = `Simulating ${what} again for its replay…`;
     const motions = new Map<number, RecordedMotion>();
-    for (let i = 0; i < genomes.length; i++) {
-      const { motion } = await this.evaluator.record(genomes[i]!, FRAME_STRIDE);
+    const fitness: Record<number, number> = {};
+    for (const i of only === null ? genomes.map((_, k) => k) : [only]) {
+      const { outcome, motion } = await this.evaluator.record(genomes[i]!, FRAME_STRIDE);
       if (runId !== this.runId) return;
       motions.set(i, motion);
+      fitness[i + 1] = outcome.fitness;
     }
     let frames = 0;
     for (const m of motions.values()) frames = Math.max(frames, m.frameCount);
-    this.replaying = { motions, time: 0, duration: frames * FRAME_SECONDS, generation: g };
-    document.body.dataset.replay = String(g);
-    this.ui.status.textContent = `Replaying generation ${g} (paused run: Resume to go on)`;
+    this.view.setSolo(only);
+    this.replaying = { motions, time: 0, duration: frames * FRAME_SECONDS, generation: g, skeleton: only };
+    this.lastReplay = { generation: g, skeleton: only, fitness };
+    document.body.dataset.replay = only === null ? String(g) : `${g}:${only + 1}`;
+    this.ui.status.textContent = `Replaying ${what}${only === null ? '' : ' alone'} (paused run: Resume to go on)`;
+  }
+
+  /** Replays the picked skeleton (else the best) of the generation last replayed, else the latest. */
+  private replayPicked(): void {
+    const g = this.lastReplay?.generation ?? this.records.length;
+    const record = this.records[g - 1];
+    if (!record) {
+      this.ui.showMessage('Replay: no generation has finished yet.');
+      return;
+    }
+    void this.replay(g, this.picked ?? record.best - 1);
+  }
+
+  /** Ends a replay: every skeleton shown again at its pose in the run. */
+  private endReplay(): void {
+    this.replaying = null;
+    this.view.setSolo(null);
+    delete document.body.dataset.replay;
   }
 
   private setPicked(index: number | null): void {
@@ -311,8 +345,8 @@ class StandupApp {
     this.records = [];
     this.genomes = [];
     this.current = null;
-    this.replaying = null;
-    delete document.body.dataset.replay;
+    this.endReplay();
+    this.lastReplay = null;
     this.setPicked(null);
     this.paused = false;
     this.stepping = false;
@@ -436,8 +470,7 @@ class StandupApp {
       r.time += dt * (this.settings.speed === 'skip' ? 16 : this.speedFactor());
       this.drawPlayback(Math.min(r.time, r.duration), r.motions);
       if (r.time >= r.duration + 1) {
-        this.replaying = null;
-        delete document.body.dataset.replay;
+        this.endReplay();
         this.finals.forEach((f, i) => f && this.view.setPose(i, f));
         this.updateStatus();
       }
@@ -497,6 +530,9 @@ class StandupApp {
       workers: () => this.evaluator.size,
       autosaveBytes: () => localStorage.getItem(AUTOSAVE_KEY)?.length ?? 0,
       pick: (index: number | null) => this.setPicked(index),
+      lastReplay: () => this.lastReplay,
+      shown: () => Array.from({ length: this.settings.run.populationSize }, (_, i) => this.view.isShown(i)),
+      engineHeapBytes: () => this.evaluator.engineHeapBytes(),
       renderInfo: () => ({ calls: this.view.renderer.info.render.calls, triangles: this.view.renderer.info.render.triangles }),
     };
   }

@@ -79,6 +79,8 @@ function boxRow(box: { min: readonly number[]; max: readonly number[] }, offsets
   return lines;
 }
 
+const HIDDEN_SCALE = new THREE.Vector3(0, 0, 0);
+
 /** Size (m) of one skeleton number on screen: it always faces the camera. */
 const LABEL_WIDTH = 0.5;
 const LABEL_HEIGHT = 0.25;
@@ -197,6 +199,8 @@ export class StandupView {
   private readonly position = new THREE.Vector3();
   private readonly quaternion = new THREE.Quaternion();
   private readonly unit = new THREE.Vector3(1, 1, 1);
+  /** The one skeleton shown during a replay of it alone, or null: every skeleton shown. */
+  private solo: number | null = null;
 
   constructor(container: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -332,11 +336,12 @@ export class StandupView {
     const offset = this.offsets[index];
     if (!offset) return;
     const list = bodies instanceof Map ? BODY_BONES.map((n) => (bodies as ReadonlyMap<BoneName, BodyPose>).get(n)!) : (bodies as readonly BodyPose[]);
+    const shown = this.isShown(index);
     BODY_BONES.forEach((name, k) => {
       const p = list[k]!;
       this.position.set(p.position[0] + offset.x, p.position[1], p.position[2] + offset.z);
       this.quaternion.set(p.rotation[0], p.rotation[1], p.rotation[2], p.rotation[3]);
-      this.matrix.compose(this.position, this.quaternion, this.unit);
+      this.matrix.compose(this.position, this.quaternion, shown ? this.unit : HIDDEN_SCALE);
       const mesh = this.bodyMeshes.get(name)!;
       mesh.setMatrixAt(index, this.matrix);
       mesh.instanceMatrix.needsUpdate = true;
@@ -358,6 +363,18 @@ export class StandupView {
       });
     }
     this.heads[index]!.set(pts.headCenter[0] + offset.x, pts.headCenter[1], pts.headCenter[2] + offset.z);
+  }
+
+  /**
+   * Shows only skeleton `index` (0-based), or every skeleton again for null: the others are
+   * drawn at zero scale, so the instanced meshes keep one draw call each.
+   */
+  setSolo(index: number | null): void {
+    this.solo = index;
+  }
+
+  isShown(index: number): boolean {
+    return this.solo === null || this.solo === index;
   }
 
   /** The skeleton (0-based) under a point of the canvas, or null. */

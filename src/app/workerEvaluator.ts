@@ -41,6 +41,8 @@ interface Slot {
   ready: Promise<StartInfo>;
   /** The job this worker is simulating and the request id it was sent with. */
   job: { job: Job; request: number } | null;
+  /** The worker's Rapier WASM heap (bytes) as of its last finished request. */
+  engineBytes: number | null;
 }
 
 export class WorkerEvaluator implements Evaluator {
@@ -67,7 +69,7 @@ export class WorkerEvaluator implements Evaluator {
   private spawn(): Slot {
     const worker = new Worker(new URL('../worker/physics.worker.ts', import.meta.url), { type: 'module' });
     let resolveReady!: (s: StartInfo) => void;
-    const slot: Slot = { worker, ready: new Promise<StartInfo>((r) => (resolveReady = r)), job: null };
+    const slot: Slot = { worker, ready: new Promise<StartInfo>((r) => (resolveReady = r)), job: null, engineBytes: null };
     worker.onmessage = (event: MessageEvent<FromWorker>) => {
       const msg = event.data;
       if (msg.type === 'ready') resolveReady({ startBodies: msg.startBodies, boxes: msg.boxes });
@@ -99,6 +101,7 @@ export class WorkerEvaluator implements Evaluator {
         return;
       }
       case 'done': {
+        slot.engineBytes = msg.engineBytes;
         if (msg.token !== this.token || slot.job?.request !== msg.request) return;
         slot.job = null;
         this.dispatch();
@@ -160,6 +163,11 @@ export class WorkerEvaluator implements Evaluator {
     if (slot.job && this.batch) this.batch.queue.unshift(slot.job.job);
     this.onWorkerLost(reason);
     this.dispatch();
+  }
+
+  /** Each worker's Rapier WASM heap in bytes (null until it has finished a request). */
+  engineHeapBytes(): (number | null)[] {
+    return this.slots.map((s) => s.engineBytes);
   }
 
   /** Test hook: terminate a worker as if it had been killed. */

@@ -1,7 +1,8 @@
 /**
- * `npm run bench [-- --json] [-- --skip-run]`
+ * `npm run bench [-- --json] [-- --skip-run] [-- --memory-generations N]`
  * Skeleton-steps per second of the project's evaluator and of a bare Rapier loop stepping the
- * same skeleton world, their ratio, and the wall time of one default evolution run.
+ * same skeleton world, their ratio, the pool speedup, the median wall time of the default run and,
+ * on request, the live-memory growth of a long run.
  */
 import { loadRapier } from '../physics/rapier';
 import { evaluateGenome, settleSeatedStart } from '../physics/evaluate';
@@ -29,6 +30,15 @@ const EXTRA: OptionSpec[] = [
     description: 'also run this many generations (2 skeletons, one replaced a generation, in-process) and report the memory growth from generation 10 (default 0: skipped)',
   },
 ];
+/** The default run is timed this many times; the median is reported. */
+const DEFAULT_RUN_REPEATS = 5;
+/**
+ * The long-run workload: 2 skeletons, the worse replaced by a mutated clone of the better every
+ * generation (one evaluation a generation), a small σ; a standing pair is scored as not quite 0 so
+ * the run never ends early and every generation simulates one new skeleton.
+ */
+const MEMORY_RUN = { populationSize: 2, replace: 1 as const, sigma: 0.02, seed: 8 };
+
 const USAGE = `usage: npm run bench -- [options]\n${describeOptions([], EXTRA)}`;
 
 runMain(USAGE, async () => {
@@ -79,40 +89,25 @@ runMain(USAGE, async () => {
     poolSpeedup = singleSeconds / poolSeconds;
   }
 
+  // The default run, timed DEFAULT_RUN_REPEATS times on the pool; the median is the figure.
   let defaultRunSeconds: number | null = null;
   let defaultRunGenerations: number | null = null;
+  const defaultRunTimes: number[] = [];
   if (!args.switches.has('skip-run')) {
     const { evaluator, close } = await createCliEvaluator(workers, setup);
     await evaluator.evaluate([]);
-    t0 = performance.now();
-    const result = await runEvolution(DEFAULT_SETTINGS, evaluator);
-    defaultRunSeconds = (performance.now() - t0) / 1000;
-    defaultRunGenerations = result.generations;
+    for (let k = 0; k < DEFAULT_RUN_REPEATS; k++) {
+      t0 = performance.now();
+      const result = await runEvolution(DEFAULT_SETTINGS, evaluator);
+      defaultRunTimes.push((performance.now() - t0) / 1000);
+      defaultRunGenerations = result.generations;
+    }
     await close();
-  }
-  // Long-run memory: resident memory at generation 10 against the last generation.
-  let memoryGrowthMB: number | null = null;
-  const memoryGenerations = Number(args.values.get('memory-generations') ?? 0);
-  if (memoryGenerations > 10) {
-    const settings = { ...DEFAULT_SETTINGS, populationSize: 2, replace: 1 as const, maxGenerations: memoryGenerations, seed: 8 };
-    const evaluator = await InProcessEvaluator.create(burstForSettings(settings), settings.propagation);
-    const rss = () => {
-      (globalThis as { gc?: () => void }).gc?.();
-      return process.memoryUsage().rss / 1048576;
-    };
-    let atTen = 0;
-    // A standing pair would end the run early: keep replacing by scoring standing as not quite 0.
-    const result = await runEvolution(settings, {
-      evaluate: async (requests) => (await evaluator.evaluate(requests)).map((o) => ({ ...o, fitness: o.fitness === 0 ? 1e-9 : o.fitness })),
-    }, {
-      onGeneration: ({ record }) => {
-        if (record.generation === 10) atTen = rss();
-      },
-    });
-    memoryGrowthMB = rss() - atTen;
-    if (result.generations !== memoryGenerations) throw new Error('the memory run stopped early');
+    defaultRunSeconds = median(defaultRunTimes);
   }
 
+  const memoryGenerations = Number(args.values.get('memory-generations') ?? 0);
+  const memory = memoryGenerations > 10 ? await longRunMemory(memoryGenerations, workers) : null;
   const figures = {
     evaluatorStepsPerSecond: Math.round(evaluatorStepsPerSecond),
     bareStepsPerSecond: Math.round(bareStepsPerSecond),
@@ -121,8 +116,10 @@ runMain(USAGE, async () => {
     defaultRunGenerations,
     workers,
     poolSpeedup: poolSpeedup === null ? null : Number(poolSpeedup.toFixed(2)),
-    memoryGrowthMB: memoryGrowthMB === null ? null : Number(memoryGrowthMB.toFixed(1)),
-    memoryGenerations: memoryGrowthMB === null ? null : memoryGenerations,
+    defaultRunTimes: defaultRunTimes.map((t) => Number(t.toFixed(2))),
+    memoryGrowthMB: memory === null ? null : Number(memory.growthMB.toFixed(2)),
+    memoryGenerations: memory === null ? null : memoryGenerations,
+    memory,
   };
   if (args.switches.has('json')) {
     console.log(JSON.stringify(figures));
@@ -131,11 +128,75 @@ runMain(USAGE, async () => {
   console.log(`evaluator: ${figures.evaluatorStepsPerSecond} skeleton-steps/s (${steps} steps, ${evaluations} evaluations)`);
   console.log(`bare Rapier loop, same world: ${figures.bareStepsPerSecond} skeleton-steps/s`);
   console.log(`ratio evaluator / bare: ${figures.ratio}`);
-  if (memoryGrowthMB !== null) console.log(`memory after ${memoryGenerations} generations against after 10: ${figures.memoryGrowthMB} MB`);
+  if (memory !== null) {
+    console.log(
+      `memory after ${memoryGenerations} generations against after 10 (live: V8 heaps of the main thread and ${workers} worker(s) + their Rapier WASM heaps): ` +
+        `${figures.memoryGrowthMB} MB (${memory.atTenMB.toFixed(1)} -> ${memory.atEndMB.toFixed(1)} MB; WASM heaps ${memory.engineAtTenMB.toFixed(1)} -> ${memory.engineAtEndMB.toFixed(1)} MB)`,
+    );
+    console.log(
+      `  process resident set: ${memory.rssAtTenMB.toFixed(1)} MB at 10, ${memory.rssAtHundredMB.toFixed(1)} at 100, ${memory.rssAtEndMB.toFixed(1)} at ${memoryGenerations} (JIT code and allocator caches warm up in the first ~100)`,
+    );
+  }
   if (poolSpeedup !== null) console.log(`pool speedup, ${workers} workers against 1, one generation: ${figures.poolSpeedup}`);
   if (defaultRunSeconds !== null) {
     console.log(
-      `default run (seed ${DEFAULT_SETTINGS.seed}, ${DEFAULT_SETTINGS.populationSize} skeletons, ${workers} worker(s)): ${figures.defaultRunSeconds} s, ${defaultRunGenerations} generations`,
+      `default run (seed ${DEFAULT_SETTINGS.seed}, ${DEFAULT_SETTINGS.populationSize} skeletons, ${workers} worker(s)): median ${figures.defaultRunSeconds} s ` +
+        `of ${DEFAULT_RUN_REPEATS} runs (${figures.defaultRunTimes.join(', ')}), ${defaultRunGenerations} generations`,
     );
   }
 });
+
+function median(values: readonly number[]): number {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = Math.floor(sorted.length / 2);
+  return sorted.length % 2 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
+}
+
+interface MemorySample {
+  /** Main-thread V8 heap + every worker's V8 heap + every worker's Rapier WASM heap (MB). */
+  readonly liveMB: number;
+  readonly engineMB: number;
+  readonly rssMB: number;
+}
+
+/**
+ * Runs MEMORY_RUN for `generations` generations on a pool of `workers` threads and samples the
+ * live memory (after garbage collection when node runs with --expose-gc) after generations 10
+ * and 100 and at the end.
+ */
+async function longRunMemory(generations: number, workers: number) {
+  const settings = { ...DEFAULT_SETTINGS, ...MEMORY_RUN, maxGenerations: generations };
+  const pool = NodePoolEvaluator.create(Math.max(1, workers), { burst: burstForSettings(settings), propagation: settings.propagation });
+  const sample = async (): Promise<MemorySample> => {
+    (globalThis as { gc?: () => void }).gc?.();
+    const own = process.memoryUsage();
+    const threads = await pool.memory();
+    const engine = threads.reduce((sum, t) => sum + t.engineBytes, 0);
+    const heaps = threads.reduce((sum, t) => sum + t.heapBytes, 0);
+    return { liveMB: (own.heapUsed + heaps + engine) / 1048576, engineMB: engine / 1048576, rssMB: process.memoryUsage().rss / 1048576 };
+  };
+  const samples = new Map<number, MemorySample>();
+  let evaluated = 0;
+  const result = await runEvolution(settings, {
+    evaluate: async (requests) => {
+      // Called once per generation: `evaluated` generations are complete.
+      if (evaluated === 10 || evaluated === 100) samples.set(evaluated, await sample());
+      evaluated++;
+      return (await pool.evaluate(requests)).map((o) => ({ ...o, fitness: o.fitness === 0 ? 1e-9 : o.fitness }));
+    },
+  });
+  const end = await sample();
+  await pool.close();
+  if (result.generations !== generations) throw new Error(`the memory run stopped after ${result.generations} generations`);
+  const ten = samples.get(10)!;
+  return {
+    growthMB: end.liveMB - ten.liveMB,
+    atTenMB: ten.liveMB,
+    atEndMB: end.liveMB,
+    engineAtTenMB: ten.engineMB,
+    engineAtEndMB: end.engineMB,
+    rssAtTenMB: ten.rssMB,
+    rssAtHundredMB: (samples.get(100) ?? end).rssMB,
+    rssAtEndMB: end.rssMB,
+  };
+}

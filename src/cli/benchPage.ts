@@ -2,7 +2,9 @@
  * `npm run bench:page [-- --population N] [-- --seconds S] [-- --json]`
  * Main-thread cost per frame of the live demo in headless Chromium: serves the built app,
  * lets the skeletons play back in real time and reads Chrome's own counters (script and task
- * time) over the window, with the frames drawn in it.
+ * time) over the window, with the frames drawn in it. With --memory-generations, a long run
+ * instead: the page's JS heap (after a forced garbage collection), its DOM node count and its
+ * workers' Rapier WASM heaps, after generation 10 and at the end.
  */
 import { launch, servePreview } from '../../tests/browser/harness';
 import type { OptionSpec } from './args';
@@ -12,6 +14,11 @@ const EXTRA: OptionSpec[] = [
   { name: 'population', kind: 'value', description: 'skeletons on the page (default 10)' },
   { name: 'seconds', kind: 'value', description: 'measured window in seconds (default 6)' },
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
+  {
+    name: 'memory-generations',
+    kind: 'value',
+    description: `instead, run ${'`'}${memoryQuery('N')}${'`'} for N generations at skip speed and report the page's and workers' memory growth from generation 10`,
+  },
 ];
 const USAGE = `usage: npm run bench:page -- [options]   (run \`npm run build\` first)\n${describeOptions([], EXTRA)}`;
 
@@ -21,6 +28,12 @@ runMain(USAGE, async () => {
   const seconds = Number(args.values.get('seconds') ?? 6);
   if (!Number.isInteger(population) || population < 2) throw new UsageError('--population: expected an integer of 2 or more');
   if (!(seconds > 0)) throw new UsageError('--seconds: expected a positive number');
+  const memoryRaw = args.values.get('memory-generations');
+  if (memoryRaw !== undefined) {
+    const generations = Number(memoryRaw);
+    if (!Number.isInteger(generations) || generations <= 10) throw new UsageError('--memory-generations: expected an integer above 10');
+    return pageMemory(generations, args.switches.has('json'));
+  }
   const served = await servePreview();
   const browser = await launch();
   try {
@@ -65,3 +78,57 @@ runMain(USAGE, async () => {
     await served.stop();
   }
 });
+
+/**
+ * The long-run workload of the page: 2 skeletons, one replaced a generation, a small σ, and a
+ * seed whose pair never stands within 1,000 generations (checked with `npm run evolve` and the
+ * same settings), so every generation simulates one new skeleton.
+ */
+function memoryQuery(generations: string): string {
+  return `?seed=5&population=2&replace=1&sigma=0.01&max-generations=${generations}&speed=skip`;
+}
+
+async function pageMemory(generations: number, json: boolean): Promise<void> {
+  const served = await servePreview();
+  const browser = await launch();
+  try {
+    const page = await browser.newPage({ viewport: { width: 1400, height: 820 } });
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(`${served.url}${memoryQuery(String(generations))}`);
+    const cdp = await page.context().newCDPSession(page);
+    const sample = async () => {
+      await cdp.send('HeapProfiler.collectGarbage');
+      const heap = (await cdp.send('Runtime.getHeapUsage')) as { usedSize: number };
+      const dom = (await cdp.send('Memory.getDOMCounters')) as { nodes: number };
+      const engine = (await page.evaluate('window.standup.engineHeapBytes()')) as (number | null)[];
+      const generation = Number(await page.evaluate('document.body.dataset.generation'));
+      return { generation, jsHeapMB: heap.usedSize / 1048576, domNodes: dom.nodes, engineMB: engine.map((b) => (b ?? 0) / 1048576) };
+    };
+    const hours = 3_600_000;
+    await page.waitForFunction('Number(document.body.dataset.generation) >= 10', null, { timeout: hours, polling: 200 });
+    const atTen = await sample();
+    await page.waitForFunction("document.body.dataset.state !== 'running'", null, { timeout: hours, polling: 1000 });
+    const atEnd = await sample();
+    if (atEnd.generation !== generations) throw new Error(`the page run stopped at generation ${atEnd.generation} (${errors.join('; ') || 'no page error'})`);
+    const sum = (xs: number[]) => xs.reduce((a, b) => a + b, 0);
+    const figures = {
+      generations,
+      jsHeapGrowthMB: Number((atEnd.jsHeapMB - atTen.jsHeapMB).toFixed(2)),
+      engineGrowthMB: Number((sum(atEnd.engineMB) - sum(atTen.engineMB)).toFixed(2)),
+      domNodesAdded: atEnd.domNodes - atTen.domNodes,
+      atTen,
+      atEnd,
+    };
+    if (json) console.log(JSON.stringify(figures));
+    else {
+      console.log(`page, ${generations} generations against ${atTen.generation}:`);
+      console.log(`  main-thread JS heap: ${atTen.jsHeapMB.toFixed(1)} -> ${atEnd.jsHeapMB.toFixed(1)} MB (${figures.jsHeapGrowthMB} MB)`);
+      console.log(`  workers' Rapier WASM heaps: ${atTen.engineMB.map((m) => m.toFixed(1)).join(' + ')} -> ${atEnd.engineMB.map((m) => m.toFixed(1)).join(' + ')} MB (${figures.engineGrowthMB} MB)`);
+      console.log(`  DOM nodes: ${atTen.domNodes} -> ${atEnd.domNodes} (Table 2 keeps one row per generation)`);
+    }
+  } finally {
+    await browser.close();
+    await served.stop();
+  }
+}

@@ -17,17 +17,34 @@ export interface PoolSetup {
 }
 
 export interface PoolJob {
+  readonly type: 'evaluate';
   readonly id: number;
   readonly index: number;
   readonly genome: Genome;
 }
 
 export interface PoolReply {
+  readonly type: 'result';
   readonly id: number;
   readonly index: number;
   readonly steps: number;
   readonly outcome: EvaluationOutcome;
 }
+
+/** Asks a worker for its memory figures (after a garbage collection when node runs with --expose-gc). */
+export interface PoolMemoryRequest {
+  readonly type: 'memory';
+}
+
+/** A worker thread's own memory: its V8 heap in use and its Rapier WASM heap (bytes). */
+export interface WorkerMemory {
+  readonly type: 'memory';
+  readonly heapBytes: number;
+  readonly engineBytes: number;
+}
+
+export type ToPoolWorker = PoolJob | PoolMemoryRequest;
+export type FromPoolWorker = PoolReply | WorkerMemory;
 
 export function defaultWorkerCount(): number {
   return availableParallelism();
@@ -82,10 +99,11 @@ export class NodePoolEvaluator implements Evaluator {
                 return;
               }
               const r = requests[next]!;
-              const job: PoolJob = { id: next++, index: r.index, genome: [...r.genome] };
+              const job: PoolJob = { type: 'evaluate', id: next++, index: r.index, genome: [...r.genome] };
               w.postMessage(job);
             };
-            const onReply = (reply: PoolReply) => {
+            const onReply = (reply: FromPoolWorker) => {
+              if (reply.type !== 'result') return;
               results.set(reply.id, reply.outcome);
               this.steps += reply.steps;
               send();
@@ -97,6 +115,24 @@ export class NodePoolEvaluator implements Evaluator {
       ),
     );
     return requests.map((_, k) => results.get(k)!);
+  }
+
+  /** Every worker's memory figures, in worker order (call between generations). */
+  memory(): Promise<WorkerMemory[]> {
+    return Promise.all(
+      this.workers.map(
+        (w) =>
+          new Promise<WorkerMemory>((resolve) => {
+            const onReply = (reply: FromPoolWorker) => {
+              if (reply.type !== 'memory') return;
+              w.off('message', onReply);
+              resolve(reply);
+            };
+            w.on('message', onReply);
+            w.postMessage({ type: 'memory' } satisfies ToPoolWorker);
+          }),
+      ),
+    );
   }
 
   async close(): Promise<void> {

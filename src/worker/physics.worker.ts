@@ -1,6 +1,6 @@
 /// <reference lib="webworker" />
 /** Physics worker: one Rapier world per skeleton evaluation, results and frames back to the page. */
-import { loadRapier } from '../physics/rapier';
+import { engineHeapBytes, loadRapier } from '../physics/rapier';
 import type { StartState } from '../physics/evaluate';
 import { evaluateGenome, settleSeatedStart, toOutcome } from '../physics/evaluate';
 import type { Rapier } from '../physics/rapier';
@@ -61,7 +61,7 @@ function evaluate(req: EvaluateRequest, rapier: Rapier, start: StartState): void
       [frames.buffer],
     );
   }
-  post({ type: 'done', token: req.token, request: req.request });
+  post({ type: 'done', token: req.token, request: req.request, engineBytes: engineHeapBytes() });
 }
 
 scope.onmessage = (event: MessageEvent<ToWorker>) => {

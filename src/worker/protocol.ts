@@ -54,6 +54,8 @@ export interface DoneReply {
   readonly type: 'done';
   readonly token: number;
   readonly request: number;
+  /** Size (bytes) of the worker's Rapier WASM heap after the request (watches for growth). */
+  readonly engineBytes: number | null;
 }
 
 export interface ErrorReply {

@@ -9,6 +9,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { BONE_NAMES } from '../../src/core/skeleton';
 import { parseRunFile } from '../../src/core/runFile';
+import { MALFORMED_RUN_FILES } from '../malformedRunFiles';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
@@ -180,7 +181,7 @@ describe('the live demo', () => {
     await page.context().close();
   });
 
-  it('saves a run and loads it back; a bad file names what is wrong and leaves the run untouched', async () => {
+  it('saves a run and loads it back; bad files name what is wrong and leave the run untouched; replays a generation and one skeleton', async () => {
     const { page } = await openPage(browser, `${served.url}?seed=6&population=3&max-generations=2&speed=skip`);
     await waitForGeneration(page, 2);
     const [download] = await Promise.all([page.waitForEvent('download'), page.locator('#save-run').click()]);
@@ -188,15 +189,9 @@ describe('the live demo', () => {
     const saved = parseRunFile(text);
     expect(saved.history).toHaveLength(2);
     const table = await rows(page);
-    const bad: [string, string, RegExp][] = [
-      ['empty.json', '', /not valid JSON/],
-      ['truncated.json', text.slice(0, 200), /not valid JSON/],
-      ['foreign.json', JSON.stringify({ hello: 'world' }), /formatVersion: missing/],
-      ['future.json', text.replace('"formatVersion":1', '"formatVersion":3'), /version 3 is newer/],
-      ['corrupt.json', text.replace(/"sigma":[0-9.]+/, '"sigma":"lots"'), /settings\.sigma/],
-    ];
-    for (const [name, content, message] of bad) {
-      await page.setInputFiles('#load-run', { name, mimeType: 'application/json', buffer: Buffer.from(content) });
+    for (const [k, { make, message }] of MALFORMED_RUN_FILES.entries()) {
+      const name = `malformed-${k + 1}.json`;
+      await page.setInputFiles('#load-run', { name, mimeType: 'application/json', buffer: Buffer.from(make(text)) });
       await expect.poll(() => page.locator('#messages').textContent()).toMatch(message);
       expect(await page.locator('#messages').textContent()).toContain(`${name} was not loaded`);
       expect(await rows(page)).toEqual(table);
@@ -209,8 +204,19 @@ describe('the live demo', () => {
     // Replay generation 1 of the loaded run: re-simulated and played back, then the poses return.
     await fresh.locator('#table2 tbody tr[data-generation="1"]').click();
     await fresh.waitForFunction(() => document.body.dataset.replay === '1', null, { timeout: 60_000 });
+    // The re-simulation gives back every skeleton's Ψ of that generation, exactly.
+    const lastReplay = () => fresh.evaluate(() => (window as unknown as { standup: { lastReplay: () => unknown } }).standup.lastReplay());
+    expect(await lastReplay()).toEqual({ generation: 1, skeleton: null, fitness: { 1: saved.history[0]!.fitness[0], 2: saved.history[0]!.fitness[1], 3: saved.history[0]!.fitness[2] } });
     await fresh.waitForFunction(() => document.body.dataset.replay === undefined, null, { timeout: 60_000 });
     expect(await rows(fresh)).toEqual(table);
+    // Skeleton 3 of that generation alone: the others are hidden while it plays.
+    await fresh.evaluate(() => (window as unknown as { standup: { pick: (i: number) => void } }).standup.pick(2));
+    await fresh.locator('#replay-skeleton').click();
+    await fresh.waitForFunction(() => document.body.dataset.replay === '1:3', null, { timeout: 60_000 });
+    expect(await fresh.evaluate(() => (window as unknown as { standup: { shown: () => boolean[] } }).standup.shown())).toEqual([false, false, true]);
+    expect(await lastReplay()).toEqual({ generation: 1, skeleton: 2, fitness: { 3: saved.history[0]!.fitness[2] } });
+    await fresh.waitForFunction(() => document.body.dataset.replay === undefined, null, { timeout: 60_000 });
+    expect(await fresh.evaluate(() => (window as unknown as { standup: { shown: () => boolean[] } }).standup.shown())).toEqual([true, true, true]);
     await page.context().close();
     await fresh.context().close();
   });

@@ -1,0 +1,51 @@
+/**
+ * Malformed run files, each made from a good one (a saved run of 3 skeletons and at least 2
+ * generations), with the message that must name what is wrong. Node's parser test and the
+ * page's load test both try every one.
+ */
+export interface MalformedRunFile {
+  readonly name: string;
+  readonly make: (good: string) => string;
+  readonly message: RegExp;
+}
+
+const edit = (f: (o: Record<string, any>) => void) => (good: string) => {
+  const o = JSON.parse(good);
+  f(o);
+  return JSON.stringify(o);
+};
+
+export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
+  { name: 'not JSON', make: () => 'hello', message: /not valid JSON/ },
+  { name: 'empty', make: () => '', message: /not valid JSON/ },
+  { name: 'truncated', make: (good) => good.slice(0, good.length / 2), message: /not valid JSON.*truncated/ },
+  { name: 'an array', make: () => '[1,2,3]', message: /file: expected an object/ },
+  {
+    name: 'a foreign JSON file',
+    make: () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }),
+    message: /formatVersion: missing: this is not a stand-up run file/,
+  },
+  { name: 'a future version', make: edit((o) => (o.formatVersion = 2)), message: /formatVersion: version 2 is newer/ },
+  { name: 'a negative σ', make: edit((o) => (o.settings.sigma = -1)), message: /settings\.sigma: sigma: must be between 0 and 1/ },
+  { name: 'a text σ', make: edit((o) => (o.settings.sigma = 'lots')), message: /settings\.sigma/ },
+  {
+    name: 'a population that disagrees with its fitness arrays',
+    make: edit((o) => (o.history[0].fitness = [1, 2])),
+    message: /history\[0\]\.fitness: expected 3 entries/,
+  },
+  { name: 'a gap in the generations', make: edit((o) => (o.history[1].generation = 5)), message: /history\[1\]\.generation: expected an integer from 2 to 2/ },
+  { name: 'a genome of the wrong length', make: edit((o) => o.genomes[0][1].pop()), message: /genomes\[0\]\[1\]: expected \d+ entries/ },
+  {
+    name: 'a text where a gene belongs',
+    make: edit((o) => (o.checkpoint.strategy.population[0][3] = 'x')),
+    message: /checkpoint\.strategy\.population\[0\]\[3\]: expected a finite number/,
+  },
+  { name: 'a missing checkpoint', make: edit((o) => delete o.checkpoint), message: /checkpoint: expected an object/ },
+  {
+    name: 'a body without rotation',
+    make: edit((o) => delete o.checkpoint.outcomes[2].bodies[4].rotation),
+    message: /checkpoint\.outcomes\[2\]\.bodies\[4\]\.rotation: expected an array/,
+  },
+  { name: 'an unknown status', make: edit((o) => (o.checkpoint.outcomes[0].status = 'asleep')), message: /checkpoint\.outcomes\[0\]\.status: unknown status/ },
+  { name: 'a seed that differs from its settings', make: edit((o) => (o.seed = 10)), message: /seed: differs from settings\.seed/ },
+];
