@@ -1,6 +1,7 @@
 /**
- * glTF round trip: three's GLTFLoader reads the exported .glb back, and every bone node's world
- * position at sampled frames matches the recorded simulation within 1 cm.
+ * glTF round trip: three's GLTFLoader reads the exported .glb back, and at sampled frames every
+ * bone joint's world position, and a vertex of every bone's part of the skinned mesh, match the
+ * recorded simulation within 1 cm.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import * as THREE from 'three';
@@ -12,7 +13,7 @@ import { recordMotion } from '../src/physics/record';
 import { jointPositions } from '../src/core/bvh';
 import type { Motion } from '../src/core/bvh';
 import { DEFAULT_BURST, genesPerBone, zeroGenome } from '../src/core/genome';
-import { ACTIVE_BONES, BONE_NAMES } from '../src/core/skeleton';
+import { ACTIVE_BONES, BONE_NAMES, boneWorldPoint } from '../src/core/skeleton';
 import { writeGlb } from '../src/export/glb';
 
 let motion: Motion;
@@ -35,6 +36,21 @@ describe('binary glTF export', () => {
     const nodes = new Map<string, THREE.Object3D>();
     gltf.scene.traverse((o) => nodes.set(o.name, o));
     for (const name of BONE_NAMES) expect(nodes.has(name)).toBe(true);
+    let skin: THREE.SkinnedMesh | undefined;
+    gltf.scene.traverse((o) => {
+      if ((o as THREE.SkinnedMesh).isSkinnedMesh) skin = o as THREE.SkinnedMesh;
+    });
+    expect(skin).toBeDefined();
+    expect(skin!.skeleton.bones.map((b) => b.name)).toEqual([...BONE_NAMES]);
+    // One vertex of each bone's part of the skin, with its bind (standing reference) position.
+    const joints = skin!.geometry.getAttribute('skinIndex');
+    const probes = BONE_NAMES.map((name, index) => {
+      let vertex = 0;
+      while (joints.getX(vertex) !== index) vertex++;
+      const bind = new THREE.Vector3().fromBufferAttribute(skin!.geometry.getAttribute('position') as THREE.BufferAttribute, vertex);
+      return { name, vertex, bind: bind.toArray() as [number, number, number] };
+    });
+    let worstSkin = 0;
     const mixer = new THREE.AnimationMixer(gltf.scene);
     const action = mixer.clipAction(gltf.animations[0]!);
     action.setLoop(THREE.LoopOnce, 1);
@@ -52,7 +68,16 @@ describe('binary glTF export', () => {
         const e = expected.get(name)!;
         worst = Math.max(worst, Math.hypot(v.x - e[0], v.y - e[1], v.z - e[2]));
       }
+      skin!.skeleton.update(); // the bone matrices a renderer would upload
+      for (const p of probes) {
+        // getVertexPosition applies the skin: the vertex where a renderer would draw it.
+        skin!.getVertexPosition(p.vertex, v).applyMatrix4(skin!.matrixWorld);
+        const e = boneWorldPoint(p.name, motion.frames[f]!, p.bind);
+        worstSkin = Math.max(worstSkin, Math.hypot(v.x - e[0], v.y - e[1], v.z - e[2]));
+      }
     }
+    console.log(`glTF skin: largest vertex error ${(worstSkin * 1000).toFixed(3)} mm`);
+    expect(worstSkin).toBeLessThan(0.01);
     console.log(`glTF round trip: ${glb.byteLength} bytes, largest bone error ${(worst * 1000).toFixed(3)} mm`);
     expect(worst).toBeLessThan(0.01);
   });

@@ -24,9 +24,8 @@ import { writeBvh } from '../core/bvh';
 import { writeGlb } from '../export/glb';
 import type { RunResult } from '../core/run';
 import { RunFileError, parseRunFile } from '../core/runFile';
+import { AutosaveStore } from './autosaveStore';
 
-/** localStorage key of the autosaved run (written after every generation). */
-const AUTOSAVE_KEY = 'standup-evolution:autosave';
 
 type PageState = 'intro' | 'running' | 'paused' | 'solved' | 'error';
 
@@ -68,6 +67,10 @@ class StandupApp {
   /** The run so far, as a saved run. */
   private current: (() => RunResult) | null = null;
   private autosaveFailed = false;
+  /** The run autosaved after every generation (IndexedDB). */
+  private readonly autosave = new AutosaveStore();
+  /** Main-thread time (ms) of serialising the run for the last autosave. */
+  private autosaveSerializeMs = 0;
   /** A replay of an earlier generation: its own motions and clock (the run stays paused). */
   private replaying: {
     motions: Map<number, RecordedMotion>;
@@ -93,15 +96,20 @@ class StandupApp {
     this.bindControls();
     this.exposeForAutomation();
     requestAnimationFrame((t) => this.frame(t));
-    void this.restart(this.autosaved());
+    this.autosave.onError = (message) => {
+      if (!this.autosaveFailed) this.ui.showMessage(`Autosave failed (${message}); save the run by hand.`);
+      this.autosaveFailed = true;
+    };
+    void this.autosaved().then((saved) => this.restart(saved));
   }
 
   /** The autosaved run, if it is a valid run with the settings this page was opened with. */
-  private autosaved(): RunResult | undefined {
+  private async autosaved(): Promise<RunResult | undefined> {
     let text: string | null = null;
     try {
-      text = localStorage.getItem(AUTOSAVE_KEY);
-    } catch {
+      text = await this.autosave.load();
+    } catch (e) {
+      this.ui.showMessage(`The autosaved run could not be read: ${(e as Error).message}`);
       return undefined;
     }
     if (!text) return undefined;
@@ -116,11 +124,7 @@ class StandupApp {
   }
 
   private clearAutosave(): void {
-    try {
-      localStorage.removeItem(AUTOSAVE_KEY);
-    } catch {
-      // storage unavailable: nothing to clear
-    }
+    void this.autosave.clear();
   }
 
   private saveRun(): void {
@@ -436,12 +440,9 @@ class StandupApp {
     this.records.push(event.record);
     this.genomes = event.genomes;
     this.current = event.result;
-    try {
-      localStorage.setItem(AUTOSAVE_KEY, JSON.stringify(event.result()));
-    } catch (e) {
-      if (!this.autosaveFailed) this.ui.showMessage(`Autosave failed (${(e as Error).message}); save the run by hand.`);
-      this.autosaveFailed = true;
-    }
+    const started = performance.now();
+    this.autosave.save(JSON.stringify(event.result()));
+    this.autosaveSerializeMs = performance.now() - started;
     this.ui.addGeneration(event.record);
     this.view.setBalloons(event.record.best - 1, event.record.worst - 1);
     event.outcomes.forEach((o, i) => this.view.setPose(i, o.bodies));
@@ -528,7 +529,10 @@ class StandupApp {
       crashWorker: () => this.evaluator.crash(),
       workerRestarts: () => this.evaluator.restarts,
       workers: () => this.evaluator.size,
-      autosaveBytes: () => localStorage.getItem(AUTOSAVE_KEY)?.length ?? 0,
+      autosave: async () => {
+        await this.autosave.flushed();
+        return { ...this.autosave.stats, serializeMs: this.autosaveSerializeMs };
+      },
       pick: (index: number | null) => this.setPicked(index),
       lastReplay: () => this.lastReplay,
       shown: () => Array.from({ length: this.settings.run.populationSize }, (_, i) => this.view.isShown(i)),

@@ -33,11 +33,12 @@ const EXTRA: OptionSpec[] = [
 /** The default run is timed this many times; the median is reported. */
 const DEFAULT_RUN_REPEATS = 5;
 /**
- * The long-run workload: 2 skeletons, the worse replaced by a mutated clone of the better every
- * generation (one evaluation a generation), a small σ; a standing pair is scored as not quite 0 so
- * the run never ends early and every generation simulates one new skeleton.
+ * The long-run workload, the same as `npm run bench:page -- --memory-generations`: 2 skeletons,
+ * the worse replaced by a mutated clone of the better every generation (one evaluation a
+ * generation), σ 0.01, and a seed whose pair does not stand within 1,000 generations
+ * (`npm run evolve -- --seed 5 --population 2 --replace 1 --sigma 0.01 --max-generations 1000`).
  */
-const MEMORY_RUN = { populationSize: 2, replace: 1 as const, sigma: 0.02, seed: 8 };
+const MEMORY_RUN = { populationSize: 2, replace: 1 as const, sigma: 0.01, seed: 5 };
 
 const USAGE = `usage: npm run bench -- [options]\n${describeOptions([], EXTRA)}`;
 
@@ -182,12 +183,14 @@ async function longRunMemory(generations: number, workers: number) {
       // Called once per generation: `evaluated` generations are complete.
       if (evaluated === 10 || evaluated === 100) samples.set(evaluated, await sample());
       evaluated++;
-      return (await pool.evaluate(requests)).map((o) => ({ ...o, fitness: o.fitness === 0 ? 1e-9 : o.fitness }));
+      return pool.evaluate(requests);
     },
   });
   const end = await sample();
   await pool.close();
-  if (result.generations !== generations) throw new Error(`the memory run stopped after ${result.generations} generations`);
+  if (result.generations !== generations) {
+    throw new Error(`the memory run stood after ${result.generations} generations: choose another MEMORY_RUN seed for ${generations}`);
+  }
   const ten = samples.get(10)!;
   return {
     growthMB: end.liveMB - ten.liveMB,

@@ -168,6 +168,9 @@ describe('the live demo', () => {
     const { page, errors } = await openPage(browser, `${served.url}?seed=4&population=3&max-generations=3&speed=skip`);
     await waitForGeneration(page, 1);
     const before = await rows(page);
+    const stats = (await page.evaluate('window.standup.autosave()')) as { backend: string; bytes: number };
+    expect(stats.backend).toBe('indexeddb');
+    expect(stats.bytes).toBeGreaterThan(1000);
     await page.reload();
     // Right after the reload, before any new generation: the saved Table 2 is back.
     await page.waitForFunction((n) => Number(document.body.dataset.generation) >= n, before.length);
