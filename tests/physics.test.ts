@@ -5,7 +5,7 @@
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
-import { loadRapier } from '../src/physics/rapier';
+import { engineHeapBytes, loadRapier } from '../src/physics/rapier';
 import type { StartState } from '../src/physics/evaluate';
 import { evaluateGenome, settleSeatedStart } from '../src/physics/evaluate';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
@@ -134,6 +134,32 @@ describe('the ragdoll', () => {
       expect(momentum() - before).toBeCloseTo(10, 6);
       sw.free();
     }
+  });
+});
+
+describe('the settled start as a world snapshot', () => {
+  it('restores exactly the world that building one in the settled pose gives, bit for bit, step after step', () => {
+    const restored = SkeletonWorld.restore(rapier, start.snapshot);
+    expect(restored.readPose()).toEqual(start.bodies);
+    const built = SkeletonWorld.create(rapier, start.bodies);
+    for (let i = 0; i < 120; i++) {
+      // The same upward impulses (N s) on both, so the comparison covers motion, joints and contacts.
+      if (i % 6 === 0 && i < 60) for (const w of [restored, built]) w.applyUpwardImpulse('Spine2', 40);
+      restored.step();
+      built.step();
+    }
+    expect(restored.readPose()).toEqual(built.readPose());
+    expect(maxMotion(start.bodies, restored.readPose()).linear).toBeGreaterThan(0.05);
+    restored.free();
+    built.free();
+  });
+
+  it('restores without growing the WASM heap (the restore leak of World.restoreSnapshot is avoided)', () => {
+    for (let i = 0; i < 20; i++) SkeletonWorld.restore(rapier, start.snapshot).free();
+    const before = engineHeapBytes();
+    for (let i = 0; i < 300; i++) SkeletonWorld.restore(rapier, start.snapshot).free();
+    expect(before).toBeGreaterThan(0);
+    expect(engineHeapBytes()).toBe(before);
   });
 });
 

@@ -61,7 +61,7 @@ runMain(USAGE, async () => {
   const perWorld = Math.ceil(steps / evaluations);
   t0 = performance.now();
   for (let i = 0; i < evaluations; i++) {
-    const sw = SkeletonWorld.create(rapier, start.bodies);
+    const sw = SkeletonWorld.restore(rapier, start.snapshot);
     for (let s = 0; s < perWorld; s++) sw.world.step();
     sw.free();
   }
@@ -135,7 +135,7 @@ runMain(USAGE, async () => {
         `${figures.memoryGrowthMB} MB (${memory.atTenMB.toFixed(1)} -> ${memory.atEndMB.toFixed(1)} MB; WASM heaps ${memory.engineAtTenMB.toFixed(1)} -> ${memory.engineAtEndMB.toFixed(1)} MB)`,
     );
     console.log(
-      `  process resident set: ${memory.rssAtTenMB.toFixed(1)} MB at 10, ${memory.rssAtHundredMB.toFixed(1)} at 100, ${memory.rssAtEndMB.toFixed(1)} at ${memoryGenerations} (JIT code and allocator caches warm up in the first ~100)`,
+      `  process resident set: ${memory.rssAtTenMB.toFixed(1)} MB at 10, ${memory.rssAtHundredMB.toFixed(1)} at 100, ${memory.rssAtEndMB.toFixed(1)} at ${memoryGenerations} (for reference: it also holds JIT code and allocator caches)`,
     );
   }
   if (poolSpeedup !== null) console.log(`pool speedup, ${workers} workers against 1, one generation: ${figures.poolSpeedup}`);

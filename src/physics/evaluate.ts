@@ -1,8 +1,10 @@
 /**
- * One evaluation of one genome: restore the settled seated start, fire the bursts of Eq. 1,
- * simulate until every body has been static for 5 s (section 3), then score Ψ (Eqs. 2-4).
+ * One evaluation of one genome: restore the settled seated start (the world itself, from a
+ * snapshot), fire the bursts of Eq. 1, simulate until every body has been static for 5 s
+ * (section 3), then score Ψ (Eqs. 2-4).
  */
 import type { Rapier } from './rapier';
+import type { WorldSnapshot } from './skeletonWorld';
 import { SkeletonWorld } from './skeletonWorld';
 import { PHYSICS } from '../core/physicsModel';
 import type { BodyPose, BoneName } from '../core/skeleton';
@@ -55,6 +57,8 @@ function impulseShares(target: BoneName, propagation: Propagation): ImpulseShare
 /** The settled seated start state, computed once per engine and reused by every evaluation. */
 export interface StartState {
   readonly bodies: ReadonlyMap<BoneName, BodyPose>;
+  /** A world in the settled pose, at rest: every evaluation restores it instead of building one. */
+  readonly snapshot: WorldSnapshot;
   readonly boxes: FitnessBoxes;
   /** Ψ of the seated start (what "not standing at all" scores). */
   readonly seatedFitness: number;
@@ -66,9 +70,14 @@ export function settleSeatedStart(rapier: Rapier): StartState {
   for (let i = 0; i < steps; i++) sw.step();
   const bodies = sw.readPose();
   sw.free();
+  // The start is the settled pose at rest (zero velocities, no contact history): a world built
+  // once in that pose is saved, and every evaluation restores it.
+  const fresh = SkeletonWorld.create(rapier, bodies);
+  const snapshot = fresh.snapshot();
+  fresh.free();
   const hip = fitnessPoints(bodies).hipCenter;
   const boxes = boxesForSeat([hip[0], 0, hip[2]]);
-  return { bodies, boxes, seatedFitness: fitness(bodies, boxes).total };
+  return { bodies, snapshot, boxes, seatedFitness: fitness(bodies, boxes).total };
 }
 
 export interface EvaluateOptions {
@@ -85,7 +94,7 @@ export function evaluateGenome(
   genome: Genome,
   options: EvaluateOptions,
 ): EvaluationResult {
-  const sw = SkeletonWorld.create(rapier, start.bodies);
+  const sw = SkeletonWorld.restore(rapier, start.snapshot);
   try {
     const result = runEvaluation(sw, start, genome, options);
     options.atEnd?.(sw);

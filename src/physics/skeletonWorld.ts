@@ -58,6 +58,22 @@ interface JointRuntime {
   readonly isAnkle: boolean;
 }
 
+/**
+ * A whole world saved as bytes (Rapier's serialisation) with the handles that find the
+ * skeleton's bodies (BODY_BONES order) and joints (ARTICULATED_JOINTS order) in it again.
+ */
+export interface WorldSnapshot {
+  readonly bytes: Uint8Array;
+  readonly bodyHandles: readonly number[];
+  readonly jointHandles: readonly number[];
+}
+
+/**
+ * One deserialisation pipeline per engine, reused by every restore: `World.restoreSnapshot`
+ * makes a new one per call and never frees it (the restore leak in the design notes).
+ */
+let restorePipeline: { rapier: Rapier; pipeline: RAPIER_NS.SerializationPipeline } | null = null;
+
 /** Phases of the muscle model: passive friction, the get-up reflex (tuck, rise), fallen. */
 export type MuscleMode = 'friction' | 'tuck' | 'rise' | 'fallen';
 
@@ -121,7 +137,7 @@ export class SkeletonWorld {
     }
 
     const raw = world.impulseJoints.raw;
-    const joints: JointRuntime[] = [];
+    const handles: number[] = [];
     for (const def of ARTICULATED_JOINTS) {
       const parent = bodies.get(def.parentBody!)!;
       const child = bodies.get(def.child)!;
@@ -134,20 +150,54 @@ export class SkeletonWorld {
         def.kind === 'hinge' ? rapier.JointData.revolute(v1, v2, { x: 1, y: 0, z: 0 }) : rapier.JointData.spherical(v1, v2);
       const joint = world.createImpulseJoint(data, parent, child, true);
       joint.setContactsEnabled(false);
-      const axes: MuscleAxis[] = [];
-      for (let a = 0; a < (def.kind === 'hinge' ? 1 : 3); a++) {
+      for (let a = 0; a < axisCount(def); a++) {
         const [min, max] = def.limits[a]!;
         // Limits given in JointData are ignored by Rapier 0.21: set them on the created joint.
         raw.jointSetLimits(joint.handle, ANG_AXES[a]!, min, max);
         raw.jointConfigureMotorModel(joint.handle, ANG_AXES[a]!, rapier.MotorModel.ForceBased as number);
-        axes.push({ axis: a as 0 | 1 | 2, anchor: 0 });
       }
-      joints.push({ def, handle: joint.handle, parent, child, axes, isAnkle: def.name.endsWith('Ankle') });
+      handles.push(joint.handle);
     }
+    return SkeletonWorld.assemble(world, bodies, handles);
+  }
 
+  /**
+   * A world identical to the one the snapshot was taken of (bodies, velocities, contacts and
+   * solver warm start included), its muscles back to friction anchored at the current pose.
+   */
+  static restore(rapier: Rapier, snapshot: WorldSnapshot): SkeletonWorld {
+    if (restorePipeline?.rapier !== rapier) restorePipeline = { rapier, pipeline: new rapier.SerializationPipeline() };
+    const raw = restorePipeline.pipeline.raw.deserializeAll(snapshot.bytes);
+    if (!raw) throw new Error('the world snapshot could not be deserialised');
+    const world = rapier.World.fromRaw(raw);
+    // fromRaw takes the parts out of the deserialised world but leaves its shell allocated.
+    raw.free();
+    const bodies = new Map<BoneName, RigidBody>();
+    BODY_BONES.forEach((name, k) => bodies.set(name, world.getRigidBody(snapshot.bodyHandles[k]!)));
+    return SkeletonWorld.assemble(world, bodies, snapshot.jointHandles);
+  }
+
+  private static assemble(world: World, bodies: Map<BoneName, RigidBody>, jointHandles: readonly number[]): SkeletonWorld {
+    const joints = ARTICULATED_JOINTS.map((def, k): JointRuntime => ({
+      def,
+      handle: jointHandles[k]!,
+      parent: bodies.get(def.parentBody!)!,
+      child: bodies.get(def.child)!,
+      axes: Array.from({ length: axisCount(def) }, (_, a) => ({ axis: a as 0 | 1 | 2, anchor: 0 })),
+      isAnkle: def.name.endsWith('Ankle'),
+    }));
     const sw = new SkeletonWorld(world, bodies, joints);
     sw.resetFrictionAnchors();
     return sw;
+  }
+
+  /** The whole world as bytes, to be restored any number of times. */
+  snapshot(): WorldSnapshot {
+    return {
+      bytes: this.world.takeSnapshot(),
+      bodyHandles: BODY_BONES.map((name) => this.bodies.get(name)!.handle),
+      jointHandles: this.joints.map((j) => j.handle),
+    };
   }
 
   get muscleMode(): MuscleMode {
@@ -341,6 +391,10 @@ export class SkeletonWorld {
   free(): void {
     this.world.free();
   }
+}
+
+function axisCount(def: JointDef): number {
+  return def.kind === 'hinge' ? 1 : 3;
 }
 
 function toQuat(r: { x: number; y: number; z: number; w: number }): Quat {
