@@ -282,6 +282,7 @@ class StandupApp {
 
   private setPicked(index: number | null): void {
     this.picked = index;
+    this.view.setHighlight(index);
     document.querySelector('#export-target')!.textContent =
       index === null ? 'Skeleton: the best (click a skeleton to pick another)' : `Skeleton ${index + 1} (picked; click another to change)`;
   }

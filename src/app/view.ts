@@ -80,6 +80,9 @@ function boxRow(box: { min: readonly number[]; max: readonly number[] }, offsets
 }
 
 const HIDDEN_SCALE = new THREE.Vector3(0, 0, 0);
+/** Instance colours, multiplied with the bone material's: the picked skeleton turns warm. */
+const UNPICKED_TINT = new THREE.Color(1, 1, 1);
+const PICKED_TINT = new THREE.Color(1, 0.62, 0.38);
 
 /** Size (m) of one skeleton number on screen: it always faces the camera. */
 const LABEL_WIDTH = 0.5;
@@ -280,6 +283,7 @@ export class StandupView {
     this.bodyMeshes = new Map();
     for (const name of BODY_BONES) {
       const mesh = new THREE.InstancedMesh(this.geometries.get(name)!, this.material, count);
+      for (let i = 0; i < count; i++) mesh.setColorAt(i, UNPICKED_TINT);
       mesh.castShadow = true;
       mesh.receiveShadow = true;
       mesh.frustumCulled = false;
@@ -365,6 +369,14 @@ export class StandupView {
     this.heads[index]!.set(pts.headCenter[0] + offset.x, pts.headCenter[1], pts.headCenter[2] + offset.z);
   }
 
+  /** Tints skeleton `index` (0-based), the one the export and replay panel acts on; null: none. */
+  setHighlight(index: number | null): void {
+    for (const mesh of this.bodyMeshes.values()) {
+      for (let i = 0; i < mesh.count; i++) mesh.setColorAt(i, i === index ? PICKED_TINT : UNPICKED_TINT);
+      mesh.instanceColor!.needsUpdate = true;
+    }
+  }
+
   /**
    * Shows only skeleton `index` (0-based), or every skeleton again for null: the others are
    * drawn at zero scale, so the instanced meshes keep one draw call each.
@@ -408,7 +420,8 @@ export class StandupView {
   render(): void {
     const place = (b: THREE.Group, index: number, side: number) => {
       const head = this.heads[index];
-      b.visible = !!head;
+      // A balloon over a skeleton hidden by a solo replay would float over nothing.
+      b.visible = !!head && this.isShown(index);
       // Best and worst can be the same skeleton (all equal): then the two balloons sit side by side.
       if (head) b.position.set(head.x + side * (this.bestIndex === this.worstIndex ? 0.16 : 0), head.y + 0.12, head.z);
     };
