@@ -39,8 +39,9 @@ runMain(USAGE, async () => {
   try {
     const page = await browser.newPage({ viewport: { width: 1400, height: 820 } });
     await page.goto(`${served.url}?population=${population}&seed=1`);
-    // Measure while skeletons move: wait for the first generation's playback to start.
-    await page.waitForFunction("/showing generation/.test(document.querySelector('#status')?.textContent ?? '')", null, { timeout: 120_000 });
+    // Measure while skeletons move: wait for the first generation's playback to start (100
+    // skeletons take a minute or more to simulate on two cores).
+    await page.waitForFunction("/showing generation/.test(document.querySelector('#status')?.textContent ?? '')", null, { timeout: 900_000 });
     const cdp = await page.context().newCDPSession(page);
     await cdp.send('Performance.enable');
     const metrics = async () => {
@@ -98,6 +99,8 @@ async function pageMemory(generations: number, json: boolean): Promise<void> {
     await page.goto(`${served.url}${memoryQuery(String(generations))}`);
     const cdp = await page.context().newCDPSession(page);
     const sample = async () => {
+      // Let the autosave in flight commit first: its run text is not memory the page keeps.
+      await page.evaluate('window.standup.autosave()');
       await cdp.send('HeapProfiler.collectGarbage');
       const heap = (await cdp.send('Runtime.getHeapUsage')) as { usedSize: number };
       const dom = (await cdp.send('Memory.getDOMCounters')) as { nodes: number };
