@@ -58,6 +58,10 @@ runMain(USAGE, async () => {
     })`)) as number;
     const after = await metrics();
     const renderInfo = await page.evaluate('window.standup.renderInfo()');
+    // The autosave of generation 1, once its playback has ended (the cost recurs every
+    // generation, growing with the run).
+    await page.waitForFunction('Number(document.body.dataset.generation) >= 1', null, { timeout: 900_000 });
+    const autosave = (await page.evaluate('window.standup.autosave()')) as { bytes: number; serializeMs: number; writeMs: number; backend: string };
     const scriptMs = ((after.ScriptDuration! - before.ScriptDuration!) * 1000) / frames;
     const taskMs = ((after.TaskDuration! - before.TaskDuration!) * 1000) / frames;
     const figures = {
@@ -67,11 +71,16 @@ runMain(USAGE, async () => {
       scriptMsPerFrame: Number(scriptMs.toFixed(2)),
       taskMsPerFrame: Number(taskMs.toFixed(2)),
       renderInfo,
+      autosave,
     };
     if (args.switches.has('json')) console.log(JSON.stringify(figures));
     else {
       console.log(`${population} skeletons, ${frames} frames in ${seconds} s: ${figures.framesPerSecond} frames/s (software WebGL)`);
       console.log(`main-thread scripting: ${figures.scriptMsPerFrame} ms/frame; all main-thread tasks: ${figures.taskMsPerFrame} ms/frame`);
+      console.log(
+        `autosave after generation 1: ${autosave.bytes} characters, serialised in ${autosave.serializeMs.toFixed(2)} ms on the main thread, ` +
+          `committed to ${autosave.backend} ${autosave.writeMs.toFixed(0)} ms later (asynchronous: the wait includes the frames drawn meanwhile)`,
+      );
       console.log(`draw calls per frame: ${JSON.stringify(renderInfo)}`);
     }
   } finally {
