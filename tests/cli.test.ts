@@ -45,6 +45,13 @@ describe('npm run evolve', () => {
     expect(err.stderr).toMatch(/--population/);
   });
 
+  it('--help prints the options and exits 0 without running', async () => {
+    const { stdout } = await run('npx', ['tsx', 'src/cli/evolve.ts', '--help']);
+    expect(stdout).toMatch(/^usage: npm run evolve/);
+    expect(stdout).toMatch(/--seed X/);
+    expect(stdout).not.toMatch(/standing after/);
+  });
+
   it('prints Table 2 rows and writes the run as JSON', async () => {
     const out = join(mkdtempSync(join(tmpdir(), 'evolve-')), 'run.json');
     const { stdout } = await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', '2', '--population', '2', '--max-generations', '2', '--out', out]);

@@ -75,6 +75,11 @@ export function parseArgs(
 
 /** Runs a CLI main, turning usage errors into a message and exit code 2. */
 export function runMain(usage: string, main: () => Promise<void>): void {
+  const argv = process.argv.slice(2);
+  if (argv.includes('--help') || argv.includes('-h')) {
+    process.stdout.write(`${usage}\n`);
+    return;
+  }
   main().catch((e: unknown) => {
     if (e instanceof UsageError) {
       process.stderr.write(`error: ${e.message}\n\n${usage}\n`);
@@ -97,6 +102,7 @@ export function describeOptions(settingNames: readonly string[], extra: readonly
     if (spec) lines.push(`  --${`${name} X`.padEnd(22)} ${spec.description}`);
   }
   for (const o of extra) lines.push(`  --${(o.kind === 'value' ? `${o.name} X` : o.name).padEnd(22)} ${o.description}`);
+  lines.push(`  --${'help, -h'.padEnd(22)} print this help and exit`);
   return lines.join('\n');
 }
 

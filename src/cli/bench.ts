@@ -23,11 +23,12 @@ const EXTRA: OptionSpec[] = [
   { name: 'evaluations', kind: 'value', description: 'evaluations timed for the steps-per-second figures (default 8)' },
   { name: 'skip-pool', kind: 'switch', description: 'skip the pool speedup (poolSpeedup is null)' },
   { name: 'pool-skeletons', kind: 'value', description: 'skeletons in the generation timed for the pool speedup (default 100)' },
-  { name: 'workers', kind: 'value', description: 'pool size for the speedup and the default run (default: the number of cores)' },
+  { name: 'workers', kind: 'value', description: 'pool size for the speedup, the default run and the memory run (default: the number of cores)' },
   {
     name: 'memory-generations',
     kind: 'value',
-    description: 'also run this many generations (2 skeletons, one replaced a generation, in-process) and report the memory growth from generation 10 (default 0: skipped)',
+    description:
+      'also run this many generations of the long-run workload (2 skeletons, one replaced a generation, σ 0.01, seed 5) on the pool and report the live-memory growth from generation 10 (default 0: skipped)',
   },
 ];
 /** The default run is timed this many times; the median is reported. */

@@ -23,7 +23,6 @@ const EXTRA: OptionSpec[] = [
   { name: 'seeds', kind: 'value', description: 'seed range A..B (inclusive) or a single seed (default 1..20)' },
   { name: 'replace', kind: 'value', description: 'replacement rule: a count, "all", or "both" (1 and all; the default)' },
   { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
-  { name: 'help', kind: 'switch', description: 'print this help' },
 ];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
@@ -60,10 +59,6 @@ export function summarize(results: RunResult[]): string {
 
 runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
-  if (args.switches.has('help')) {
-    console.log(USAGE);
-    return;
-  }
   const seeds = parseSeeds(args.values.get('seeds') ?? '1..20');
   const replaceRaw = args.values.get('replace') ?? 'both';
   const replaceSpec = SETTING_SPECS.find((s) => s.key === 'replace')!;
