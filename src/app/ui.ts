@@ -72,8 +72,12 @@ export class StandupUi {
       td.textContent = String(text);
       tr.appendChild(td);
     }
+    // Follow the newest row inside the table only (scrollIntoView would also scroll the side
+    // panel), and only if the reader was already at the bottom rather than reading older rows.
+    const wrap = this.tbody.closest('#table-wrap') as HTMLElement;
+    const atBottom = wrap.scrollHeight - wrap.scrollTop - wrap.clientHeight < 40;
     this.tbody.appendChild(tr);
-    tr.scrollIntoView({ block: 'nearest' });
+    if (atBottom) wrap.scrollTop = wrap.scrollHeight;
     this.drawChart();
   }
 
