@@ -7,7 +7,7 @@ import { promisify } from 'node:util';
 import type { RunResult } from '../src/core/run';
 import { burstForSettings, runEvolution } from '../src/core/run';
 import { RunFileError, parseRunFile } from '../src/core/runFile';
-import { DEFAULT_SETTINGS } from '../src/core/settings';
+import { DEFAULT_SETTINGS, sameSettings } from '../src/core/settings';
 import { InProcessEvaluator } from '../src/physics/inProcessEvaluator';
 import { MALFORMED_RUN_FILES } from './malformedRunFiles';
 
@@ -36,6 +36,14 @@ describe('saved runs', () => {
     f(o);
     return JSON.stringify(o);
   };
+  it('a parsed file has the same settings as the run it came from, whatever its key order', () => {
+    const saved = parseRunFile(partText);
+    expect(sameSettings(saved.settings, { ...settings, maxGenerations: 2 })).toBe(true);
+    expect(sameSettings(saved.settings, { ...settings, maxGenerations: 3 })).toBe(false);
+    const reordered = Object.fromEntries(Object.entries(saved.settings).reverse()) as typeof saved.settings;
+    expect(sameSettings(reordered, saved.settings)).toBe(true);
+  });
+
   it('has at least ten malformed files to try', () => expect(MALFORMED_RUN_FILES.length).toBeGreaterThanOrEqual(10));
   it.each(MALFORMED_RUN_FILES)('rejects $name with a message naming what is wrong', ({ make, message }) => {
     expect(() => parseRunFile(make(partText))).toThrowError(RunFileError);

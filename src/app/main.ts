@@ -24,6 +24,7 @@ import { writeBvh } from '../core/bvh';
 import { writeGlb } from '../export/glb';
 import type { RunResult } from '../core/run';
 import { RunFileError, parseRunFile } from '../core/runFile';
+import { sameSettings } from '../core/settings';
 import { AutosaveStore } from './autosaveStore';
 
 
@@ -115,7 +116,8 @@ class StandupApp {
     if (!text) return undefined;
     try {
       const saved = parseRunFile(text);
-      if (JSON.stringify(saved.settings) !== JSON.stringify(this.settings.run)) return undefined;
+      if (!sameSettings(saved.settings, this.settings.run)) return undefined;
+      this.ui.showMessage(`Resumed the autosaved run at generation ${saved.history.length} (Reset starts afresh).`);
       return saved;
     } catch (e) {
       this.ui.showMessage(`The autosaved run was not resumed: ${(e as Error).message}`);

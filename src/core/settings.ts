@@ -125,6 +125,11 @@ export const SETTING_SPECS: readonly SettingSpec[] = [
   },
 ];
 
+/** Whether two runs have the same settings, field by field (key order does not matter). */
+export function sameSettings(a: RunSettings, b: RunSettings): boolean {
+  return (Object.keys(DEFAULT_SETTINGS) as (keyof RunSettings)[]).every((key) => a[key] === b[key]);
+}
+
 export function specByName(name: string): SettingSpec | undefined {
   return SETTING_SPECS.find((s) => s.name === name);
 }

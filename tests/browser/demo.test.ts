@@ -174,6 +174,7 @@ describe('the live demo', () => {
     await page.reload();
     // Right after the reload, before any new generation: the saved Table 2 is back.
     await page.waitForFunction((n) => Number(document.body.dataset.generation) >= n, before.length);
+    expect(await page.locator('#messages').textContent()).toContain('Resumed the autosaved run at generation');
     expect((await rows(page)).slice(0, before.length)).toEqual(before);
     await cli;
     const expected = JSON.parse(readFileSync(out, 'utf8')).history as Row[];
@@ -182,6 +183,42 @@ describe('the live demo', () => {
     expect((await rows(page)).map((r) => r.replaced)).toEqual(expected.map((r) => r.replaced));
     expect(errors).toEqual([]);
     await page.context().close();
+  });
+
+  it('resumes an autosave an earlier version left in localStorage, and moves it to IndexedDB', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'legacy-'));
+    const out = join(dir, 'run.json');
+    await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', '5', '--population', '3', '--max-generations', '2', '--quiet', '--out', out]);
+    const text = readFileSync(out, 'utf8');
+    const saved = parseRunFile(text);
+    const context = await browser.newContext({ viewport: { width: 1400, height: 820 } });
+    const page = await context.newPage();
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    // Same origin, before the app runs: what an earlier version's autosave left behind.
+    await page.goto(`${served.url}favicon.svg`);
+    await page.evaluate((t) => localStorage.setItem('standup-evolution:autosave', t), text);
+    await page.goto(`${served.url}?seed=5&population=3&max-generations=2&speed=skip`);
+    await page.waitForFunction((n) => document.querySelectorAll('#table2 tbody tr').length === n, saved.history.length);
+    expect(await page.locator('#messages').textContent()).toContain(`Resumed the autosaved run at generation ${saved.history.length}`);
+    expect((await rows(page)).map((r) => r.best)).toEqual(saved.history.map((r) => r.best));
+    expect((await rows(page)).map((r) => r.replaced)).toEqual(saved.history.map((r) => r.replaced));
+    await page.evaluate('window.standup.autosave()');
+    expect(await page.evaluate(() => localStorage.getItem('standup-evolution:autosave'))).toBeNull();
+    const storedLength = await page.evaluate(
+      () =>
+        new Promise<number>((resolve, reject) => {
+          const open = indexedDB.open('standup-evolution');
+          open.onerror = () => reject(open.error);
+          open.onsuccess = () => {
+            const get = open.result.transaction('runs').objectStore('runs').get('autosave');
+            get.onsuccess = () => resolve(typeof get.result === 'string' ? get.result.length : 0);
+          };
+        }),
+    );
+    expect(storedLength).toBeGreaterThan(1000);
+    expect(errors).toEqual([]);
+    await context.close();
   });
 
   it('saves a run and loads it back; bad files name what is wrong and leave the run untouched; replays a generation and one skeleton', async () => {
