@@ -27,8 +27,19 @@ beforeAll(async () => {
 describe('saved runs', () => {
   it('a run resumed from its saved file equals the uninterrupted run', async () => {
     const saved = parseRunFile(partText);
-    const resumed = await runEvolution({ ...saved.settings, maxGenerations: 4 }, evaluator, { resume: saved });
+    // Count what the resumed run simulates: it must go on from generation 3, not start again
+    // (a fresh run would give the same result too, the loop being deterministic).
+    let simulated = 0;
+    const counting = {
+      evaluate: (requests: Parameters<InProcessEvaluator['evaluate']>[0]) => {
+        simulated += requests.length;
+        return evaluator.evaluate(requests);
+      },
+    };
+    const resumed = await runEvolution({ ...saved.settings, maxGenerations: 4 }, counting, { resume: saved });
     expect(JSON.parse(JSON.stringify({ ...resumed, settings: null }))).toEqual(JSON.parse(JSON.stringify({ ...full, settings: null })));
+    expect(saved.evaluations).toBeGreaterThan(0);
+    expect(simulated).toBe(full.evaluations - saved.evaluations);
   });
 
   const mutate = (f: (o: Record<string, any>) => void) => {

@@ -240,6 +240,8 @@ describe('the live demo', () => {
     await fresh.setInputFiles('#load-run', { name: 'run.json', mimeType: 'application/json', buffer: Buffer.from(text) });
     await fresh.waitForFunction(() => document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro');
     expect(await rows(fresh)).toEqual(table);
+    // Continued from the file, not run again from generation 1 (which would give the same rows).
+    expect(await fresh.locator('#messages').textContent()).toContain('Loaded run.json: generation 2, continuing.');
     expect(await fresh.locator('input[name=seed]').inputValue()).toBe('6');
     // Replay generation 1 of the loaded run: re-simulated and played back, then the poses return.
     await fresh.locator('#table2 tbody tr[data-generation="1"]').click();
