@@ -9,7 +9,8 @@ export interface MalformedRunFile {
   readonly message: RegExp;
 }
 
-const edit = (f: (o: Record<string, any>) => void) => (good: string) => {
+/** A run file's text with `f` applied to its parsed object. */
+export const editRunFile = (f: (o: Record<string, any>) => void) => (good: string) => {
   const o = JSON.parse(good);
   f(o);
   return JSON.stringify(o);
@@ -25,27 +26,27 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     make: () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }),
     message: /formatVersion: missing: this is not a stand-up run file/,
   },
-  { name: 'a future version', make: edit((o) => (o.formatVersion = 2)), message: /formatVersion: version 2 is newer/ },
-  { name: 'a negative σ', make: edit((o) => (o.settings.sigma = -1)), message: /settings\.sigma: sigma: must be between 0 and 1/ },
-  { name: 'a text σ', make: edit((o) => (o.settings.sigma = 'lots')), message: /settings\.sigma/ },
+  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 2)), message: /formatVersion: version 2 is newer/ },
+  { name: 'a negative σ', make: editRunFile((o) => (o.settings.sigma = -1)), message: /settings\.sigma: sigma: must be between 0 and 1/ },
+  { name: 'a text σ', make: editRunFile((o) => (o.settings.sigma = 'lots')), message: /settings\.sigma/ },
   {
     name: 'a population that disagrees with its fitness arrays',
-    make: edit((o) => (o.history[0].fitness = [1, 2])),
+    make: editRunFile((o) => (o.history[0].fitness = [1, 2])),
     message: /history\[0\]\.fitness: expected 3 entries/,
   },
-  { name: 'a gap in the generations', make: edit((o) => (o.history[1].generation = 5)), message: /history\[1\]\.generation: expected an integer from 2 to 2/ },
-  { name: 'a genome of the wrong length', make: edit((o) => o.genomes[0][1].pop()), message: /genomes\[0\]\[1\]: expected \d+ entries/ },
+  { name: 'a gap in the generations', make: editRunFile((o) => (o.history[1].generation = 5)), message: /history\[1\]\.generation: expected an integer from 2 to 2/ },
+  { name: 'a genome of the wrong length', make: editRunFile((o) => o.genomes[0][1].pop()), message: /genomes\[0\]\[1\]: expected \d+ entries/ },
   {
     name: 'a text where a gene belongs',
-    make: edit((o) => (o.checkpoint.strategy.population[0][3] = 'x')),
+    make: editRunFile((o) => (o.checkpoint.strategy.population[0][3] = 'x')),
     message: /checkpoint\.strategy\.population\[0\]\[3\]: expected a finite number/,
   },
-  { name: 'a missing checkpoint', make: edit((o) => delete o.checkpoint), message: /checkpoint: expected an object/ },
+  { name: 'a missing checkpoint', make: editRunFile((o) => delete o.checkpoint), message: /checkpoint: expected an object/ },
   {
     name: 'a body without rotation',
-    make: edit((o) => delete o.checkpoint.outcomes[2].bodies[4].rotation),
+    make: editRunFile((o) => delete o.checkpoint.outcomes[2].bodies[4].rotation),
     message: /checkpoint\.outcomes\[2\]\.bodies\[4\]\.rotation: expected an array/,
   },
-  { name: 'an unknown status', make: edit((o) => (o.checkpoint.outcomes[0].status = 'asleep')), message: /checkpoint\.outcomes\[0\]\.status: unknown status/ },
-  { name: 'a seed that differs from its settings', make: edit((o) => (o.seed = 10)), message: /seed: differs from settings\.seed/ },
+  { name: 'an unknown status', make: editRunFile((o) => (o.checkpoint.outcomes[0].status = 'asleep')), message: /checkpoint\.outcomes\[0\]\.status: unknown status/ },
+  { name: 'a seed that differs from its settings', make: editRunFile((o) => (o.seed = 10)), message: /seed: differs from settings\.seed/ },
 ];

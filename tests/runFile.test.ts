@@ -9,7 +9,7 @@ import { burstForSettings, runEvolution } from '../src/core/run';
 import { RunFileError, parseRunFile } from '../src/core/runFile';
 import { DEFAULT_SETTINGS, sameSettings } from '../src/core/settings';
 import { InProcessEvaluator } from '../src/physics/inProcessEvaluator';
-import { MALFORMED_RUN_FILES } from './malformedRunFiles';
+import { MALFORMED_RUN_FILES, editRunFile } from './malformedRunFiles';
 
 const run = promisify(execFile);
 const settings = { ...DEFAULT_SETTINGS, seed: 9, populationSize: 3, maxGenerations: 4 };
@@ -42,11 +42,6 @@ describe('saved runs', () => {
     expect(simulated).toBe(full.evaluations - saved.evaluations);
   });
 
-  const mutate = (f: (o: Record<string, any>) => void) => {
-    const o = JSON.parse(partText);
-    f(o);
-    return JSON.stringify(o);
-  };
   it('a parsed file has the same settings as the run it came from, whatever its key order', () => {
     const saved = parseRunFile(partText);
     expect(sameSettings(saved.settings, { ...settings, maxGenerations: 2 })).toBe(true);
@@ -64,7 +59,7 @@ describe('saved runs', () => {
   it('npm run evolve -- --resume names the problem of a bad file and exits 2, writing nothing', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'resume-'));
     const bad = join(dir, 'bad.json');
-    writeFileSync(bad, mutate((o) => (o.formatVersion = 7)));
+    writeFileSync(bad, editRunFile((o) => (o.formatVersion = 7))(partText));
     const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--resume', bad, '--out', join(dir, 'out.json')]).catch((e) => e);
     expect(err.code).toBe(2);
     expect(err.stderr).toMatch(/--resume: .*bad\.json is not a usable run: formatVersion: version 7 is newer/);

@@ -73,14 +73,7 @@ class StandupApp {
   /** Main-thread time (ms) of serialising the run for the last autosave. */
   private autosaveSerializeMs = 0;
   /** A replay of an earlier generation: its own motions and clock (the run stays paused). */
-  private replaying: {
-    motions: Map<number, RecordedMotion>;
-    time: number;
-    duration: number;
-    generation: number;
-    /** The one skeleton (0-based) replayed alone, or null for the whole generation. */
-    skeleton: number | null;
-  } | null = null;
+  private replaying: { motions: Map<number, RecordedMotion>; time: number; duration: number } | null = null;
   /** The last replay: which generation and skeleton, and the Ψ each re-simulation gave (automation). */
   private lastReplay: { generation: number; skeleton: number | null; fitness: Record<number, number> } | null = null;
 
@@ -258,7 +251,7 @@ class StandupApp {
     let frames = 0;
     for (const m of motions.values()) frames = Math.max(frames, m.frameCount);
     this.view.setSolo(only);
-    this.replaying = { motions, time: 0, duration: frames * FRAME_SECONDS, generation: g, skeleton: only };
+    this.replaying = { motions, time: 0, duration: frames * FRAME_SECONDS };
     this.lastReplay = { generation: g, skeleton: only, fitness };
     document.body.dataset.replay = only === null ? String(g) : `${g}:${only + 1}`;
     this.ui.status.textContent = `Replaying ${what}${only === null ? '' : ' alone'} (paused run: Resume to go on)`;

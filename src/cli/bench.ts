@@ -175,7 +175,7 @@ async function longRunMemory(generations: number, workers: number) {
     const threads = await pool.memory();
     const engine = threads.reduce((sum, t) => sum + t.engineBytes, 0);
     const heaps = threads.reduce((sum, t) => sum + t.heapBytes, 0);
-    return { liveMB: (own.heapUsed + heaps + engine) / 1048576, engineMB: engine / 1048576, rssMB: process.memoryUsage().rss / 1048576 };
+    return { liveMB: (own.heapUsed + heaps + engine) / 1048576, engineMB: engine / 1048576, rssMB: own.rss / 1048576 };
   };
   const samples = new Map<number, MemorySample>();
   let evaluated = 0;

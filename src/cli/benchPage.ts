@@ -6,6 +6,7 @@
  * instead: the page's JS heap (after a forced garbage collection), its DOM node count and its
  * workers' Rapier WASM heaps, after generation 10 and at the end.
  */
+import type { Page } from 'playwright-core';
 import { launch, servePreview } from '../../tests/browser/harness';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, runMain } from './args';
@@ -34,11 +35,7 @@ runMain(USAGE, async () => {
     if (!Number.isInteger(generations) || generations <= 10) throw new UsageError('--memory-generations: expected an integer above 10');
     return pageMemory(generations, args.switches.has('json'));
   }
-  const served = await servePreview();
-  const browser = await launch();
-  try {
-    const page = await browser.newPage({ viewport: { width: 1400, height: 820 } });
-    await page.goto(`${served.url}?population=${population}&seed=1`);
+  await withAppPage(`?population=${population}&seed=1`, async (page) => {
     // Measure while skeletons move: wait for the first generation's playback to start (100
     // skeletons take a minute or more to simulate on two cores).
     await page.waitForFunction("/showing generation/.test(document.querySelector('#status')?.textContent ?? '')", null, { timeout: 900_000 });
@@ -83,10 +80,7 @@ runMain(USAGE, async () => {
       );
       console.log(`draw calls per frame: ${JSON.stringify(renderInfo)}`);
     }
-  } finally {
-    await browser.close();
-    await served.stop();
-  }
+  });
 });
 
 /**
@@ -98,14 +92,24 @@ function memoryQuery(generations: string): string {
   return `?seed=5&population=2&replace=1&sigma=0.01&max-generations=${generations}&speed=skip`;
 }
 
-async function pageMemory(generations: number, json: boolean): Promise<void> {
+/** Serves the built app, opens `query` in headless Chromium, runs `use`, then closes both. */
+async function withAppPage(query: string, use: (page: Page, errors: string[]) => Promise<void>): Promise<void> {
   const served = await servePreview();
   const browser = await launch();
   try {
     const page = await browser.newPage({ viewport: { width: 1400, height: 820 } });
     const errors: string[] = [];
     page.on('pageerror', (e) => errors.push(e.message));
-    await page.goto(`${served.url}${memoryQuery(String(generations))}`);
+    await page.goto(`${served.url}${query}`);
+    await use(page, errors);
+  } finally {
+    await browser.close();
+    await served.stop();
+  }
+}
+
+function pageMemory(generations: number, json: boolean): Promise<void> {
+  return withAppPage(memoryQuery(String(generations)), async (page, errors) => {
     const cdp = await page.context().newCDPSession(page);
     const sample = async () => {
       // Let the autosave in flight commit first: its run text is not memory the page keeps.
@@ -139,8 +143,5 @@ async function pageMemory(generations: number, json: boolean): Promise<void> {
       console.log(`  workers' Rapier WASM heaps: ${atTen.engineMB.map((m) => m.toFixed(1)).join(' + ')} -> ${atEnd.engineMB.map((m) => m.toFixed(1)).join(' + ')} MB (${figures.engineGrowthMB} MB)`);
       console.log(`  DOM nodes: ${atTen.domNodes} -> ${atEnd.domNodes} (Table 2 keeps one row per generation)`);
     }
-  } finally {
-    await browser.close();
-    await served.stop();
-  }
+  });
 }

@@ -1,6 +1,6 @@
 /**
- * One evaluation of one genome: restore the settled seated start (the world itself, from a
- * snapshot), fire the bursts of Eq. 1, simulate until every body has been static for 5 s
+ * One evaluation of one genome: restore the settled seated start (a world snapshot of the
+ * settled pose at rest), fire the bursts of Eq. 1, simulate until every body has been static for 5 s
  * (section 3), then score Ψ (Eqs. 2-4).
  */
 import type { Rapier } from './rapier';
