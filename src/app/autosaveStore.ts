@@ -4,6 +4,8 @@
  * opened. Writes are queued in order and coalesced: a generation that finishes while the last
  * one is still being written replaces it, so a slow disk never queues up a backlog.
  */
+import { errorMessage } from '../core/errors';
+
 const DB_NAME = 'standup-evolution';
 const STORE = 'runs';
 const KEY = 'autosave';
@@ -98,7 +100,7 @@ export class AutosaveStore {
   }
 
   private enqueue(op: () => Promise<void>): Promise<void> {
-    const run = this.chain.then(op).catch((e: unknown) => this.onError(e instanceof Error ? e.message : String(e)));
+    const run = this.chain.then(op).catch((e: unknown) => this.onError(errorMessage(e)));
     this.chain = run;
     return run;
   }

@@ -23,7 +23,8 @@ import type { Motion } from '../core/bvh';
 import { writeBvh } from '../core/bvh';
 import { writeGlb } from '../export/glb';
 import type { RunResult } from '../core/run';
-import { RunFileError, parseRunFile } from '../core/runFile';
+import { parseRunFile } from '../core/runFile';
+import { errorMessage } from '../core/errors';
 import { sameSettings } from '../core/settings';
 import { AutosaveStore } from './autosaveStore';
 
@@ -103,7 +104,7 @@ class StandupApp {
     try {
       text = await this.autosave.load();
     } catch (e) {
-      this.ui.showMessage(`The autosaved run could not be read: ${(e as Error).message}`);
+      this.ui.showMessage(`The autosaved run could not be read: ${errorMessage(e)}`);
       return undefined;
     }
     if (!text) return undefined;
@@ -113,7 +114,7 @@ class StandupApp {
       this.ui.showMessage(`Resumed the autosaved run at generation ${saved.history.length} (Reset starts afresh).`);
       return saved;
     } catch (e) {
-      this.ui.showMessage(`The autosaved run was not resumed: ${(e as Error).message}`);
+      this.ui.showMessage(`The autosaved run was not resumed: ${errorMessage(e)}`);
       return undefined;
     }
   }
@@ -140,7 +141,7 @@ class StandupApp {
       saved = parseRunFile(await file.text());
     } catch (e) {
       // The current run goes on untouched.
-      this.ui.showMessage(`${file.name} was not loaded: ${e instanceof RunFileError ? e.message : String(e)}`, 'error');
+      this.ui.showMessage(`${file.name} was not loaded: ${errorMessage(e)}`, 'error');
       return;
     }
     this.ui.clearMessages();
@@ -306,7 +307,7 @@ class StandupApp {
       a.click();
       setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
     } catch (e) {
-      this.ui.showMessage(`Export failed: ${e instanceof Error ? e.message : String(e)}`, 'error');
+      this.ui.showMessage(`Export failed: ${errorMessage(e)}`, 'error');
     }
   }
 
@@ -402,7 +403,7 @@ class StandupApp {
     } catch (e) {
       if (runId !== this.runId) return;
       this.finished = true;
-      this.ui.showMessage(`The run stopped: ${e instanceof Error ? e.message : String(e)}`, 'error');
+      this.ui.showMessage(`The run stopped: ${errorMessage(e)}`, 'error');
       this.setState('error');
     }
   }

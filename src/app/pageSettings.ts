@@ -5,6 +5,7 @@
  */
 import type { RunSettings } from '../core/settings';
 import { DEFAULT_SETTINGS, SETTING_SPECS, SettingError, validateSettings } from '../core/settings';
+import { errorMessage } from '../core/errors';
 
 /** Skeletons the page draws at most. */
 export const PAGE_MAX_POPULATION = 100;
@@ -47,14 +48,13 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
       }
       run = { ...run, [spec.key]: value };
     } catch (e) {
-      const message = e instanceof Error ? e.message : String(e);
-      errors.push(`${message}; using the default ${String(DEFAULT_SETTINGS[spec.key])}`);
+      errors.push(`${errorMessage(e)}; using the default ${String(DEFAULT_SETTINGS[spec.key])}`);
     }
   }
   try {
     validateSettings(run);
   } catch (e) {
-    errors.push(`${(e as Error).message}; using the default ${String(DEFAULT_SETTINGS.replace)}`);
+    errors.push(`${errorMessage(e)}; using the default ${String(DEFAULT_SETTINGS.replace)}`);
     run = { ...run, replace: DEFAULT_SETTINGS.replace };
   }
   let speed: Speed = DEFAULT_PAGE_SETTINGS.speed;

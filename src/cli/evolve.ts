@@ -5,6 +5,7 @@
  */
 import { readFileSync, writeFileSync } from 'node:fs';
 import { RunFileError, parseRunFile } from '../core/runFile';
+import { errorMessage } from '../core/errors';
 import type { RunResult } from '../core/run';
 import { burstForSettings, runEvolution } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
@@ -42,7 +43,7 @@ runMain(USAGE, async () => {
     try {
       text = readFileSync(resumePath, 'utf8');
     } catch (e) {
-      throw new UsageError(`--resume: cannot read ${resumePath} (${(e as Error).message})`);
+      throw new UsageError(`--resume: cannot read ${resumePath} (${errorMessage(e)})`);
     }
     try {
       resume = parseRunFile(text);

@@ -8,6 +8,7 @@ import { burstForSettings, runEvolution } from '../core/run';
 import type { RunResult } from '../core/run';
 import type { RunSettings } from '../core/settings';
 import { SETTING_SPECS } from '../core/settings';
+import { errorMessage } from '../core/errors';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, parseWorkers, runMain } from './args';
@@ -69,7 +70,7 @@ runMain(USAGE, async () => {
           try {
             return replaceSpec.parse(replaceRaw) as RunSettings['replace'];
           } catch (e) {
-            throw new UsageError(`--${(e as Error).message}`);
+            throw new UsageError(`--${errorMessage(e)}`);
           }
         })()];
   const strategy = args.values.get('strategy') ?? 'paper';

@@ -7,7 +7,8 @@ import type { BurstSettings, Genome } from './genome';
 import { genomeLength } from './genome';
 import type { EvaluationOutcome, RunResult } from './run';
 import type { RunSettings } from './settings';
-import { SETTING_SPECS, SettingError, validateSettings } from './settings';
+import { SETTING_SPECS, validateSettings } from './settings';
+import { errorMessage } from './errors';
 import { BODY_BONES } from './skeleton';
 
 export const RUN_FORMAT_VERSION = 1;
@@ -56,14 +57,14 @@ function settingsOf(v: Json): RunSettings {
     try {
       out[spec.key] = spec.parse(String(raw));
     } catch (e) {
-      fail(`settings.${spec.key}`, e instanceof SettingError ? e.message : String(e));
+      fail(`settings.${spec.key}`, errorMessage(e));
     }
   }
   out.zeroForces = bool(o.zeroForces, 'settings.zeroForces');
   try {
     return validateSettings(out as unknown as RunSettings);
   } catch (e) {
-    fail('settings', (e as Error).message);
+    fail('settings', errorMessage(e));
   }
 }
 
@@ -168,7 +169,7 @@ export function parseRunFile(text: string): RunResult {
   try {
     value = JSON.parse(text);
   } catch (e) {
-    throw new RunFileError(`file: not valid JSON (${(e as Error).message}); is it truncated?`);
+    throw new RunFileError(`file: not valid JSON (${errorMessage(e)}); is it truncated?`);
   }
   return validateRunFile(value);
 }
