@@ -7,7 +7,7 @@
  * workers' Rapier WASM heaps, after generation 10 and at the end.
  */
 import type { Page } from 'playwright-core';
-import { launch, servePreview } from '../../tests/browser/harness';
+import { launch, servePreview } from './browser';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, runMain } from './args';
 

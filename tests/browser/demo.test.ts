@@ -15,8 +15,8 @@ import { join } from 'node:path';
 import { promisify } from 'node:util';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { Served } from './harness';
-import { chromiumAvailable, launch, openPage, servePreview } from './harness';
+import type { Served } from '../../src/cli/browser';
+import { chromiumAvailable, launch, openPage, servePreview } from '../../src/cli/browser';
 
 const run = promisify(execFile);
 let served: Served;

@@ -1,7 +1,7 @@
 /**
- * Browser test harness: builds nothing itself (run `npm run build` first, as the test script
- * does), serves dist/ with `vite preview` on a free localhost port and drives Debian's Chromium
- * through playwright-core.
+ * The built app in a real browser, for the browser tests and `npm run bench:page`: builds
+ * nothing itself (run `npm run build` first, as the test script does), serves dist/ with
+ * `vite preview` on a free localhost port and drives Debian's Chromium through playwright-core.
  */
 import { spawn, type ChildProcess } from 'node:child_process';
 import { existsSync } from 'node:fs';
@@ -11,7 +11,10 @@ import { chromium } from 'playwright-core';
 
 export const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 
-/** Flags that work headless on this kind of machine (design notes), with a fresh profile. */
+/**
+ * Flags with which Debian's Chromium runs headless here and still renders WebGL2 (in software,
+ * through SwiftShader: there is no GPU), with a fresh profile and no background traffic.
+ */
 export const CHROMIUM_ARGS = [
   '--headless',
   '--no-sandbox',
