@@ -7,7 +7,8 @@ export const PHYSICS = {
   dt: 1 / 60,
   /**
    * Solver iterations. Holding a 70 kg body on 1 kg feet needs about 16 × 4 to 16 × 8 PGS
-   * iterations per 1/60 s (design notes); Rapier's default 4 × 1 holds nothing.
+   * iterations per 1/60 s; Rapier's default 4 × 1 holds nothing (README, "Why the model is
+   * built this way").
    */
   solverIterations: 16,
   internalPgsIterations: 4,

@@ -85,7 +85,8 @@ export interface BoneDef {
   /**
    * The rigid body that carries the bone. Clavicles and hip bones are rigidly attached to the
    * chest and pelvis in the human body; simulated as light bodies on fixed joints they sag
-   * (design notes), so they are extra colliders on the Spine3 and Spine1 bodies instead.
+   * (README, "Why the model is built this way"), so they are extra colliders on the Spine3 and
+   * Spine1 bodies instead.
    */
   readonly body: BoneName;
 }
@@ -143,7 +144,7 @@ const LANDMARK = {
   hipBoneInner: [0.02, 0.97, 0] as Vec3,
   hipJoint: [0.09, 0.91, 0] as Vec3,
   knee: [0.09, 0.5, 0] as Vec3,
-  /** Ankle 8 cm above the sole and 7 cm ahead of the heel (design notes). */
+  /** Ankle 8 cm above the sole and 7 cm ahead of the heel (README, "Skeleton"). */
   ankle: [0.09, 0.08, 0] as Vec3,
   toe: [0.09, 0.0, 0.18] as Vec3,
 };

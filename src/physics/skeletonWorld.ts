@@ -70,7 +70,7 @@ export interface WorldSnapshot {
 
 /**
  * One deserialisation pipeline per engine, reused by every restore: `World.restoreSnapshot`
- * makes a new one per call and never frees it (the restore leak in the design notes).
+ * makes a new one per call and never frees it (README, "Why the model is built this way").
  */
 let restorePipeline: { rapier: Rapier; pipeline: RAPIER_NS.SerializationPipeline } | null = null;
 
@@ -136,6 +136,8 @@ export class SkeletonWorld {
       );
     }
 
+    // Limits and motors go through the raw joint set, axis by axis: a spherical joint comes back
+    // without motor methods (README, "Why the model is built this way").
     const raw = world.impulseJoints.raw;
     const handles: number[] = [];
     for (const def of ARTICULATED_JOINTS) {
@@ -367,7 +369,8 @@ export class SkeletonWorld {
 
   /**
    * Applies an upward impulse (N s) at a bone's reported point, on the body that carries it.
-   * wakeUp is always true: an impulse on a sleeping body would be held back (design notes).
+   * wakeUp is always true: an impulse on a sleeping body would be held back (README, "Why the
+   * model is built this way").
    */
   applyUpwardImpulse(boneName: BoneName, impulse: number): void {
     const b = bone(boneName);
