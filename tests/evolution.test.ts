@@ -1,20 +1,50 @@
 import { describe, expect, it } from 'vitest';
-import type { EvolutionSettings } from '../src/core/evolution';
-import { EvolutionStrategy, rank } from '../src/core/evolution';
-import { DEFAULT_BURST } from '../src/core/genome';
+import type { EvolutionSettings, GenerationRecord, StrategyState } from '../src/core/evolution';
+import { EvolutionStrategy, SIGMA_SCHEDULE, mutate, mutationSigma, rank } from '../src/core/evolution';
+import type { BurstSettings, Genome } from '../src/core/genome';
+import { DEFAULT_BURST, geneBounds, randomGenome } from '../src/core/genome';
 import { Rng } from '../src/core/rng';
+
+/** No narrowing after the first stand (stallFactor 1): σ is sigma·standingFactor from then on. */
+const FLAT_SCHEDULE = { standingFactor: 0.3, stallFactor: 1, stallFloor: 1 };
 
 const settings = (over: Partial<EvolutionSettings> = {}): EvolutionSettings => ({
   populationSize: 6,
   sigma: 0.1,
-  standingSigmaFactor: 0.3,
-  stallSigmaFactor: 1,
-  stallSigmaFloor: 1,
+  schedule: FLAT_SCHEDULE,
   replace: 'all',
   strategy: 'paper',
   burst: DEFAULT_BURST,
   ...over,
 });
+
+const { min: MIN, max: MAX } = geneBounds(DEFAULT_BURST);
+const copy = (population: readonly Genome[]) => population.map((g) => [...g]);
+
+/** Fails unless the genome has every gene, each inside its interval [α_j, β_j]. */
+function expectInsideIntervals(genome: Genome, burst: BurstSettings = DEFAULT_BURST): void {
+  const { min, max } = geneBounds(burst);
+  expect(genome).toHaveLength(min.length);
+  // One assertion per genome (not per gene): 200 cases × 121 genes stay fast.
+  const outside = genome.flatMap((v, i) => (v >= min[i]! && v <= max[i]! ? [] : [`gene ${i}: ${v} outside [${min[i]}, ${max[i]}]`]));
+  expect(outside).toEqual([]);
+}
+
+/** Euclidean distance between two genomes, each gene in units of its range. */
+function distance(a: Genome, b: Genome): number {
+  return Math.hypot(...a.map((v, i) => (v - b[i]!) / (MAX[i]! - MIN[i]!)));
+}
+
+/**
+ * What a generation's mutated clones must be for a given σ: the strategy mutates the parents in
+ * the order of `replaced`, with the generator as it was before the generation was told.
+ */
+function expectedClones(before: StrategyState, record: GenerationRecord, sigma: number): number[][] {
+  const rng = Rng.fromState(before.rng);
+  const standing = record.fitness.map((f, i) => (f === record.fitness[record.best - 1] ? i : -1)).filter((i) => i >= 0);
+  const bests = rank(record.fitness).filter((i) => standing.includes(i));
+  return record.replaced.map((_, k) => mutate(before.population[bests[k % bests.length]!]!, rng, sigma, DEFAULT_BURST));
+}
 
 describe('ranking L', () => {
   it('sorts by Ψ ascending, NaN last, ties by index', () => {
@@ -22,10 +52,47 @@ describe('ranking L', () => {
   });
 });
 
+describe('mutation ⊗', () => {
+  it('keeps every gene inside its interval, returns the genome for σ = 0 and is deterministic (200 random cases)', () => {
+    const cases = new Rng(2024);
+    for (let n = 0; n < 200; n++) {
+      // Zero forces (every interval [0, 0]) in some cases, the table's intervals in the others.
+      const burst: BurstSettings = cases.next() < 0.1 ? { ...DEFAULT_BURST, impulseScale: 0, maxStart: 0 } : DEFAULT_BURST;
+      const parent = randomGenome(cases, burst);
+      const sigma = cases.uniform(0, 3);
+      const seed = cases.nextUint32();
+      const child = mutate(parent, new Rng(seed), sigma, burst);
+      expectInsideIntervals(child, burst);
+      expect(mutate(parent, new Rng(seed), sigma, burst)).toEqual(child);
+      expect(mutate(parent, new Rng(seed), 0, burst)).toEqual(parent);
+      if (burst === DEFAULT_BURST && sigma > 0.01) expect(child).not.toEqual(parent);
+    }
+  });
+
+  it('adds noise of σ times each gene range: the spread of unclipped genes matches σ', () => {
+    // From the middle of every interval with σ 1 %, clipping never happens (50 standard deviations).
+    const middle = MIN.map((lo, i) => (lo + MAX[i]!) / 2);
+    const rng = new Rng(7);
+    let sum = 0;
+    let count = 0;
+    for (let n = 0; n < 100; n++) {
+      mutate(middle, rng, 0.01, DEFAULT_BURST).forEach((v, i) => {
+        const range = MAX[i]! - MIN[i]!;
+        if (range === 0) return;
+        sum += ((v - middle[i]!) / range) ** 2;
+        count++;
+      });
+    }
+    // 12,100 deviates: the sample standard deviation is within 2 % of σ.
+    expect(Math.sqrt(sum / count) / 0.01).toBeGreaterThan(0.98);
+    expect(Math.sqrt(sum / count) / 0.01).toBeLessThan(1.02);
+  });
+});
+
 describe('the paper strategy (elitism ⊙, cloning ⋈, mutation ⊗)', () => {
   it('keeps the best unchanged and replaces every non-standing skeleton by a mutated clone of it', () => {
-    const s = new EvolutionStrategy(settings(), new Rng(1));
-    const before = s.ask().map((g) => [...g]);
+    const s = EvolutionStrategy.create(settings(), 1);
+    const before = copy(s.ask());
     const fitness = [2, 0.5, 0, 3, 1, 4];
     const row = s.tell(fitness);
     expect(row.generation).toBe(1);
@@ -36,17 +103,20 @@ describe('the paper strategy (elitism ⊙, cloning ⋈, mutation ⊗)', () => {
     expect(row.standing).toBe(1);
     const after = s.ask();
     expect(after[2]).toEqual(before[2]);
+    // σ is 0.1 × 0.3 = 3 % of each range once one stands: every gene of a clone is within
+    // 5 σ of the best's, and a clone is nearer the best than any skeleton it replaced.
+    const sigma = 0.1 * FLAT_SCHEDULE.standingFactor;
     for (const i of [0, 1, 3, 4, 5]) {
       expect(after[i]).not.toEqual(before[i]);
-      // A clone of the best with small noise stays near it.
-      const diff = after[i]!.reduce((m, v, k) => Math.max(m, Math.abs(v - before[2]![k]!)), 0);
-      expect(diff).toBeGreaterThan(0);
+      after[i]!.forEach((v, k) => expect(Math.abs(v - before[2]![k]!)).toBeLessThanOrEqual(5 * sigma * (MAX[k]! - MIN[k]!)));
+      const nearest = Math.min(...[0, 1, 3, 4, 5].map((j) => distance(after[i]!, before[j]!)));
+      expect(distance(after[i]!, before[2]!)).toBeLessThan(nearest);
     }
   });
 
   it('never replaces a standing skeleton', () => {
-    const s = new EvolutionStrategy(settings(), new Rng(2));
-    const before = s.ask().map((g) => [...g]);
+    const s = EvolutionStrategy.create(settings(), 2);
+    const before = copy(s.ask());
     const row = s.tell([0, 1, 0, 2, 0, 3]);
     expect(row.replaced.sort()).toEqual([2, 4, 6]);
     const after = s.ask();
@@ -54,8 +124,8 @@ describe('the paper strategy (elitism ⊙, cloning ⋈, mutation ⊗)', () => {
   });
 
   it('replaces only the N worst with --replace N and logs the others as passed', () => {
-    const s = new EvolutionStrategy(settings({ replace: 1 }), new Rng(3));
-    const before = s.ask().map((g) => [...g]);
+    const s = EvolutionStrategy.create(settings({ replace: 1 }), 3);
+    const before = copy(s.ask());
     const row = s.tell([5, 1, 2, 9, 3, 4]);
     expect(row.best).toBe(2);
     expect(row.replaced).toEqual([4]);
@@ -64,27 +134,114 @@ describe('the paper strategy (elitism ⊙, cloning ⋈, mutation ⊗)', () => {
     expect(after.filter((g, i) => JSON.stringify(g) !== JSON.stringify(before[i]))).toHaveLength(1);
   });
 
-  it('is deterministic for a seed and resumes exactly from its state', () => {
-    const run = (seed: number) => {
-      const s = new EvolutionStrategy(settings(), new Rng(seed));
-      const rows = [s.tell([1, 2, 3, 4, 5, 6]), s.tell([2, 1, 3, 0, 5, 6])];
-      return { rows, pop: s.ask() };
-    };
-    expect(run(8)).toEqual(run(8));
-    expect(run(8).pop).not.toEqual(run(9).pop);
-    const s = new EvolutionStrategy(settings(), new Rng(4));
-    s.tell([1, 2, 3, 4, 5, 6]);
-    const resumed = new EvolutionStrategy(settings(), new Rng(0), s.state());
-    expect(resumed.tell([3, 2, 1, 4, 5, 6])).toEqual(s.tell([3, 2, 1, 4, 5, 6]));
-    expect(resumed.ask()).toEqual(s.ask());
+  it('tell keeps the elites, replaces the number the settings say with genomes inside their intervals, and accounts for every skeleton (200 random cases)', () => {
+    const cases = new Rng(99);
+    for (let n = 0; n < 200; n++) {
+      const populationSize = 2 + cases.int(11);
+      const replace = cases.next() < 0.5 ? ('all' as const) : 1 + cases.int(populationSize - 1);
+      const s = EvolutionStrategy.create(
+        settings({ populationSize, replace, sigma: cases.uniform(0, 1), schedule: SIGMA_SCHEDULE, strategy: cases.next() < 0.2 ? 'random' : 'paper' }),
+        cases.nextUint32(),
+      );
+      // A few generations per case, so that the narrowing and ties are exercised too.
+      for (let g = 0; g < 3; g++) {
+        const before = copy(s.ask());
+        // Standing skeletons (0), ties, the worst fitness (1000), NaN and ordinary values.
+        const fitness = before.map(() => {
+          const u = cases.next();
+          return u < 0.25 ? 0 : u < 0.35 ? 1000 : u < 0.4 ? NaN : u < 0.5 ? 1.5 : cases.uniform(0.01, 3);
+        });
+        const row = s.tell(fitness);
+        const after = s.ask();
+        const all = before.map((_, i) => i + 1);
+        const standing = all.filter((i) => fitness[i - 1] === 0);
+        const ranking = rank(fitness);
+        expect(row.best).toBe(ranking[0]! + 1);
+        expect(row.worst).toBe(ranking[populationSize - 1]! + 1);
+        expect(row.standing).toBe(standing.length);
+        // passed ∪ replaced ∪ {best} is every skeleton, each once.
+        expect([...row.passed, ...row.replaced, row.best].sort((a, b) => a - b)).toEqual(all);
+        // The number replaced is what the settings say: every skeleton neither best nor standing, or the N worst of them.
+        const candidates = all.filter((i) => i !== row.best && fitness[i - 1] !== 0).length;
+        expect(row.replaced).toHaveLength(replace === 'all' ? candidates : Math.min(replace, candidates));
+        // The replaced are the worst, worst first.
+        const position = (i: number) => ranking.indexOf(i - 1);
+        expect(row.replaced.map(position)).toEqual(row.replaced.map(position).sort((a, b) => b - a));
+        for (const p of row.passed) if (fitness[p - 1] !== 0) expect(position(p)).toBeLessThan(Math.min(...row.replaced.map(position)));
+        // Elites (the best, every standing skeleton) and the passed are unchanged; the replaced lie in their intervals.
+        for (const i of [row.best, ...standing, ...row.passed]) expect(after[i - 1]).toEqual(before[i - 1]);
+        for (const i of row.replaced) expectInsideIntervals(after[i - 1]!);
+      }
+    }
+  });
+
+  it('is deterministic for a seed, and fromState(state()) continues exactly (200 random cases)', () => {
+    const cases = new Rng(5);
+    for (let n = 0; n < 200; n++) {
+      const seed = cases.nextUint32();
+      const config = settings({ schedule: SIGMA_SCHEDULE, replace: cases.next() < 0.5 ? 'all' : 2 });
+      const generations = Array.from({ length: 4 }, () => Array.from({ length: 6 }, () => (cases.next() < 0.3 ? 0 : cases.uniform(0, 2))));
+      const a = EvolutionStrategy.create(config, seed);
+      const b = EvolutionStrategy.create(config, seed);
+      const stop = 1 + cases.int(3);
+      for (let g = 0; g < stop; g++) expect(a.tell(generations[g]!)).toEqual(b.tell(generations[g]!));
+      const resumed = EvolutionStrategy.fromState(config, JSON.parse(JSON.stringify(a.state())) as StrategyState);
+      expect(resumed.state()).toEqual(a.state());
+      for (let g = stop; g < 4; g++) {
+        expect(resumed.tell(generations[g]!)).toEqual(a.tell(generations[g]!));
+        expect(resumed.ask()).toEqual(a.ask());
+      }
+    }
+    expect(EvolutionStrategy.create(settings(), 8).ask()).not.toEqual(EvolutionStrategy.create(settings(), 9).ask());
+  });
+
+  it('fromState refuses a state of another population size, naming both', () => {
+    const state = EvolutionStrategy.create(settings(), 1).state();
+    expect(() => EvolutionStrategy.fromState(settings({ populationSize: 4 }), state)).toThrow(/6 genomes, the settings 4 skeletons/);
   });
 
   it('the random strategy replaces with fresh genomes instead of clones', () => {
-    const s = new EvolutionStrategy(settings({ strategy: 'random', sigma: 0 }), new Rng(5));
-    const before = s.ask().map((g) => [...g]);
+    const s = EvolutionStrategy.create(settings({ strategy: 'random', sigma: 0 }), 5);
+    const before = copy(s.ask());
     s.tell([1, 2, 3, 4, 5, 6]);
     const after = s.ask();
     // With σ = 0 a clone would equal the best; random genomes do not.
     for (let i = 1; i < 6; i++) expect(after[i]).not.toEqual(before[0]);
+  });
+});
+
+describe('the σ schedule', () => {
+  it('mutates with σ before any stand, σ·standingFactor at the first stand, then narrows by stallFactor per generation without a new stand, down to the floor, never widening again', () => {
+    const sigma = 0.3;
+    const s = EvolutionStrategy.create(settings({ sigma, schedule: SIGMA_SCHEDULE }), 11);
+    const { standingFactor, stallFactor, stallFloor } = SIGMA_SCHEDULE;
+    // Per generation: Ψ of the 6 skeletons and the stall count the σ must reflect.
+    const generations: { fitness: number[]; stall: number; stood: boolean }[] = [
+      { fitness: [1, 2, 3, 4, 5, 6], stall: 0, stood: false },
+      { fitness: [1, 0, 3, 4, 5, 6], stall: 0, stood: true }, // the first stand
+      { fitness: [1, 0, 3, 4, 5, 6], stall: 1, stood: true }, // no new stand: narrower
+      { fitness: [1, 0, 3, 4, 5, 6], stall: 2, stood: true },
+      { fitness: [0, 0, 3, 4, 5, 6], stall: 2, stood: true }, // a new stand: as narrow as before
+      { fitness: [0, 2, 3, 4, 5, 6], stall: 3, stood: true }, // fewer stand: narrower still
+      ...Array.from({ length: 12 }, (_, k) => ({ fitness: [0, 2, 3, 4, 5, 6], stall: 4 + k, stood: true })),
+    ];
+    const used: number[] = [];
+    for (const { fitness, stall, stood } of generations) {
+      const before = s.state();
+      const row = s.tell(fitness);
+      const expected = sigma * (stood ? standingFactor * Math.max(stallFloor, stallFactor ** stall) : 1);
+      expect(mutationSigma(sigma, SIGMA_SCHEDULE, { anyStood: stood, stall, lastStanding: row.standing })).toBe(expected);
+      // The clones are exactly the best mutated with that σ, and with no other.
+      const clones = row.replaced.map((i) => s.ask()[i - 1]);
+      expect(clones).toEqual(expectedClones(before, row, expected));
+      expect(clones).not.toEqual(expectedClones(before, row, expected * 1.01));
+      used.push(expected);
+    }
+    expect(used[1]).toBeCloseTo(0.045, 12);
+    expect(used[2]).toBeCloseTo(0.045 * 0.7, 12);
+    // 0.7^13 < 0.01: the floor holds from the 13th stalled generation on.
+    expect(used.at(-1)).toBeCloseTo(sigma * standingFactor * stallFloor, 12);
+    expect(used.at(-2)).toBe(used.at(-1));
+    for (let k = 1; k < used.length; k++) expect(used[k]!).toBeLessThanOrEqual(used[k - 1]!);
   });
 });

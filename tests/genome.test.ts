@@ -6,7 +6,6 @@ import {
   geneBounds,
   genesPerBone,
   genomeLength,
-  mutate,
   randomGenome,
   totalImpulse,
   zeroGenome,
@@ -52,21 +51,6 @@ describe('burst genome (Eq. 1)', () => {
       { time: 0.2 + 3 * burst.interval, bone: 'Spine2', impulse: 7 },
     ]);
     expect(totalImpulse(g, burst)).toBe(23);
-  });
-
-  it('mutates with Gaussian noise scaled to each range and clipped to it', () => {
-    const { min, max } = geneBounds(burst);
-    const rng = new Rng(11);
-    const parent = randomGenome(rng, burst);
-    const child = mutate(parent, rng, 0.1, burst);
-    expect(child).not.toEqual(parent);
-    child.forEach((v, i) => {
-      expect(v).toBeGreaterThanOrEqual(min[i]!);
-      expect(v).toBeLessThanOrEqual(max[i]!);
-    });
-    const extreme = mutate(max, new Rng(1), 10, burst);
-    extreme.forEach((v, i) => expect(v === min[i] || v === max[i] || (v > min[i]! && v < max[i]!)).toBe(true));
-    expect(mutate(parent, new Rng(1), 0, burst)).toEqual(parent);
   });
 
   it('zero forces pin every gene to 0', () => {

@@ -87,20 +87,6 @@ export function zeroGenome(burst: BurstSettings): number[] {
   return new Array<number>(genomeLength(burst)).fill(0);
 }
 
-/**
- * Gaussian additive mutation ⊗ (section 3): every gene gets N(0, (σ·range)²) noise, where σ is
- * a fraction of the gene's feasible range, and the result is clipped back into the range.
- */
-export function mutate(genome: Genome, rng: Rng, sigma: number, burst: BurstSettings): number[] {
-  const { min, max } = geneBounds(burst);
-  return genome.map((g, i) => {
-    const lo = min[i]!;
-    const hi = max[i]!;
-    const v = g + rng.gaussian() * sigma * (hi - lo);
-    return v < lo ? lo : v > hi ? hi : v;
-  });
-}
-
 /** One impulse of a schedule. */
 export interface ScheduledImpulse {
   /** s after the start of the evaluation */

@@ -3,24 +3,14 @@
  * has an evaluator simulate the ones that changed, and tells the fitness back (sections 3-4).
  * The command line runs it with an in-process evaluator, the page with its physics worker.
  */
-import type { GenerationRecord, StrategyState } from './evolution';
-import { EvolutionStrategy } from './evolution';
+import type { EvolutionSettings, GenerationRecord, StrategyState } from './evolution';
+import { EvolutionStrategy, SIGMA_SCHEDULE } from './evolution';
 import type { BurstSettings, Genome } from './genome';
 import { DEFAULT_BURST } from './genome';
 import type { BodyPose } from './skeleton';
 import { BODY_BONES, BONES, boneWorldPoint } from './skeleton';
 import type { RunSettings } from './settings';
-import { Rng } from './rng';
 import type { Vec3 } from './math';
-
-/**
- * Once any skeleton stands, σ is multiplied by this: the search narrows around a found solution,
- * which is fragile (design notes: 1 % noise keeps most perturbed copies standing, 10 % few).
- */
-export const STANDING_SIGMA_FACTOR = 0.15;
-/** Per generation without a new standing skeleton, σ narrows by this factor, down to the floor. */
-export const STALL_SIGMA_FACTOR = 0.7;
-export const STALL_SIGMA_FLOOR = 0.01;
 
 /** What physics reports for one skeleton. */
 export interface EvaluationOutcome {
@@ -122,20 +112,15 @@ function sameGenome(a: Genome, b: Genome): boolean {
 export async function runEvolution(settings: RunSettings, evaluator: Evaluator, options: RunOptions = {}): Promise<RunResult> {
   const burst = burstForSettings(settings, options.burst);
   const saved = options.resume;
-  const strategy = new EvolutionStrategy(
-    {
-      populationSize: settings.populationSize,
-      sigma: settings.sigma,
-      standingSigmaFactor: STANDING_SIGMA_FACTOR,
-      stallSigmaFactor: STALL_SIGMA_FACTOR,
-      stallSigmaFloor: STALL_SIGMA_FLOOR,
-      replace: settings.replace,
-      strategy: settings.strategy,
-      burst,
-    },
-    new Rng(settings.seed),
-    saved?.checkpoint.strategy,
-  );
+  const evolution: EvolutionSettings = {
+    populationSize: settings.populationSize,
+    sigma: settings.sigma,
+    schedule: SIGMA_SCHEDULE,
+    replace: settings.replace,
+    strategy: settings.strategy,
+    burst,
+  };
+  const strategy = saved ? EvolutionStrategy.fromState(evolution, saved.checkpoint.strategy) : EvolutionStrategy.create(evolution, settings.seed);
   const history: GenerationRecord[] = saved ? [...saved.history] : [];
   const genomesLog: Genome[][] = saved ? [...saved.genomes] : [];
   let outcomes: (EvaluationOutcome | null)[] = saved ? [...saved.checkpoint.outcomes] : new Array(settings.populationSize).fill(null);
