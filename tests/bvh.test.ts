@@ -10,7 +10,7 @@ import type { StartState } from '../src/physics/evaluate';
 import { settleSeatedStart } from '../src/physics/evaluate';
 import { recordMotion } from '../src/physics/record';
 import { BVH_UNITS_PER_METRE, jointPositions, quatToZxy, writeBvh } from '../src/core/bvh';
-import type { Motion } from '../src/core/bvh';
+import type { Motion } from '../src/core/frames';
 import { DEFAULT_BURST, genesPerBone, zeroGenome } from '../src/core/genome';
 import { ACTIVE_BONES, BONE_NAMES } from '../src/core/skeleton';
 import { quatFromAxisAngle, quatMultiply } from '../src/core/math';

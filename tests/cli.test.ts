@@ -5,6 +5,7 @@ import { join } from 'node:path';
 import { promisify } from 'node:util';
 import { describe, expect, it } from 'vitest';
 import { parseArgs, UsageError } from '../src/cli/args';
+import { TEST_ENGINE_FAILURES_VARIABLE } from '../src/cli/nodePool';
 import { BONE_NAMES } from '../src/core/skeleton';
 
 const run = promisify(execFile);
@@ -50,6 +51,15 @@ describe('npm run evolve', () => {
     expect(stdout).toMatch(/^usage: npm run evolve/);
     expect(stdout).toMatch(/--seed X/);
     expect(stdout).not.toMatch(/standing after/);
+  });
+
+  it('an engine that cannot start exits with code 1 and a one-line message naming the cause', async () => {
+    const env = { ...process.env, [TEST_ENGINE_FAILURES_VARIABLE]: '3' };
+    const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--population', '2', '--max-generations', '1', '--workers', '2'], { env }).catch((e) => e);
+    expect(err.code).toBe(1);
+    const errors = (err.stderr as string).split('\n').filter((line) => line.startsWith('error:'));
+    expect(errors).toEqual(['error: the physics engine could not start in 3 workers in a row (last: a physics worker could not start its engine: engine start failure simulated by a test hook)']);
+    expect(err.stderr).not.toMatch(/^\s+at /m);
   });
 
   it('prints Table 2 rows and writes the run as JSON', async () => {

@@ -11,7 +11,7 @@ import { loadRapier } from '../src/physics/rapier';
 import { settleSeatedStart } from '../src/physics/evaluate';
 import { recordMotion } from '../src/physics/record';
 import { jointPositions } from '../src/core/bvh';
-import type { Motion } from '../src/core/bvh';
+import type { Motion } from '../src/core/frames';
 import { DEFAULT_BURST, genesPerBone, zeroGenome } from '../src/core/genome';
 import { ACTIVE_BONES, BONE_NAMES, boneWorldPoint } from '../src/core/skeleton';
 import { writeGlb } from '../src/export/glb';

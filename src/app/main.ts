@@ -8,18 +8,17 @@ import type { GenerationRecord } from '../core/evolution';
 import type { BodyPose } from '../core/skeleton';
 import { BODY_BONES } from '../core/skeleton';
 import { INTRO_SECONDS, introPose } from '../core/intro';
+import type { PackedFrames } from '../core/frames';
+import { decodeFrames, interpolateFrame, motionFromStart } from '../core/frames';
 import { PHYSICS } from '../core/physicsModel';
-import { FLOATS_PER_BODY } from '../worker/protocol';
 import { StandupView } from './view';
 import { StandupUi } from './ui';
 import type { PageSettings } from './pageSettings';
 import { parsePageSettings, settingsToQuery } from './pageSettings';
-import type { StartInfo } from './workerEvaluator';
-import { WorkerEvaluator } from './workerEvaluator';
-import type { RecordedMotion } from './workerEvaluator';
+import { EvaluatorPool } from '../worker/pool';
+import type { StartInfo } from '../worker/protocol';
+import { browserWorkerPort } from './browserWorker';
 import type { Genome } from '../core/genome';
-import type { BoneName } from '../core/skeleton';
-import type { Motion } from '../core/bvh';
 import { writeBvh } from '../core/bvh';
 import { writeGlb } from '../export/glb';
 import type { RunResult } from '../core/run';
@@ -46,7 +45,7 @@ class StandupApp {
   private readonly ui = new StandupUi();
   private readonly view = new StandupView(document.querySelector('#scene')!);
   private settings: PageSettings;
-  private evaluator: WorkerEvaluator;
+  private readonly evaluator: EvaluatorPool;
   private start: StartInfo | null = null;
   private runId = 0;
   private state: PageState = 'intro';
@@ -74,7 +73,7 @@ class StandupApp {
   /** Main-thread time (ms) of serialising the run for the last autosave. */
   private autosaveSerializeMs = 0;
   /** A replay of an earlier generation: its own motions and clock (the run stays paused). */
-  private replaying: { motions: Map<number, RecordedMotion>; time: number; duration: number } | null = null;
+  private replaying: { motions: Map<number, PackedFrames>; time: number; duration: number } | null = null;
   /** The last replay: which generation and skeleton, and the Ψ each re-simulation gave (automation). */
   private lastReplay: { generation: number; skeleton: number | null; fitness: Record<number, number> } | null = null;
 
@@ -83,9 +82,14 @@ class StandupApp {
     this.settings = parsed.settings;
     for (const e of parsed.errors) this.ui.showMessage(e);
     const badFromUrl = parsed.errors.map((e) => e.split(':')[0]!);
-    this.evaluator = new WorkerEvaluator(burstForSettings(this.settings.run), this.settings.run.propagation, this.settings.workers);
-    this.evaluator.onWorkerLost = (reason) =>
-      this.ui.showMessage(`${reason}; a new worker was started and generation ${this.generation + 1} is simulated again.`, 'error');
+    this.evaluator = new EvaluatorPool(browserWorkerPort, {
+      size: this.settings.workers,
+      burst: burstForSettings(this.settings.run),
+      propagation: this.settings.run.propagation,
+      simulatedEngineFailures: parsed.testEngineFailures,
+    });
+    this.evaluator.onWorkerLost = (reason, jobRunAgain) =>
+      this.ui.showMessage(`${reason}; a new worker was started${jobRunAgain ? ' and its skeleton is simulated again' : ''}.`, 'error');
     this.ui.fillForm(this.settings);
     this.ui.markInvalid(badFromUrl);
     this.bindControls();
@@ -241,7 +245,7 @@ class StandupApp {
     const runId = this.runId;
     const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
     this.ui.status.textContent = `Simulating ${what} again for its replay…`;
-    const motions = new Map<number, RecordedMotion>();
+    const motions = new Map<number, PackedFrames>();
     const fitness: Record<number, number> = {};
     for (const i of only === null ? genomes.map((_, k) => k) : [only]) {
       const { outcome, motion } = await this.evaluator.record(genomes[i]!, FRAME_STRIDE);
@@ -297,7 +301,8 @@ class StandupApp {
     const withIntro = (document.querySelector('#export-intro') as HTMLInputElement).checked;
     try {
       const { motion } = await this.evaluator.record(genome, fps === 60 ? 1 : 2);
-      const m = toMotion(motion, fps === 60 ? PHYSICS.dt : 2 * PHYSICS.dt, this.start!.startBodies, withIntro);
+      const start = new Map(BODY_BONES.map((name, k) => [name, this.start!.startBodies[k]!]));
+      const m = motionFromStart(fps === 60 ? PHYSICS.dt : 2 * PHYSICS.dt, start, decodeFrames(motion), withIntro);
       const name = `standup-seed${this.settings.run.seed}-g${last.generation}-skeleton${index + 1}`;
       const blob =
         format === 'bvh' ? new Blob([writeBvh(m)], { type: 'text/plain' }) : new Blob([await writeGlb(m)], { type: 'model/gltf-binary' });
@@ -486,8 +491,7 @@ class StandupApp {
   }
 
   /** Every skeleton at simulated time t of its last motion, interpolated between frames. */
-  private drawPlayback(t: number, motions: ReadonlyMap<number, RecordedMotion> = this.evaluator.motions): void {
-    const floatsPerFrame = BODY_BONES.length * FLOATS_PER_BODY;
+  private drawPlayback(t: number, motions: ReadonlyMap<number, PackedFrames> = this.evaluator.motions): void {
     for (let i = 0; i < this.settings.run.populationSize; i++) {
       const motion = motions.get(i);
       if (!motion || motion.frameCount === 0) {
@@ -495,24 +499,7 @@ class StandupApp {
         if (final) this.view.setPose(i, final);
         continue;
       }
-      const f = Math.min(motion.frameCount - 1, t / FRAME_SECONDS);
-      const a = Math.floor(f);
-      const b = Math.min(motion.frameCount - 1, a + 1);
-      const u = f - a;
-      const bodies: BodyPose[] = [];
-      for (let k = 0; k < BODY_BONES.length; k++) {
-        const oa = a * floatsPerFrame + k * FLOATS_PER_BODY;
-        const ob = b * floatsPerFrame + k * FLOATS_PER_BODY;
-        const fr = motion.frames;
-        const lerp = (o: number) => fr[oa + o]! + (fr[ob + o]! - fr[oa + o]!) * u;
-        // Normalised lerp of the rotation, on the shorter arc.
-        const dot = fr[oa + 3]! * fr[ob + 3]! + fr[oa + 4]! * fr[ob + 4]! + fr[oa + 5]! * fr[ob + 5]! + fr[oa + 6]! * fr[ob + 6]!;
-        const s = dot < 0 ? -1 : 1;
-        const q = [3, 4, 5, 6].map((o) => fr[oa + o]! * (1 - u) + s * fr[ob + o]! * u);
-        const len = Math.hypot(q[0]!, q[1]!, q[2]!, q[3]!);
-        bodies.push({ position: [lerp(0), lerp(1), lerp(2)], rotation: [q[0]! / len, q[1]! / len, q[2]! / len, q[3]! / len] });
-      }
-      this.view.setPose(i, bodies);
+      this.view.setPose(i, interpolateFrame(motion, t / FRAME_SECONDS));
     }
   }
 
@@ -537,24 +524,6 @@ class StandupApp {
       renderInfo: () => ({ calls: this.view.renderer.info.render.calls, triangles: this.view.renderer.info.render.triangles }),
     };
   }
-}
-
-/** A worker recording as a motion: the seated start, then one frame per recorded step. */
-function toMotion(rec: RecordedMotion, frameTime: number, startBodies: readonly BodyPose[], withIntro: boolean): Motion {
-  const frames: Map<BoneName, BodyPose>[] = [];
-  if (withIntro) for (let t = 0; t < INTRO_SECONDS; t += frameTime) frames.push(introPose(t));
-  frames.push(new Map(BODY_BONES.map((n, k) => [n, startBodies[k]!])));
-  const per = BODY_BONES.length * FLOATS_PER_BODY;
-  for (let f = 0; f < rec.frameCount; f++) {
-    const map = new Map<BoneName, BodyPose>();
-    BODY_BONES.forEach((name, k) => {
-      const o = f * per + k * FLOATS_PER_BODY;
-      const v = rec.frames;
-      map.set(name, { position: [v[o]!, v[o + 1]!, v[o + 2]!], rotation: [v[o + 3]!, v[o + 4]!, v[o + 5]!, v[o + 6]!] });
-    });
-    frames.push(map);
-  }
-  return { frameTime, frames };
 }
 
 new StandupApp();

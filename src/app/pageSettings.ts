@@ -29,6 +29,12 @@ const URL_SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace
 
 export interface ParsedPageSettings {
   readonly settings: PageSettings;
+  /**
+   * Test hook, URL `test-engine-failures=N` (not a setting: the panel neither shows nor writes
+   * it): the first N physics workers the page starts report an engine-start failure, which
+   * exercises the pool's recovery (N of 3 or more: the run stops with the error). Default 0.
+   */
+  readonly testEngineFailures: number;
   /** One message per rejected value, naming the setting. */
   readonly errors: string[];
 }
@@ -69,7 +75,13 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
     if (/^\d+$/.test(rawWorkers) && Number(rawWorkers) >= 1 && Number(rawWorkers) <= 16) workers = Number(rawWorkers);
     else errors.push(`workers: expected an integer from 1 to 16, got "${rawWorkers}"; using the default ${workers}`);
   }
-  return { settings: { run, speed, workers }, errors };
+  let testEngineFailures = 0;
+  const rawFailures = get('test-engine-failures');
+  if (rawFailures !== null) {
+    if (/^\d+$/.test(rawFailures) && Number(rawFailures) <= 1000) testEngineFailures = Number(rawFailures);
+    else errors.push(`test-engine-failures: expected an integer from 0 to 1000, got "${rawFailures}"; using 0`);
+  }
+  return { settings: { run, speed, workers }, testEngineFailures, errors };
 }
 
 /** The URL query for a page's settings (only values that differ from the defaults). */

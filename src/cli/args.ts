@@ -4,6 +4,7 @@
  */
 import type { RunSettings } from '../core/settings';
 import { DEFAULT_SETTINGS, SettingError, specByName, validateSettings } from '../core/settings';
+import { EngineStartError, EvaluationError, errorMessage } from '../core/errors';
 
 export class UsageError extends Error {}
 
@@ -73,7 +74,11 @@ export function parseArgs(
   return { settings, values, switches };
 }
 
-/** Runs a CLI main, turning usage errors into a message and exit code 2. */
+/**
+ * Runs a CLI main: a usage error prints its message and the usage and exits with code 2; an
+ * engine that cannot start or an evaluation that fails prints its one-line message and exits
+ * with code 1; anything else (a bug) prints its stack and exits with code 1.
+ */
 export function runMain(usage: string, main: () => Promise<void>): void {
   const argv = process.argv.slice(2);
   if (argv.includes('--help') || argv.includes('-h')) {
@@ -85,7 +90,8 @@ export function runMain(usage: string, main: () => Promise<void>): void {
       process.stderr.write(`error: ${e.message}\n\n${usage}\n`);
       process.exit(2);
     }
-    process.stderr.write(`error: ${e instanceof Error ? (e.stack ?? e.message) : String(e)}\n`);
+    const expected = e instanceof EngineStartError || e instanceof EvaluationError;
+    process.stderr.write(`error: ${!expected && e instanceof Error && e.stack ? e.stack : errorMessage(e)}\n`);
     process.exit(1);
   });
 }

@@ -12,7 +12,7 @@ import { Rng } from '../core/rng';
 import { DEFAULT_SETTINGS } from '../core/settings';
 import { burstForSettings, runEvolution } from '../core/run';
 import { InProcessEvaluator } from '../physics/inProcessEvaluator';
-import { NodePoolEvaluator, createCliEvaluator, defaultWorkerCount } from './nodePool';
+import { createCliEvaluator, createNodePool, defaultWorkerCount } from './nodePool';
 import type { EvaluationRequest } from '../core/run';
 import type { OptionSpec } from './args';
 import { describeOptions, parseArgs, parseWorkers, runMain } from './args';
@@ -81,12 +81,12 @@ runMain(USAGE, async () => {
     t0 = performance.now();
     const a = await single.evaluate(requests);
     const singleSeconds = (performance.now() - t0) / 1000;
-    const pool = NodePoolEvaluator.create(workers, setup);
+    const pool = createNodePool(workers, setup);
     await pool.evaluate(requests.slice(0, workers)); // start-up (loading Rapier) is not timed
     t0 = performance.now();
     const b = await pool.evaluate(requests);
     const poolSeconds = (performance.now() - t0) / 1000;
-    await pool.close();
+    pool.close();
     if (JSON.stringify(a) !== JSON.stringify(b)) throw new Error('the pool gave different results from one thread');
     poolSpeedup = singleSeconds / poolSeconds;
   }
@@ -104,7 +104,7 @@ runMain(USAGE, async () => {
       defaultRunTimes.push((performance.now() - t0) / 1000);
       defaultRunGenerations = result.generations;
     }
-    await close();
+    close();
     defaultRunSeconds = median(defaultRunTimes);
   }
 
@@ -168,13 +168,13 @@ interface MemorySample {
  */
 async function longRunMemory(generations: number, workers: number) {
   const settings = { ...DEFAULT_SETTINGS, ...MEMORY_RUN, maxGenerations: generations };
-  const pool = NodePoolEvaluator.create(Math.max(1, workers), { burst: burstForSettings(settings), propagation: settings.propagation });
+  const pool = createNodePool(Math.max(1, workers), { burst: burstForSettings(settings), propagation: settings.propagation });
   const sample = async (): Promise<MemorySample> => {
     (globalThis as { gc?: () => void }).gc?.();
     const own = process.memoryUsage();
     const threads = await pool.memory();
-    const engine = threads.reduce((sum, t) => sum + t.engineBytes, 0);
-    const heaps = threads.reduce((sum, t) => sum + t.heapBytes, 0);
+    const engine = threads.reduce((sum, t) => sum + (t.engineBytes ?? 0), 0);
+    const heaps = threads.reduce((sum, t) => sum + (t.heapBytes ?? 0), 0);
     return { liveMB: (own.heapUsed + heaps + engine) / 1048576, engineMB: engine / 1048576, rssMB: own.rss / 1048576 };
   };
   const samples = new Map<number, MemorySample>();
@@ -188,7 +188,7 @@ async function longRunMemory(generations: number, workers: number) {
     },
   });
   const end = await sample();
-  await pool.close();
+  pool.close();
   if (result.generations !== generations) {
     throw new Error(`the memory run stood after ${result.generations} generations: choose another MEMORY_RUN seed for ${generations}`);
   }

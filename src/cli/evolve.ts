@@ -79,7 +79,7 @@ runMain(USAGE, async () => {
       if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
     },
   });
-  await close();
+  close();
   const seconds = (performance.now() - started) / 1000;
   const last = result.history[result.history.length - 1]!;
   console.log(

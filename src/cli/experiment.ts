@@ -109,6 +109,6 @@ runMain(USAGE, async () => {
     }
     console.log(`${strategy === 'compare' ? 'paper: ' : ''}${summarize(results)}`);
     if (strategy === 'compare') console.log(`random search, same evaluations: ${summarize(randomResults)}`);
-    await close();
+    close();
   }
 });

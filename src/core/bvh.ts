@@ -7,17 +7,12 @@
  */
 import type { Quat, Vec3 } from './math';
 import { quatConjugate, quatMultiply, sub } from './math';
+import type { Motion } from './frames';
 import type { BodyPose, BoneName } from './skeleton';
 import { BONES, bone, boneWorldPoint } from './skeleton';
 
 /** Centimetres per metre: BVH offsets and root positions are written in centimetres. */
 export const BVH_UNITS_PER_METRE = 100;
-
-/** A recorded motion: body transforms per frame at a fixed frame time (s). */
-export interface Motion {
-  readonly frameTime: number;
-  readonly frames: readonly ReadonlyMap<BoneName, BodyPose>[];
-}
 
 /**
  * Euler angles (rad) [z, x, y] with R = Rz(z) · Rx(x) · Ry(y): the order in which BVH readers

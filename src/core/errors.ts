@@ -1,4 +1,4 @@
-/** Error text for messages shown to people (the page's message area, the command line). */
+/** Errors shown to people (the page's message area, the command line) and their text. */
 
 /**
  * The message of anything thrown: an Error's own message, or the thrown value as text (a
@@ -6,4 +6,17 @@
  */
 export function errorMessage(e: unknown): string {
   return e instanceof Error ? e.message : String(e);
+}
+
+/**
+ * The physics engine cannot start (its WebAssembly does not load or initialise): evaluation is
+ * impossible. The page shows the message; the command line prints it and exits with code 1.
+ */
+export class EngineStartError extends Error {
+  override readonly name = 'EngineStartError';
+}
+
+/** A skeleton's evaluation fails: it throws, or every worker that tries it dies. */
+export class EvaluationError extends Error {
+  override readonly name = 'EvaluationError';
 }

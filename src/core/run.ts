@@ -12,10 +12,17 @@ import { BODY_BONES, BONES, boneWorldPoint } from './skeleton';
 import type { RunSettings } from './settings';
 import type { Vec3 } from './math';
 
+/**
+ * How an evaluation ended: at rest (scored), at the simulated-time cap still moving, or with a
+ * non-finite state (both scored worst).
+ */
+export const EVALUATION_STATUSES = ['rest', 'timeout', 'non-finite'] as const;
+export type EvaluationStatus = (typeof EVALUATION_STATUSES)[number];
+
 /** What physics reports for one skeleton. */
 export interface EvaluationOutcome {
   readonly fitness: number;
-  readonly status: 'rest' | 'timeout' | 'non-finite';
+  readonly status: EvaluationStatus;
   /** Simulated seconds until rest. */
   readonly seconds: number;
   /** Final body transforms in BODY_BONES order. */
@@ -40,7 +47,7 @@ export function burstForSettings(settings: RunSettings, base: BurstSettings = DE
 
 export interface FinalSkeleton {
   readonly fitness: number;
-  readonly status: EvaluationOutcome['status'];
+  readonly status: EvaluationStatus;
   /** Every bone's reported point (its centre), world frame, metres, y up. */
   readonly bones: Record<string, Vec3>;
 }

@@ -5,7 +5,8 @@
 import type { GenerationRecord, StrategyState } from './evolution';
 import type { BurstSettings, Genome } from './genome';
 import { genomeLength } from './genome';
-import type { EvaluationOutcome, RunResult } from './run';
+import type { EvaluationOutcome, EvaluationStatus, RunResult } from './run';
+import { EVALUATION_STATUSES } from './run';
 import type { RunSettings } from './settings';
 import { SETTING_SPECS, validateSettings } from './settings';
 import { errorMessage } from './errors';
@@ -74,8 +75,8 @@ function genomeOf(v: Json, path: string, length: number): Genome {
 
 function outcomeOf(v: Json, path: string): EvaluationOutcome {
   const o = obj(v, path);
-  const status = o.status;
-  if (status !== 'rest' && status !== 'timeout' && status !== 'non-finite') fail(`${path}.status`, `unknown status ${JSON.stringify(status)}`);
+  const status = o.status as EvaluationStatus;
+  if (!EVALUATION_STATUSES.includes(status)) fail(`${path}.status`, `unknown status ${JSON.stringify(status)}`);
   return {
     fitness: num(o.fitness, `${path}.fitness`),
     status,

@@ -9,7 +9,7 @@
  */
 import * as THREE from 'three';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
-import type { Motion } from '../core/bvh';
+import type { Motion } from '../core/frames';
 import type { BoneName } from '../core/skeleton';
 import { BONES, bone, boneWorldPoint } from '../core/skeleton';
 import { quatConjugate, quatMultiply } from '../core/math';

@@ -15,11 +15,7 @@ import { burstSchedule } from '../core/genome';
 import type { FitnessBoxes, FitnessTerms } from '../core/fitness';
 import { WORST_FITNESS, boxesForSeat, fitness, fitnessPoints } from '../core/fitness';
 import { quatAngleBetween } from '../core/math';
-import type { EvaluationOutcome } from '../core/run';
-
-export type { Propagation };
-
-export type EvaluationStatus = 'rest' | 'timeout' | 'non-finite';
+import type { EvaluationOutcome, EvaluationStatus } from '../core/run';
 
 export interface EvaluationResult {
   /** Ψ, or WORST_FITNESS when the skeleton never rested or blew up. */

@@ -5,6 +5,7 @@ import type { Propagation } from '../core/settings';
 import type { Rapier } from './rapier';
 import { loadRapier } from './rapier';
 import type { StartState } from './evaluate';
+import { EngineStartError, errorMessage } from '../core/errors';
 import { evaluateGenome, settleSeatedStart, toOutcome } from './evaluate';
 
 export class InProcessEvaluator implements Evaluator {
@@ -22,8 +23,14 @@ export class InProcessEvaluator implements Evaluator {
     this.propagation = propagation;
   }
 
+  /** Loads the engine and settles the seated start; an engine that cannot start is an EngineStartError. */
   static async create(burst: BurstSettings, propagation: Propagation): Promise<InProcessEvaluator> {
-    const rapier = await loadRapier();
+    let rapier: Rapier;
+    try {
+      rapier = await loadRapier();
+    } catch (e) {
+      throw new EngineStartError(`the physics engine could not start: ${errorMessage(e)}`);
+    }
     return new InProcessEvaluator(rapier, settleSeatedStart(rapier), burst, propagation);
   }
 

@@ -6,8 +6,15 @@ export type Rapier = typeof RAPIER;
 let ready: Promise<Rapier> | null = null;
 let engineMemory: WebAssembly.Memory | null = null;
 
+/**
+ * The engine, initialised on the first call. A failed start is not kept: the next call tries
+ * again (a pool replaces a worker whose engine failed; it must not inherit the failure).
+ */
 export function loadRapier(): Promise<Rapier> {
-  ready ??= initCapturingMemory();
+  ready ??= initCapturingMemory().catch((e: unknown) => {
+    ready = null;
+    throw e;
+  });
   return ready;
 }
 

@@ -7,9 +7,9 @@ import type { StartState } from './evaluate';
 import { evaluateGenome } from './evaluate';
 import type { BurstSettings, Genome } from '../core/genome';
 import type { Propagation } from '../core/settings';
-import type { Motion } from '../core/bvh';
+import type { Motion } from '../core/frames';
+import { motionFromStart } from '../core/frames';
 import { PHYSICS } from '../core/physicsModel';
-import { INTRO_SECONDS, introPose } from '../core/intro';
 import type { BodyPose, BoneName } from '../core/skeleton';
 
 export interface RecordOptions {
@@ -21,20 +21,16 @@ export interface RecordOptions {
   readonly withIntro: boolean;
 }
 
+/** The motion at full precision (the engine's poses, not the page's packed 32-bit frames). */
 export function recordMotion(rapier: Rapier, start: StartState, genome: Genome, options: RecordOptions): Motion {
   const stride = Math.round(1 / (options.fps * PHYSICS.dt));
-  const frameTime = stride * PHYSICS.dt;
-  const frames: ReadonlyMap<BoneName, BodyPose>[] = [];
-  if (options.withIntro) {
-    for (let t = 0; t < INTRO_SECONDS; t += frameTime) frames.push(introPose(t));
-  }
-  frames.push(start.bodies);
+  const recorded: ReadonlyMap<BoneName, BodyPose>[] = [];
   evaluateGenome(rapier, start, genome, {
     burst: options.burst,
     propagation: options.propagation,
     observer: (step, sw) => {
-      if (step % stride === 0) frames.push(sw.readPose());
+      if (step % stride === 0) recorded.push(sw.readPose());
     },
   });
-  return { frameTime, frames };
+  return motionFromStart(stride * PHYSICS.dt, start.bodies, recorded, options.withIntro);
 }

@@ -1,8 +1,13 @@
 /**
- * The typed message protocol between the page and the physics worker: one message map per
- * direction on the `type` discriminant. Every request carries a run token; replies echo it so
- * the page drops replies from a run it has since reset. Pose frames travel as transferred
- * Float32Arrays: per frame, BODY_BONES order, 7 floats per body (x, y, z, qx, qy, qz, qw).
+ * The one message protocol between an evaluator pool (pool.ts) and its physics workers
+ * (serve.ts), the same for the page's web workers and the command line's worker threads: one
+ * message map per direction on the `type` discriminant.
+ *
+ * A worker starts its engine when told to (`start`), then says `ready` with the settled seated
+ * start, or `engine-error` if the engine cannot start. Every evaluation request carries the
+ * pool's run token and a request id; replies echo both, so that the pool drops replies to a run
+ * it has since reset (the token) or to a job it has since given to another worker (the id). Pose
+ * frames travel as transferred Float32Arrays packed by src/core/frames.ts.
  */
 import type { BurstSettings } from '../core/genome';
 import type { EvaluationOutcome } from '../core/run';
@@ -10,33 +15,66 @@ import type { Propagation } from '../core/settings';
 import type { BodyPose } from '../core/skeleton';
 import type { FitnessBoxes } from '../core/fitness';
 
-export const FLOATS_PER_BODY = 7;
+// Pool → worker ---------------------------------------------------------------------------------
+
+/** Starts the worker's engine and settles the seated start; sent once, right after the worker is made. */
+export interface StartRequest {
+  readonly type: 'start';
+  /**
+   * Test hook: report an engine-start failure instead of loading the engine (how the tests and
+   * the page's `test-engine-failures` parameter exercise the pool's recovery; false otherwise).
+   */
+  readonly simulateEngineFailure: boolean;
+}
+
+/** One skeleton to simulate: its index (0-based, or -1 for a private recording) and genome. */
+export interface EvaluationJob {
+  readonly index: number;
+  readonly genome: readonly number[];
+}
 
 export interface EvaluateRequest {
   readonly type: 'evaluate';
+  /** The pool's run token: it changes when the run is reset. */
   readonly token: number;
-  /** Request id within the run (a generation number, or a replay id). */
+  /** Request id, unique within the pool. */
   readonly request: number;
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
-  /** Skeleton indices (0-based) and their genomes. */
-  readonly jobs: readonly { readonly index: number; readonly genome: readonly number[] }[];
+  readonly jobs: readonly EvaluationJob[];
   /** Record every `frameStride`-th physics step as a pose frame (0: record nothing). */
   readonly frameStride: number;
 }
 
+/** Asks for the worker's memory figures (between generations). */
+export interface MemoryRequest {
+  readonly type: 'memory';
+}
+
+/** Test hook: makes the worker throw inside its message handler, as a WASM trap would. */
 export interface CrashRequest {
-  /** Test hook: makes the worker throw inside its message handler, as a WASM trap would. */
   readonly type: 'crash';
 }
 
-export type ToWorker = EvaluateRequest | CrashRequest;
+export type ToWorker = StartRequest | EvaluateRequest | MemoryRequest | CrashRequest;
 
-export interface ReadyReply {
-  readonly type: 'ready';
-  /** The settled seated start every evaluation begins from, and its fitness boxes. */
+// Worker → pool ---------------------------------------------------------------------------------
+
+/** The settled seated start every evaluation begins from, and its fitness boxes. */
+export interface StartInfo {
+  /** Body transforms in BODY_BONES order. */
   readonly startBodies: readonly BodyPose[];
   readonly boxes: FitnessBoxes;
+}
+
+export interface ReadyReply extends StartInfo {
+  readonly type: 'ready';
+}
+
+/** The engine could not start (its WebAssembly did not load or initialise, or the start did not settle). */
+export interface EngineErrorReply {
+  readonly type: 'engine-error';
+  readonly message: string;
 }
 
 export interface ResultReply {
@@ -45,11 +83,14 @@ export interface ResultReply {
   readonly request: number;
   readonly index: number;
   readonly outcome: EvaluationOutcome;
-  /** Recorded frames, frameCount × 16 bodies × 7 floats (transferred). */
-  readonly frames: Float32Array;
+  /** Physics steps the evaluation took. */
+  readonly steps: number;
+  /** Recorded frames, packed (src/core/frames.ts); transferred, not copied. */
+  readonly frames: Float32Array<ArrayBuffer>;
   readonly frameCount: number;
 }
 
+/** Every job of the request has its result. */
 export interface DoneReply {
   readonly type: 'done';
   readonly token: number;
@@ -58,10 +99,19 @@ export interface DoneReply {
   readonly engineBytes: number | null;
 }
 
-export interface ErrorReply {
-  readonly type: 'error';
+/** An evaluation threw: deterministic, so running it again would throw again. */
+export interface EvaluationErrorReply {
+  readonly type: 'evaluation-error';
   readonly token: number;
+  readonly request: number;
   readonly message: string;
 }
 
-export type FromWorker = ReadyReply | ResultReply | DoneReply | ErrorReply;
+/** A worker's own memory: its JS heap in use (where the host can tell) and its Rapier WASM heap, bytes. */
+export interface MemoryReply {
+  readonly type: 'memory';
+  readonly heapBytes: number | null;
+  readonly engineBytes: number | null;
+}
+
+export type FromWorker = ReadyReply | EngineErrorReply | ResultReply | DoneReply | EvaluationErrorReply | MemoryReply;

@@ -140,6 +140,26 @@ describe('the live demo', () => {
     await page.context().close();
   });
 
+  it('replaces a worker whose engine fails to start; an engine that never starts stops the run with its message', async () => {
+    const hooks = (page: Page) => page.evaluate(() => (window as unknown as { standup: { workerRestarts: () => number } }).standup.workerRestarts());
+    // The first worker's engine fails (the test hook): a new worker takes over and the run goes on.
+    const { page: recovered, errors } = await openPage(browser, `${served.url}?seed=2&population=2&max-generations=1&speed=skip&workers=1&test-engine-failures=1`);
+    await waitForGeneration(recovered, 1);
+    expect(await hooks(recovered)).toBe(1);
+    expect(await recovered.locator('#messages').textContent()).toContain(
+      'a physics worker could not start its engine: engine start failure simulated by a test hook; a new worker was started.',
+    );
+    expect(errors).toEqual([]);
+    await recovered.context().close();
+    // Three in a row: the pool gives up, and the page says why and stops.
+    const { page } = await openPage(browser, `${served.url}?seed=2&population=2&max-generations=1&speed=skip&workers=1&test-engine-failures=3`);
+    await page.waitForFunction(() => document.body.dataset.state === 'error');
+    expect(await page.locator('#messages').textContent()).toContain('The run stopped: the physics engine could not start in 3 workers in a row');
+    expect(await page.locator('#status').textContent()).toMatch(/stopped by an error/);
+    expect(await page.evaluate(() => document.body.dataset.generation)).toBe('0');
+    await page.context().close();
+  });
+
   it('downloads a picked skeleton and the best one as BVH and glTF that three reads back', async () => {
     const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=3&max-generations=1&speed=skip`);
     await waitForGeneration(page, 1);

@@ -1,0 +1,107 @@
+/**
+ * The worker side of the protocol (protocol.ts), one implementation for the page's web worker
+ * (physics.worker.ts) and the command line's worker threads (src/cli/poolWorker.ts): it starts
+ * the engine when told, simulates the jobs it is sent (each in its own Rapier world, restored
+ * from the settled seated start) and answers with the outcomes and their packed pose frames.
+ */
+import { engineHeapBytes, loadRapier } from '../physics/rapier';
+import type { Rapier } from '../physics/rapier';
+import type { StartState } from '../physics/evaluate';
+import { evaluateGenome, settleSeatedStart, toOutcome } from '../physics/evaluate';
+import { errorMessage } from '../core/errors';
+import { encodeFrames } from '../core/frames';
+import type { BodyPose, BoneName } from '../core/skeleton';
+import { BODY_BONES } from '../core/skeleton';
+import type { EvaluateRequest, FromWorker, ToWorker } from './protocol';
+
+/** What a host gives the worker side: its message channel to the pool and its heap figure. */
+export interface WorkerEndpoint {
+  /** Sends a message to the pool, moving (not copying) the listed buffers. */
+  post(message: FromWorker, transfer?: ArrayBuffer[]): void;
+  /** Calls `handler` with every message from the pool. */
+  listen(handler: (message: ToWorker) => void): void;
+  /** The host's JS heap in use (bytes, after a garbage collection where the host allows one), or null. */
+  heapBytes(): number | null;
+}
+
+interface Engine {
+  readonly rapier: Rapier;
+  readonly start: StartState;
+}
+
+/** Loads the engine and settles the seated start every evaluation restores. */
+async function startEngine(simulateFailure: boolean): Promise<Engine> {
+  if (simulateFailure) throw new Error('engine start failure simulated by a test hook');
+  const rapier = await loadRapier();
+  return { rapier, start: settleSeatedStart(rapier) };
+}
+
+/** Answers the pool's messages on `endpoint` until the worker ends. */
+export function serveEvaluations(endpoint: WorkerEndpoint): void {
+  let engine: Engine | null = null;
+  let starting = false;
+  endpoint.listen((message) => {
+    switch (message.type) {
+      case 'start':
+        if (starting) return;
+        starting = true;
+        startEngine(message.simulateEngineFailure).then(
+          (started) => {
+            engine = started;
+            endpoint.post({ type: 'ready', startBodies: BODY_BONES.map((n) => started.start.bodies.get(n)!), boxes: started.start.boxes });
+          },
+          (e: unknown) => endpoint.post({ type: 'engine-error', message: errorMessage(e) }),
+        );
+        return;
+      case 'evaluate':
+        try {
+          if (!engine) throw new Error('the physics engine has not started');
+          evaluate(endpoint, message, engine);
+        } catch (e) {
+          endpoint.post({ type: 'evaluation-error', token: message.token, request: message.request, message: errorMessage(e) });
+        }
+        return;
+      case 'memory':
+        endpoint.post({ type: 'memory', heapBytes: endpoint.heapBytes(), engineBytes: engineHeapBytes() });
+        return;
+      case 'crash':
+        // An exception escapes the handler, as from a WASM trap: the host reports the worker dead.
+        throw new Error('crash requested by the pool (test hook)');
+      default: {
+        const never: never = message;
+        throw new Error(`unknown message ${JSON.stringify(never)}`);
+      }
+    }
+  });
+}
+
+function evaluate(endpoint: WorkerEndpoint, request: EvaluateRequest, engine: Engine): void {
+  for (const job of request.jobs) {
+    const poses: ReadonlyMap<BoneName, BodyPose>[] = [];
+    const result = evaluateGenome(engine.rapier, engine.start, job.genome, {
+      burst: request.burst,
+      propagation: request.propagation,
+      observer:
+        request.frameStride > 0
+          ? (step, sw) => {
+              if (step % request.frameStride === 0) poses.push(sw.readPose());
+            }
+          : undefined,
+    });
+    const { frames, frameCount } = encodeFrames(poses);
+    endpoint.post(
+      {
+        type: 'result',
+        token: request.token,
+        request: request.request,
+        index: job.index,
+        outcome: toOutcome(result),
+        steps: result.steps,
+        frames,
+        frameCount,
+      },
+      [frames.buffer],
+    );
+  }
+  endpoint.post({ type: 'done', token: request.token, request: request.request, engineBytes: engineHeapBytes() });
+}
