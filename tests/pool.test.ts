@@ -122,6 +122,16 @@ const evaluations = (worker: ScriptedWorker) => worker.received.filter((m) => m.
 /** Lets every message already posted be answered (scripted workers answer on the next task). */
 const settle = () => new Promise((resolve) => setTimeout(resolve, 0));
 
+/** A started pool whose first worker has taken a job of `genomes` and holds on to it. */
+async function poolWithHeldJob(size: number, genomes: number[][]) {
+  const scripted = scriptedPool(size);
+  await scripted.pool.start();
+  scripted.made[0]!.held = true;
+  const running = scripted.pool.evaluate(requests(genomes));
+  await settle();
+  return { ...scripted, running };
+}
+
 describe('the evaluator pool, against scripted workers', () => {
   const genomes = [[1, 2], [3], [4, 4], [0.5], [7], [2, 2, 2]];
 
@@ -139,11 +149,7 @@ describe('the evaluator pool, against scripted workers', () => {
   });
 
   it('replaces a worker that dies in the middle of a job and simulates that job again', async () => {
-    const { pool, made, lost } = scriptedPool(2);
-    await pool.start();
-    made[0]!.held = true;
-    const running = pool.evaluate(requests(genomes));
-    await settle();
+    const { pool, made, lost, running } = await poolWithHeldJob(2, genomes);
     const dying = evaluations(made[0]!);
     expect(dying).toHaveLength(1);
     made[0]!.die('a WASM trap');
@@ -158,11 +164,7 @@ describe('the evaluator pool, against scripted workers', () => {
   });
 
   it('the kill and crash test hooks end a busy worker, which is replaced', async () => {
-    const { pool, made, lost } = scriptedPool(1);
-    await pool.start();
-    made[0]!.held = true;
-    const killed = pool.evaluate(requests(genomes));
-    await settle();
+    const { pool, made, lost, running: killed } = await poolWithHeldJob(1, genomes);
     pool.kill();
     expect(made[0]!.terminated).toBe(true);
     made[1]!.held = true;
@@ -216,11 +218,7 @@ describe('the evaluator pool, against scripted workers', () => {
   });
 
   it('drops the replies of an abandoned run: after invalidate, a late result of the old run is not taken', async () => {
-    const { pool, made } = scriptedPool(1);
-    await pool.start();
-    made[0]!.held = true;
-    const old = pool.evaluate(requests([[5]]));
-    await settle();
+    const { pool, made, running: old } = await poolWithHeldJob(1, [[5]]);
     pool.invalidate();
     await expect(old).rejects.toThrow('cancelled');
     const fresh = pool.evaluate(requests([[9]]));
