@@ -37,7 +37,7 @@ const VIOLATIONS: readonly Violation[] = [
   { rule: 'app code in physics', file: 'src/physics/violation-app.ts', text: "import { parsePageSettings } from '../app/pageSettings';\nexport const parse = parsePageSettings;", project: 'physics', error: NOT_IN_PROJECT('src/app/pageSettings.ts') },
   { rule: 'worker code in physics', file: 'src/physics/violation-worker.ts', text: "import type { ToWorker } from '../worker/protocol';\nexport type T = ToWorker;", project: 'physics', error: NOT_IN_PROJECT('src/worker/protocol.ts') },
   { rule: 'three.js in physics', file: 'src/physics/violation-three.ts', text: "import { Vector3 } from 'three';\nexport const v = new Vector3();", project: 'physics', error: NOT_A_MODULE },
-  { rule: 'test code in src', file: 'src/cli/violation-tests.ts', text: "import { MALFORMED_RUN_FILES } from '../../tests/malformedRunFiles';\nexport const files = MALFORMED_RUN_FILES;", project: 'node', error: NOT_IN_PROJECT('tests/malformedRunFiles.ts') },
+  { rule: 'test code in src', file: 'src/cli/violation-tests.ts', text: "import { MALFORMED_RUN_FILES } from '../../tests/malformedRunFiles';\nexport const files = MALFORMED_RUN_FILES;", project: 'cli', error: NOT_IN_PROJECT('tests/malformedRunFiles.ts') },
   { rule: 'Rapier on the page', file: 'src/app/violation-rapier.ts', text: "import RAPIER from '@dimforge/rapier3d-compat';\nexport const r = RAPIER;", project: 'app', error: NOT_A_MODULE },
 ];
 
