@@ -21,6 +21,7 @@ describe('command-line parsing', () => {
     expect(a.settings).toMatchObject({ seed: 7, populationSize: 4, maxGenerations: 3, sigma: 0.05, replace: 2, propagation: 'bone', zeroForces: true });
     expect(a.values.get('out')).toBe('x.json');
     expect(parseArgs(['--replace', 'all'], SETTINGS, []).settings.replace).toBe('all');
+    for (const strategy of ['paper', 'random', 'es', 'cmaes', 'sep-cmaes']) expect(parseArgs(['--strategy', strategy], SETTINGS, []).settings.strategy).toBe(strategy);
   });
 
   it.each([
@@ -33,6 +34,9 @@ describe('command-line parsing', () => {
     [['--replace', '10'], /--replace: must be below the population/],
     [['--propagation', 'up'], /--propagation: expected one of subtree, bone/],
     [['--seed'], /--seed needs a value/],
+    [['--strategy', 'bfgs'], /--strategy: expected one of paper, random, es, cmaes, sep-cmaes, got "bfgs"/],
+    [['--strategy', 'cmaes', '--replace', '2'], /--replace: strategy cmaes resamples every skeleton each generation; only "all" applies, got 2/],
+    [['--strategy', 'es', '--sigma', '0'], /--sigma: the initial step size of strategy es must be above 0, got 0/],
   ])('rejects %j naming the option', (argv, message) => {
     expect(() => parseArgs(argv, SETTINGS, [])).toThrowError(UsageError);
     expect(() => parseArgs(argv, SETTINGS, [])).toThrowError(message);

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import type { EvolutionSettings, GenerationRecord, StrategyState } from '../src/core/evolution';
+import type { EvolutionSettings, GenerationRecord, PaperState } from '../src/core/evolution';
 import { EvolutionStrategy, SIGMA_SCHEDULE, mutate, mutationSigma, rank } from '../src/core/evolution';
 import type { BurstSettings, Genome } from '../src/core/genome';
 import { DEFAULT_BURST, geneBounds, randomGenome } from '../src/core/genome';
@@ -14,7 +14,7 @@ const settings = (over: Partial<EvolutionSettings> = {}): EvolutionSettings => (
   schedule: FLAT_SCHEDULE,
   replace: 'all',
   strategy: 'paper',
-  burst: DEFAULT_BURST,
+  bounds: geneBounds(DEFAULT_BURST),
   ...over,
 });
 
@@ -39,11 +39,11 @@ function distance(a: Genome, b: Genome): number {
  * What a generation's mutated clones must be for a given σ: the strategy mutates the parents in
  * the order of `replaced`, with the generator as it was before the generation was told.
  */
-function expectedClones(before: StrategyState, record: GenerationRecord, sigma: number): number[][] {
+function expectedClones(before: PaperState, record: GenerationRecord, sigma: number): number[][] {
   const rng = Rng.fromState(before.rng);
   const standing = record.fitness.map((f, i) => (f === record.fitness[record.best - 1] ? i : -1)).filter((i) => i >= 0);
   const bests = rank(record.fitness).filter((i) => standing.includes(i));
-  return record.replaced.map((_, k) => mutate(before.population[bests[k % bests.length]!]!, rng, sigma, DEFAULT_BURST));
+  return record.replaced.map((_, k) => mutate(before.population[bests[k % bests.length]!]!, rng, sigma, geneBounds(DEFAULT_BURST)));
 }
 
 describe('ranking L', () => {
@@ -61,10 +61,11 @@ describe('mutation ⊗', () => {
       const parent = randomGenome(cases, burst);
       const sigma = cases.uniform(0, 3);
       const seed = cases.nextUint32();
-      const child = mutate(parent, new Rng(seed), sigma, burst);
+      const bounds = geneBounds(burst);
+      const child = mutate(parent, new Rng(seed), sigma, bounds);
       expectInsideIntervals(child, burst);
-      expect(mutate(parent, new Rng(seed), sigma, burst)).toEqual(child);
-      expect(mutate(parent, new Rng(seed), 0, burst)).toEqual(parent);
+      expect(mutate(parent, new Rng(seed), sigma, bounds)).toEqual(child);
+      expect(mutate(parent, new Rng(seed), 0, bounds)).toEqual(parent);
       if (burst === DEFAULT_BURST && sigma > 0.01) expect(child).not.toEqual(parent);
     }
   });
@@ -76,7 +77,7 @@ describe('mutation ⊗', () => {
     let sum = 0;
     let count = 0;
     for (let n = 0; n < 100; n++) {
-      mutate(middle, rng, 0.01, DEFAULT_BURST).forEach((v, i) => {
+      mutate(middle, rng, 0.01, geneBounds(DEFAULT_BURST)).forEach((v, i) => {
         const range = MAX[i]! - MIN[i]!;
         if (range === 0) return;
         sum += ((v - middle[i]!) / range) ** 2;
@@ -185,7 +186,7 @@ describe('the paper strategy (elitism ⊙, cloning ⋈, mutation ⊗)', () => {
       const b = EvolutionStrategy.create(config, seed);
       const stop = 1 + cases.int(3);
       for (let g = 0; g < stop; g++) expect(a.tell(generations[g]!)).toEqual(b.tell(generations[g]!));
-      const resumed = EvolutionStrategy.fromState(config, JSON.parse(JSON.stringify(a.state())) as StrategyState);
+      const resumed = EvolutionStrategy.fromState(config, JSON.parse(JSON.stringify(a.state())) as PaperState);
       expect(resumed.state()).toEqual(a.state());
       for (let g = stop; g < 4; g++) {
         expect(resumed.tell(generations[g]!)).toEqual(a.tell(generations[g]!));

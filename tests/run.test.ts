@@ -1,31 +1,8 @@
 import { describe, expect, it } from 'vitest';
-import type { EvaluationOutcome, EvaluationRequest, Evaluator } from '../src/core/run';
 import { burstForSettings, runEvolution } from '../src/core/run';
 import { DEFAULT_SETTINGS } from '../src/core/settings';
-import { BODY_BONES, SEATED_POSE, poseOnGround } from '../src/core/skeleton';
-import { DEFAULT_BURST, geneBounds } from '../src/core/genome';
-
-const seated = poseOnGround(SEATED_POSE);
-const bodies = BODY_BONES.map((n) => seated.get(n)!);
-const { min, max } = geneBounds(DEFAULT_BURST);
-/** Total impulse of a genome in the middle of every gene range. */
-const TARGET = min.reduce((sum, lo, i) => sum + (lo + max[i]!) / 2, 0);
-
-/**
- * A stand-in for physics that scores a genome by its total impulse's distance from a target:
- * it tests the loop's bookkeeping, not physics (tests/physics.test.ts does that).
- */
-class TargetEvaluator implements Evaluator {
-  calls: number[][] = [];
-  async evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
-    this.calls.push(requests.map((r) => r.index));
-    return requests.map((r) => {
-      const total = r.genome.reduce((a, b) => a + b, 0);
-      const fitness = Math.max(0, Math.abs(total - TARGET) - 40) / 1000;
-      return { fitness, status: 'rest', seconds: 6, bodies };
-    });
-  }
-}
+import { STRATEGY_NAMES, resamplesEveryone } from '../src/core/strategy';
+import { TargetEvaluator } from './targetEvaluator';
 
 describe('the evolution loop', () => {
   it('simulates only skeletons whose impulses changed and stops when all stand', async () => {
@@ -59,5 +36,32 @@ describe('the evolution loop', () => {
     expect(burstForSettings(settings).impulseScale).toBe(0);
     const result = await runEvolution(settings, new TargetEvaluator());
     for (const generation of result.genomes) for (const g of generation) expect(g.every((v) => v === 0)).toBe(true);
+  });
+});
+
+describe('the evolution loop with every strategy', () => {
+  it.each(STRATEGY_NAMES)('%s reaches all standing, counts the evaluations to the first stander and to all standing as the loop spends them', async (strategy) => {
+    const evaluator = new TargetEvaluator();
+    const result = await runEvolution({ ...DEFAULT_SETTINGS, seed: 4, strategy, maxGenerations: 300 }, evaluator);
+    expect(result.solved).toBe(true);
+    expect(result.history.at(-1)!.standing).toBe(10);
+    expect(result.evaluations).toBe(evaluator.calls.flat().length);
+    // The first stander: the first evaluation, in the loop's order, whose Ψ was 0.
+    const g = result.firstStandingGeneration!;
+    const spentBefore = evaluator.calls.slice(0, g - 1).flat().length;
+    const firstInGeneration = evaluator.calls[g - 1]!.findIndex((i) => result.history[g - 1]!.fitness[i] === 0);
+    expect(result.firstStandingEvaluations).toBe(spentBefore + firstInGeneration + 1);
+    expect(result.history.slice(0, g - 1).every((r) => r.standing === 0)).toBe(true);
+    if (resamplesEveryone(strategy)) expect(evaluator.calls.every((c) => c.length === 10)).toBe(true);
+  });
+
+  it.each(STRATEGY_NAMES)('%s never spends more than the evaluation budget', async (strategy) => {
+    for (const budget of [10, 25, 47]) {
+      const evaluator = new TargetEvaluator();
+      const result = await runEvolution({ ...DEFAULT_SETTINGS, seed: 2, strategy, maxGenerations: 1000 }, evaluator, { maxEvaluations: budget });
+      expect(result.evaluations).toBeLessThanOrEqual(budget);
+      expect(result.evaluations).toBe(evaluator.calls.flat().length);
+      if (resamplesEveryone(strategy) && !result.solved) expect(result.evaluations).toBe(10 * Math.floor(budget / 10));
+    }
   });
 });

@@ -7,13 +7,13 @@
  * Last, the operators as an ask/tell strategy with explicit state, which the evolution loop
  * (run.ts) drives. Skeleton indices in the Table 2 log are 1-based, as in the paper.
  */
-import type { BurstSettings, Genome } from './genome';
-import { geneBounds, randomGenome } from './genome';
+import type { GeneBounds } from './box';
+import { uniformInBounds } from './box';
+import type { Genome } from './genome';
 import { Rng } from './rng';
+import type { StrategyName, StrategyState } from './strategy';
 
 export type ReplaceCount = number | 'all';
-/** `paper`: the operators below; `random`: random search (fresh genomes instead of mutated clones). */
-export type StrategyName = 'paper' | 'random';
 
 // ---------------------------------------------------------------------------------------------
 // Ranking L
@@ -82,8 +82,8 @@ export function cloneParents(selection: Selection, fitness: readonly number[]): 
  * Gaussian additive mutation ⊗: every gene gets N(0, (σ·range)²) noise, σ being a fraction of
  * the gene's feasible range [α_j, β_j], and the result is clipped back into the range.
  */
-export function mutate(genome: Genome, rng: Rng, sigma: number, burst: BurstSettings): number[] {
-  const { min, max } = geneBounds(burst);
+export function mutate(genome: Genome, rng: Rng, sigma: number, bounds: GeneBounds): number[] {
+  const { min, max } = bounds;
   return genome.map((g, i) => {
     const lo = min[i]!;
     const hi = max[i]!;
@@ -144,19 +144,25 @@ export function mutationSigma(sigma: number, schedule: SigmaSchedule, progress: 
 // ---------------------------------------------------------------------------------------------
 // The strategy: ask for genomes, tell their fitness
 
+/**
+ * What a strategy is configured with. Which field applies to which strategy: `sigma` is the
+ * paper's mutation σ (narrowed by `schedule`) or, for es and the CMA-ES variants, the initial
+ * step size; `schedule` and `replace` apply to paper and random only; random search ignores σ.
+ */
 export interface EvolutionSettings {
-  /** η: skeletons per generation. */
+  /** η: skeletons per generation (λ, the offspring number, for es and the CMA-ES variants). */
   readonly populationSize: number;
-  /** Mutation σ before any skeleton stands, as a fraction of each gene's feasible range. */
+  /** σ as a fraction of each gene's feasible range: the mutation σ before any skeleton stands, or the initial step size. */
   readonly sigma: number;
   readonly schedule: SigmaSchedule;
   /** Skeletons replaced by mutated clones of the best per generation: a count, or every one not standing. */
   readonly replace: ReplaceCount;
   readonly strategy: StrategyName;
-  readonly burst: BurstSettings;
+  /** The feasible interval of every gene ([α_j, β_j] from `geneBounds` for skeletons). */
+  readonly bounds: GeneBounds;
 }
 
-/** One row of Table 2 plus every skeleton's Ψ. */
+/** One row of Table 2 plus every skeleton's Ψ. What replaced and passed mean depends on the strategy (`STRATEGY_DESCRIPTIONS`). */
 export interface GenerationRecord {
   /** 1-based generation number g. */
   readonly generation: number;
@@ -164,7 +170,7 @@ export interface GenerationRecord {
   readonly best: number;
   /** Index (1-based) of the worst skeleton S_*. */
   readonly worst: number;
-  /** Indices replaced by mutated clones of the best, worst first. */
+  /** Indices given a new genome for the next generation (paper: mutated clones of the best), worst first. */
   readonly replaced: number[];
   /** Indices passed on unchanged (the best excluded, as in the paper). */
   readonly passed: number[];
@@ -172,10 +178,19 @@ export interface GenerationRecord {
   readonly fitness: number[];
   /** How many skeletons stand (Ψ = 0). */
   readonly standing: number;
+  /**
+   * The step size the next generation is sampled with, as a fraction of each gene's range: the
+   * paper's mutation σ after the schedule, or σ·√(trace C / n) for es and CMA-ES (the mean
+   * standard deviation per normalised coordinate). Absent for random search, which has none,
+   * and in runs saved before it was recorded.
+   */
+  readonly sigma?: number;
 }
 
-/** Everything a strategy needs to continue exactly where it stopped (saved in run files). */
-export interface StrategyState extends ScheduleProgress {
+/** Everything the paper's (or the random) strategy needs to continue exactly where it stopped (saved in run files). */
+export interface PaperState extends ScheduleProgress {
+  /** Which of the two strategies this state belongs to (a saved state without it is the paper's). */
+  readonly kind: 'paper' | 'random';
   /** The genomes to evaluate next, by skeleton index. */
   readonly population: Genome[];
   /** Generations told so far. */
@@ -185,14 +200,15 @@ export interface StrategyState extends ScheduleProgress {
 
 /** The ask/tell interface the evolution loop drives: an optimiser with explicit state. */
 export interface Strategy {
-  /** The genomes to evaluate this generation, by skeleton index. */
+  /** The genomes to evaluate this generation, by skeleton index, each inside its bounds. */
   ask(): readonly Genome[];
   /** Takes every skeleton's Ψ (by index), logs the generation and builds the next population. */
   tell(fitness: readonly number[]): GenerationRecord;
-  /** A copy of the state; `fromState` continues from it exactly. */
+  /** A copy of the state, plain JSON; `strategyFromState` continues from it exactly. */
   state(): StrategyState;
 }
 
+/** The paper's operators (strategy `paper`) and random search (strategy `random`, fresh genomes instead of mutated clones). */
 export class EvolutionStrategy implements Strategy {
   readonly settings: EvolutionSettings;
   private readonly rng: Rng;
@@ -211,12 +227,12 @@ export class EvolutionStrategy implements Strategy {
   /** A new run: the initial genomes uniform in [α_j, β_j] (section 4), from the run's seed. */
   static create(settings: EvolutionSettings, seed: number): EvolutionStrategy {
     const rng = new Rng(seed);
-    const population = Array.from({ length: settings.populationSize }, () => randomGenome(rng, settings.burst));
+    const population = Array.from({ length: settings.populationSize }, () => uniformInBounds(rng, settings.bounds));
     return new EvolutionStrategy(settings, rng, population, 0, { anyStood: false, stall: 0, lastStanding: 0 });
   }
 
   /** Continues a run from a saved state (`state()`), exactly as if it had never stopped. */
-  static fromState(settings: EvolutionSettings, state: StrategyState): EvolutionStrategy {
+  static fromState(settings: EvolutionSettings, state: PaperState): EvolutionStrategy {
     if (state.population.length !== settings.populationSize) {
       throw new Error(`fromState: the state has ${state.population.length} genomes, the settings ${settings.populationSize} skeletons`);
     }
@@ -241,13 +257,13 @@ export class EvolutionStrategy implements Strategy {
     const n = this.population.length;
     if (fitness.length !== n) throw new Error(`tell: expected ${n} fitness values, got ${fitness.length}`);
     this.generation++;
+    const random = this.settings.strategy === 'random';
     const selection = select(fitness, this.settings.replace);
     this.progress = advanceSchedule(this.progress, selection.standing);
     const sigma = mutationSigma(this.settings.sigma, this.settings.schedule, this.progress);
     const parents = cloneParents(selection, fitness).map((i) => this.population[i]!);
     selection.replaced.forEach((i, k) => {
-      this.population[i] =
-        this.settings.strategy === 'random' ? randomGenome(this.rng, this.settings.burst) : mutate(parents[k]!, this.rng, sigma, this.settings.burst);
+      this.population[i] = random ? uniformInBounds(this.rng, this.settings.bounds) : mutate(parents[k]!, this.rng, sigma, this.settings.bounds);
     });
     return {
       generation: this.generation,
@@ -257,11 +273,13 @@ export class EvolutionStrategy implements Strategy {
       passed: selection.passed.map((i) => i + 1),
       fitness: [...fitness],
       standing: selection.standing,
+      ...(random ? {} : { sigma }),
     };
   }
 
-  state(): StrategyState {
+  state(): PaperState {
     return {
+      kind: this.settings.strategy === 'random' ? 'random' : 'paper',
       population: this.population.map((g) => [...g]),
       generation: this.generation,
       anyStood: this.progress.anyStood,

@@ -3,10 +3,11 @@
  * has an evaluator simulate the ones that changed, and tells the fitness back (sections 3-4).
  * The command line runs it with an in-process evaluator, the page with its physics worker.
  */
-import type { EvolutionSettings, GenerationRecord, StrategyState } from './evolution';
-import { EvolutionStrategy, SIGMA_SCHEDULE } from './evolution';
+import type { GenerationRecord } from './evolution';
 import type { BurstSettings, Genome } from './genome';
-import { DEFAULT_BURST } from './genome';
+import { DEFAULT_BURST, geneBounds } from './genome';
+import type { StrategyState } from './strategy';
+import { createStrategy, evolutionSettings, strategyFromState } from './strategy';
 import type { BodyPose } from './skeleton';
 import { BODY_BONES, BONES, boneWorldPoint } from './skeleton';
 import type { RunSettings } from './settings';
@@ -63,7 +64,13 @@ export interface RunResult {
   /** The generation at which all stood, or the number of generations run. */
   readonly generations: number;
   readonly firstStandingGeneration: number | null;
-  /** Physics evaluations performed (unchanged skeletons are not simulated again). */
+  /**
+   * The evaluation that produced the first standing skeleton, counted as `evaluations` counts
+   * (1-based, in the order the loop sends a generation's skeletons), or null if none stood
+   * (or the file was saved before this was recorded).
+   */
+  readonly firstStandingEvaluations: number | null;
+  /** Physics evaluations performed (unchanged skeletons are not simulated again); when solved, the evaluations to all standing. */
   readonly evaluations: number;
   readonly history: GenerationRecord[];
   /** Every generation's genomes, by skeleton index, as evaluated. */
@@ -74,7 +81,7 @@ export interface RunResult {
 }
 
 export interface RunCheckpoint {
-  /** The strategy after the last generation: the next population and the generator's state. */
+  /** The strategy after the last generation: its state (the next population, or what it is sampled from) and the generator's. */
   readonly strategy: StrategyState;
   /** The last evaluation of every skeleton (reused for skeletons that do not change). */
   readonly outcomes: EvaluationOutcome[];
@@ -103,7 +110,10 @@ export interface RunOptions {
   readonly onGeneration?: (event: GenerationEvent) => void;
   /** Checked before each generation; a true value stops the run where it is. */
   readonly shouldStop?: () => boolean;
-  /** Stop before a generation once this many evaluations have been spent (an evaluation budget). */
+  /**
+   * An evaluation budget: stop before a generation whose evaluations would take the total
+   * above this, so a run never spends more (the same limit for every strategy).
+   */
   readonly maxEvaluations?: number;
   /** A saved run to continue from its last generation (same settings but the generation limit). */
   readonly resume?: RunResult;
@@ -119,33 +129,28 @@ function sameGenome(a: Genome, b: Genome): boolean {
 export async function runEvolution(settings: RunSettings, evaluator: Evaluator, options: RunOptions = {}): Promise<RunResult> {
   const burst = burstForSettings(settings, options.burst);
   const saved = options.resume;
-  const evolution: EvolutionSettings = {
-    populationSize: settings.populationSize,
-    sigma: settings.sigma,
-    schedule: SIGMA_SCHEDULE,
-    replace: settings.replace,
-    strategy: settings.strategy,
-    burst,
-  };
-  const strategy = saved ? EvolutionStrategy.fromState(evolution, saved.checkpoint.strategy) : EvolutionStrategy.create(evolution, settings.seed);
+  const evolution = evolutionSettings(settings, geneBounds(burst));
+  const strategy = saved ? strategyFromState(evolution, saved.checkpoint.strategy) : createStrategy(evolution, settings.seed);
   const history: GenerationRecord[] = saved ? [...saved.history] : [];
   const genomesLog: Genome[][] = saved ? [...saved.genomes] : [];
   let outcomes: (EvaluationOutcome | null)[] = saved ? [...saved.checkpoint.outcomes] : new Array(settings.populationSize).fill(null);
   let previous: Genome[] = saved ? [...saved.genomes[saved.genomes.length - 1]!] : [];
   let firstStanding: number | null = saved?.firstStandingGeneration ?? null;
+  let firstStandingEvaluations: number | null = saved?.firstStandingEvaluations ?? null;
   let evaluations = saved?.evaluations ?? 0;
   let solved = saved?.solved ?? false;
 
   for (let g = history.length + 1; g <= settings.maxGenerations && !solved; g++) {
     if (options.shouldStop?.()) break;
-    if (options.maxEvaluations !== undefined && evaluations >= options.maxEvaluations) break;
     const genomes = strategy.ask().map((x) => [...x]);
     // An evaluation is deterministic: a skeleton whose impulses did not change keeps its result.
     const requests: EvaluationRequest[] = [];
     genomes.forEach((genome, index) => {
       if (!outcomes[index] || !previous[index] || !sameGenome(previous[index]!, genome)) requests.push({ index, genome });
     });
+    if (options.maxEvaluations !== undefined && evaluations + requests.length > options.maxEvaluations) break;
     const results = await evaluator.evaluate(requests);
+    const spentBefore = evaluations;
     evaluations += requests.length;
     outcomes = [...outcomes];
     requests.forEach((r, k) => (outcomes[r.index] = results[k]!));
@@ -154,7 +159,11 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
     const record = strategy.tell(current.map((o) => o.fitness));
     history.push(record);
     genomesLog.push(genomes);
-    if (record.standing > 0 && firstStanding === null) firstStanding = record.generation;
+    if (record.standing > 0 && firstStanding === null) {
+      firstStanding = record.generation;
+      // Nothing stood before this generation, so the first stander is among its evaluations.
+      firstStandingEvaluations = spentBefore + results.findIndex((o) => o.fitness === 0) + 1;
+    }
     const done = record.standing === settings.populationSize;
     options.onGeneration?.({
       record,
@@ -182,6 +191,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
       solved: isSolved,
       generations: history.length,
       firstStandingGeneration: firstStanding,
+      firstStandingEvaluations,
       evaluations,
       history: [...history],
       genomes: [...genomesLog],

@@ -2,9 +2,14 @@
  * Saved runs: the JSON written by `npm run evolve -- --out` (and the page's save), validated
  * against its schema and version before anything uses it. Errors name what is wrong.
  */
-import type { GenerationRecord, StrategyState } from './evolution';
+import type { GenerationRecord, PaperState } from './evolution';
+import type { GaussianState } from './cmaes';
+import { symmetricEigen } from './eigen';
 import type { BurstSettings, Genome } from './genome';
 import { genomeLength } from './genome';
+import type { Rng } from './rng';
+import type { StrategyState } from './strategy';
+import { resamplesEveryone } from './strategy';
 import type { EvaluationOutcome, EvaluationStatus, RunResult } from './run';
 import { EVALUATION_STATUSES } from './run';
 import type { RunSettings } from './settings';
@@ -44,6 +49,16 @@ function int(v: Json, path: string, min: number, max: number): number {
   return n;
 }
 
+function positive(v: Json, path: string): number {
+  const x = num(v, path);
+  if (x <= 0) fail(path, `expected a number above 0, got ${x}`);
+  return x;
+}
+
+function numbers(v: Json, path: string, length: number): number[] {
+  return arr(v, path, length).map((x, i) => num(x, `${path}[${i}]`));
+}
+
 function bool(v: Json, path: string): boolean {
   if (typeof v !== 'boolean') fail(path, `expected true or false, got ${JSON.stringify(v)}`);
   return v;
@@ -70,7 +85,88 @@ function settingsOf(v: Json): RunSettings {
 }
 
 function genomeOf(v: Json, path: string, length: number): Genome {
-  return arr(v, path, length).map((g, i) => num(g, `${path}[${i}]`));
+  return numbers(v, path, length);
+}
+
+function rngOf(v: Json, path: string): ReturnType<Rng['state']> {
+  const rng = arr(v, path, 5);
+  return [
+    int(rng[0], `${path}[0]`, 0, 0xffffffff),
+    int(rng[1], `${path}[1]`, 0, 0xffffffff),
+    int(rng[2], `${path}[2]`, 0, 0xffffffff),
+    int(rng[3], `${path}[3]`, 0, 0xffffffff),
+    rng[4] === null ? null : num(rng[4], `${path}[4]`),
+  ];
+}
+
+/** What a strategy state must fit: the run's settings, population, genome length and generations. */
+interface StateShape {
+  readonly settings: RunSettings;
+  readonly populationSize: number;
+  readonly genes: number;
+  readonly generations: number;
+}
+
+const STATE = 'checkpoint.strategy';
+
+/** The paper's (and random search's) state; a state saved without `kind` is one of these. */
+function paperStateOf(s: Record<string, Json>, shape: StateShape, kind: PaperState['kind']): PaperState {
+  const { populationSize: n, genes, generations } = shape;
+  return {
+    kind,
+    population: arr(s.population, `${STATE}.population`, n).map((x, i) => genomeOf(x, `${STATE}.population[${i}]`, genes)),
+    generation: int(s.generation, `${STATE}.generation`, generations, generations),
+    anyStood: bool(s.anyStood, `${STATE}.anyStood`),
+    stall: int(s.stall, `${STATE}.stall`, 0, 1e9),
+    lastStanding: int(s.lastStanding, `${STATE}.lastStanding`, 0, n),
+    rng: rngOf(s.rng, `${STATE}.rng`),
+  };
+}
+
+/** A symmetric positive definite n × n matrix, as rows. */
+function covarianceOf(v: Json, path: string, n: number): number[][] {
+  const rows = arr(v, path, n).map((row, i) => numbers(row, `${path}[${i}]`, n));
+  for (let i = 0; i < n; i++) {
+    for (let j = i + 1; j < n; j++) if (rows[i]![j] !== rows[j]![i]) fail(`${path}[${i}][${j}]`, `differs from [${j}][${i}]: the matrix must be symmetric`);
+  }
+  const smallest = Math.min(...symmetricEigen(rows.flat(), n).values);
+  if (!(smallest > 0)) fail(path, `not positive definite (smallest eigenvalue ${smallest})`);
+  return rows;
+}
+
+/** The state of es, cmaes or sep-cmaes. */
+function gaussianStateOf(s: Record<string, Json>, shape: StateShape, kind: GaussianState['kind']): GaussianState {
+  const { populationSize: n, genes, generations } = shape;
+  const common = {
+    generation: int(s.generation, `${STATE}.generation`, generations, generations),
+    rng: rngOf(s.rng, `${STATE}.rng`),
+    mean: numbers(s.mean, `${STATE}.mean`, genes),
+    sigma: positive(s.sigma, `${STATE}.sigma`),
+    pathSigma: numbers(s.pathSigma, `${STATE}.pathSigma`, genes),
+    samples: arr(s.samples, `${STATE}.samples`, n).map((x, i) => numbers(x, `${STATE}.samples[${i}]`, genes)),
+  };
+  if (kind === 'es') return { ...common, kind };
+  const pathC = numbers(s.pathC, `${STATE}.pathC`, genes);
+  if (kind === 'sep-cmaes') {
+    return { ...common, kind, pathC, variances: arr(s.variances, `${STATE}.variances`, genes).map((x, i) => positive(x, `${STATE}.variances[${i}]`)) };
+  }
+  return { ...common, kind, pathC, covariance: covarianceOf(s.covariance, `${STATE}.covariance`, genes) };
+}
+
+/**
+ * The saved state of the run's strategy, discriminated by `kind`, which must name the
+ * strategy of the settings; a state without `kind` (files from before the other strategies)
+ * is the paper's state shape, for `paper` and `random`.
+ */
+function strategyStateOf(v: Json, shape: StateShape): StrategyState {
+  const s = obj(v, STATE);
+  const strategy = shape.settings.strategy;
+  if (s.kind === undefined) {
+    if (resamplesEveryone(strategy)) fail(`${STATE}.kind`, `missing (required for strategy ${strategy})`);
+    return paperStateOf(s, shape, strategy === 'random' ? 'random' : 'paper');
+  }
+  if (s.kind !== strategy) fail(`${STATE}.kind`, `${JSON.stringify(s.kind)} differs from settings.strategy "${strategy}"`);
+  return strategy === 'paper' || strategy === 'random' ? paperStateOf(s, shape, strategy) : gaussianStateOf(s, shape, strategy);
 }
 
 function outcomeOf(v: Json, path: string): EvaluationOutcome {
@@ -121,6 +217,7 @@ export function validateRunFile(value: Json): RunResult {
       passed: indices('passed'),
       fitness: arr(r.fitness, `${path}.fitness`, n).map((x, i) => num(x, `${path}.fitness[${i}]`)),
       standing: int(r.standing, `${path}.standing`, 0, n),
+      ...(r.sigma === undefined ? {} : { sigma: num(r.sigma, `${path}.sigma`) }),
     };
     return record;
   });
@@ -129,24 +226,14 @@ export function validateRunFile(value: Json): RunResult {
     arr(gen, `genomes[${g}]`, n).map((x, i) => genomeOf(x, `genomes[${g}][${i}]`, length)),
   );
   const c = obj(o.checkpoint, 'checkpoint');
-  const s = obj(c.strategy, 'checkpoint.strategy');
-  const rng = arr(s.rng, 'checkpoint.strategy.rng', 5);
-  const strategy: StrategyState = {
-    population: arr(s.population, 'checkpoint.strategy.population', n).map((x, i) => genomeOf(x, `checkpoint.strategy.population[${i}]`, length)),
-    generation: int(s.generation, 'checkpoint.strategy.generation', history.length, history.length),
-    anyStood: bool(s.anyStood, 'checkpoint.strategy.anyStood'),
-    stall: int(s.stall, 'checkpoint.strategy.stall', 0, 1e9),
-    lastStanding: int(s.lastStanding, 'checkpoint.strategy.lastStanding', 0, n),
-    rng: [
-      int(rng[0], 'checkpoint.strategy.rng[0]', 0, 0xffffffff),
-      int(rng[1], 'checkpoint.strategy.rng[1]', 0, 0xffffffff),
-      int(rng[2], 'checkpoint.strategy.rng[2]', 0, 0xffffffff),
-      int(rng[3], 'checkpoint.strategy.rng[3]', 0, 0xffffffff),
-      rng[4] === null ? null : num(rng[4], 'checkpoint.strategy.rng[4]'),
-    ],
-  };
+  const strategy = strategyStateOf(c.strategy, { settings, populationSize: n, genes: length, generations: history.length });
   const outcomes = arr(c.outcomes, 'checkpoint.outcomes', n).map((x, i) => outcomeOf(x, `checkpoint.outcomes[${i}]`));
   const first = o.firstStandingGeneration === null ? null : int(o.firstStandingGeneration, 'firstStandingGeneration', 1, history.length);
+  const evaluations = int(o.evaluations, 'evaluations', 0, 1e12);
+  // Absent in files saved before it was recorded.
+  const firstEvaluations =
+    o.firstStandingEvaluations === undefined || o.firstStandingEvaluations === null ? null : int(o.firstStandingEvaluations, 'firstStandingEvaluations', 1, evaluations);
+  if (firstEvaluations !== null && first === null) fail('firstStandingEvaluations', 'set although firstStandingGeneration is null');
   return {
     formatVersion: RUN_FORMAT_VERSION,
     seed: settings.seed,
@@ -156,7 +243,8 @@ export function validateRunFile(value: Json): RunResult {
     solved: bool(o.solved, 'solved'),
     generations: int(o.generations, 'generations', history.length, history.length),
     firstStandingGeneration: first,
-    evaluations: int(o.evaluations, 'evaluations', 0, 1e12),
+    firstStandingEvaluations: firstEvaluations,
+    evaluations,
     history,
     genomes,
     final: arr(o.final, 'final', n) as RunResult['final'],

@@ -2,7 +2,9 @@
  * Every user-facing setting in one place: default, range and validation, shared by the command
  * line, the page's URL and its settings panel. Error messages name the setting.
  */
-import type { ReplaceCount, StrategyName } from './evolution';
+import type { ReplaceCount } from './evolution';
+import type { StrategyName } from './strategy';
+import { STRATEGY_NAMES, resamplesEveryone } from './strategy';
 
 export type Propagation = 'subtree' | 'bone';
 
@@ -13,15 +15,18 @@ export interface RunSettings {
   readonly populationSize: number;
   /** Generation limit. */
   readonly maxGenerations: number;
-  /** Mutation σ as a fraction of each gene's feasible range. */
+  /**
+   * σ as a fraction of each gene's feasible range: the paper's mutation σ (before the first
+   * stand), or the initial step size of es and the CMA-ES variants; random search ignores it.
+   */
   readonly sigma: number;
-  /** Skeletons replaced by mutated clones of the best per generation (a count, or `all`). */
+  /** Skeletons replaced by mutated clones of the best per generation (a count, or `all`); paper and random only. */
   readonly replace: ReplaceCount;
   /** How an impulse acts: on the bone's whole forward sequence (the paper) or on that bone only. */
   readonly propagation: Propagation;
   /** Every impulse is zero (a control run: nothing may stand). */
   readonly zeroForces: boolean;
-  /** `paper` (elitism, cloning, mutation) or `random` (random search, same evaluation budget). */
+  /** The optimiser (`STRATEGY_DESCRIPTIONS` says what each does). */
   readonly strategy: StrategyName;
 }
 
@@ -102,13 +107,14 @@ export const SETTING_SPECS: readonly SettingSpec[] = [
   {
     key: 'sigma',
     name: 'sigma',
-    description: 'mutation σ as a fraction of each gene range (0 to 1)',
+    description: 'σ as a fraction of each gene range (0 to 1): the mutation σ of paper, the initial step size of es, cmaes and sep-cmaes (above 0 for those); random ignores it',
     parse: decimal('sigma', 0, 1),
   },
   {
     key: 'replace',
     name: 'replace',
-    description: 'skeletons replaced by mutated clones per generation: a count (1 or more) or "all" (every one not standing)',
+    description:
+      'skeletons replaced by mutated clones (paper) or fresh genomes (random) per generation: a count (1 or more) or "all" (every one not standing); es, cmaes and sep-cmaes resample all and take only "all"',
     parse: (raw) => (raw === 'all' ? 'all' : integer('replace', 1, MAX_POPULATION)(raw)),
   },
   {
@@ -120,8 +126,9 @@ export const SETTING_SPECS: readonly SettingSpec[] = [
   {
     key: 'strategy',
     name: 'strategy',
-    description: '"paper" (elitism, cloning, Gaussian mutation) or "random" (random search, same evaluations)',
-    parse: choice('strategy', ['paper', 'random'] as const),
+    description:
+      '"paper" (elitism, cloning, Gaussian mutation), "random" (random search), "es" (isotropic evolution strategy with step-size adaptation), "cmaes" (CMA-ES) or "sep-cmaes" (separable CMA-ES)',
+    parse: choice('strategy', STRATEGY_NAMES),
   },
 ];
 
@@ -136,6 +143,12 @@ export function specByName(name: string): SettingSpec | undefined {
 
 /** Checks relations between settings; throws a SettingError naming the setting. */
 export function validateSettings(s: RunSettings): RunSettings {
+  if (resamplesEveryone(s.strategy)) {
+    if (typeof s.replace === 'number') {
+      throw new SettingError('replace', `strategy ${s.strategy} resamples every skeleton each generation; only "all" applies, got ${s.replace}`);
+    }
+    if (s.sigma <= 0) throw new SettingError('sigma', `the initial step size of strategy ${s.strategy} must be above 0, got ${s.sigma}`);
+  }
   if (typeof s.replace === 'number' && s.replace >= s.populationSize) {
     throw new SettingError('replace', `must be below the population (${s.populationSize}), got ${s.replace}`);
   }

@@ -1,0 +1,27 @@
+/**
+ * A stand-in for physics that scores a genome by its total impulse's distance from a target:
+ * it tests the loop's bookkeeping, not physics (tests/physics.test.ts does that). Ψ is 0
+ * ("standing") within 40 N s of the total of a genome in the middle of every gene range.
+ */
+import type { EvaluationOutcome, EvaluationRequest, Evaluator } from '../src/core/run';
+import { DEFAULT_BURST, geneBounds } from '../src/core/genome';
+import { BODY_BONES, SEATED_POSE, poseOnGround } from '../src/core/skeleton';
+
+const seated = poseOnGround(SEATED_POSE);
+const bodies = BODY_BONES.map((n) => seated.get(n)!);
+const { min, max } = geneBounds(DEFAULT_BURST);
+/** Total impulse of a genome in the middle of every gene range. */
+const TARGET = min.reduce((sum, lo, i) => sum + (lo + max[i]!) / 2, 0);
+
+export class TargetEvaluator implements Evaluator {
+  /** The skeleton indices of every call, in order. */
+  calls: number[][] = [];
+  async evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
+    this.calls.push(requests.map((r) => r.index));
+    return requests.map((r) => {
+      const total = r.genome.reduce((a, b) => a + b, 0);
+      const fitness = Math.max(0, Math.abs(total - TARGET) - 40) / 1000;
+      return { fitness, status: 'rest', seconds: 6, bodies };
+    });
+  }
+}
