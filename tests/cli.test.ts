@@ -82,3 +82,44 @@ describe('npm run evolve', () => {
     for (const p of Object.values(json.final[0].bones) as number[][]) expect(p).toHaveLength(3);
   });
 });
+
+describe('npm run experiment', () => {
+  it.each([
+    [['--strategy', 'paper,bfgs'], /--strategy: expected a comma list of paper, random, es, cmaes, sep-cmaes \(or "compare"\), got "bfgs"/],
+    [['--max-evaluations', '5'], /--max-evaluations: must be from the population \(10/],
+    [['--max-evaluations', 'many'], /--max-evaluations: expected an integer, got "many"/],
+    [['--plot-x', 'square'], /--plot-x: expected linear or log, got "square"/],
+    [['--plot', '/nonexistent-folder/ecdf.svg'], /--plot: the folder \/nonexistent-folder does not exist/],
+    [['--plot', '/tmp'], /--plot: \/tmp is a folder/],
+  ])('rejects %j before simulating, naming the option', async (argv, message) => {
+    const err = await run('npx', ['tsx', 'src/cli/experiment.ts', '--seeds', '1', ...argv]).catch((e) => e);
+    expect(err.code).toBe(2);
+    expect(err.stderr).toMatch(message);
+    expect(err.stdout).not.toMatch(/seed \| solved/);
+  });
+
+  it('runs every strategy on the same seeds within the evaluation limit, prints the summary, writes the ECDF plot and the JSON report', async () => {
+    const plot = join(mkdtempSync(join(tmpdir(), 'experiment-')), 'ecdf.svg');
+    const { stdout, stderr } = await run('npx', [
+      'tsx',
+      'src/cli/experiment.ts',
+      ...['--seeds', '1..2', '--population', '2', '--max-evaluations', '2', '--strategy', 'paper,cmaes', '--workers', '1', '--plot', plot, '--json'],
+    ]);
+    expect(stderr).toMatch(/^strategy \| seed \| solved/m);
+    expect(stderr).toMatch(/^CMA-ES \| 2 \| (yes|no) \|/m);
+    expect(stderr).toMatch(/^strategy \| success \[95 % CI\]/m);
+    const report = JSON.parse(stdout);
+    expect(report.seeds).toEqual([1, 2]);
+    expect(report.maxEvaluations).toBe(2);
+    expect(report.strategies.map((s: { strategy: string }) => s.strategy)).toEqual(['paper', 'cmaes']);
+    for (const s of report.strategies) {
+      expect(s.runs.map((r: { seed: number }) => r.seed)).toEqual([1, 2]);
+      for (const r of s.runs) expect(r.evaluations).toBe(2);
+      expect(s.summary.runs).toBe(2);
+      expect(s.summary.successRate.value).toBe(s.runs.filter((r: { solved: boolean }) => r.solved).length / 2);
+    }
+    const svg = readFileSync(plot, 'utf8');
+    expect(svg.match(/<polyline /g)).toHaveLength(2);
+    expect(svg).toMatch(/>CMA-ES \([012]\/2\)<\/text>/);
+  });
+});

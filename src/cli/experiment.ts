@@ -1,31 +1,46 @@
 /**
- * `npm run experiment -- --seeds A..B [--population N] [--strategy paper|random|compare]
- *  [--replace N|all|both] [--max-generations N] [--sigma X] [--propagation subtree|bone]`
- * Runs many seeds and prints, per replacement rule, a table (seed, solved, generations) with
- * the success rate and the median and maximum generations.
+ * `npm run experiment -- --seeds A..B [--strategy paper,random,es,cmaes,sep-cmaes]
+ *  [--max-evaluations N] [--replace N|all|both] [--plot FILE.svg] [--plot-x linear|log] [--json] …`
+ * Runs every strategy on the same seeds with the same evaluation limit and prints, per strategy,
+ * the success rate and the median and maximum evaluations to all standing and to the first
+ * stander, with bootstrap 95 % confidence intervals; optionally writes the ECDF of evaluations to
+ * all standing as SVG and everything as one JSON object.
  */
+import { accessSync, constants, existsSync, statSync, writeFileSync } from 'node:fs';
+import { dirname, resolve } from 'node:path';
 import { burstForSettings, runEvolution } from '../core/run';
 import type { RunResult } from '../core/run';
 import type { RunSettings } from '../core/settings';
 import { SETTING_SPECS } from '../core/settings';
+import type { ExperimentSummary, Estimate, RunOutcome } from '../core/statistics';
+import { DEFAULT_BOOTSTRAP, summarizeOutcomes } from '../core/statistics';
+import type { StrategyName } from '../core/strategy';
+import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../core/strategy';
 import { errorMessage } from '../core/errors';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, parseWorkers, runMain } from './args';
+import { ecdfSvg } from './ecdfPlot';
 
 const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   {
     name: 'strategy',
     kind: 'value',
-    description:
-      '"paper", "random" (random search, at most population × max-generations evaluations) or "compare" (paper, then random search with the evaluations the paper run spent on the same seed)',
+    description: `comma list of ${STRATEGY_NAMES.join(', ')} (default paper); "compare" is paper,random (both now get the same evaluation limit)`,
   },
   { name: 'seeds', kind: 'value', description: 'seed range A..B (inclusive) or a single seed (default 1..20)' },
-  { name: 'replace', kind: 'value', description: 'replacement rule: a count, "all", or "both" (1 and all; the default)' },
+  { name: 'max-evaluations', kind: 'value', description: 'evaluation limit of every run, the same for every strategy (default population × max-generations)' },
+  { name: 'replace', kind: 'value', description: 'replacement rule of paper and random: a count, "all" (the default), or "both" (all and 1, reported apart)' },
+  { name: 'plot', kind: 'value', description: 'write the ECDF of evaluations to all standing, one line per strategy, as SVG to this file' },
+  { name: 'plot-x', kind: 'value', description: 'x axis of the plot: "linear" (the default) or "log"' },
+  { name: 'json', kind: 'switch', description: 'print the runs and the summary as one JSON object (the per-run lines go to stderr)' },
   { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
 ];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
+
+/** Generation limit of the experiment's runs: the evaluation limit is what ends them. */
+const NO_GENERATION_LIMIT = 100000;
 
 function parseSeeds(raw: string): number[] {
   const m = /^(\d+)(?:\.\.(\d+))?$/.exec(raw.trim());
@@ -37,78 +52,157 @@ function parseSeeds(raw: string): number[] {
   return Array.from({ length: b - a + 1 }, (_, i) => a + i);
 }
 
-function median(values: number[]): number {
-  const v = [...values].sort((x, y) => x - y);
-  const mid = Math.floor(v.length / 2);
-  return v.length % 2 ? v[mid]! : (v[mid - 1]! + v[mid]!) / 2;
+/** The strategies of --strategy, in the order given, each once. */
+function parseStrategies(raw: string): StrategyName[] {
+  const names = raw === 'compare' ? ['paper', 'random'] : raw.split(',').map((s) => s.trim());
+  for (const name of names) {
+    if (!(STRATEGY_NAMES as readonly string[]).includes(name)) {
+      throw new UsageError(`--strategy: expected a comma list of ${STRATEGY_NAMES.join(', ')} (or "compare"), got "${name}"`);
+    }
+  }
+  return [...new Set(names)] as StrategyName[];
 }
 
-export function summarize(results: RunResult[]): string {
-  const solved = results.filter((r) => r.solved);
-  const gens = solved.map((r) => r.generations);
-  const standing = results.map((r) => r.history[r.history.length - 1]!.standing);
-  const meanStanding = standing.reduce((a, b) => a + b, 0) / results.length;
-  const evals = results.reduce((a, r) => a + r.evaluations, 0) / results.length;
+function parseReplaceRules(raw: string): RunSettings['replace'][] {
+  if (raw === 'both') return ['all', 1];
+  const spec = SETTING_SPECS.find((s) => s.key === 'replace')!;
+  try {
+    return [spec.parse(raw) as RunSettings['replace']];
+  } catch (e) {
+    throw new UsageError(`--${errorMessage(e)}`);
+  }
+}
+
+function parseMaxEvaluations(raw: string | undefined, settings: RunSettings): number {
+  if (raw === undefined) return settings.populationSize * settings.maxGenerations;
+  if (!/^\d+$/.test(raw.trim())) throw new UsageError(`--max-evaluations: expected an integer, got "${raw}"`);
+  const n = Number(raw);
+  if (n < settings.populationSize || n > 1e9) {
+    throw new UsageError(`--max-evaluations: must be from the population (${settings.populationSize}, the first generation evaluates every skeleton) to 1000000000, got ${n}`);
+  }
+  return n;
+}
+
+/** Fails before anything is simulated if `path` cannot be written (a missing folder, a folder, no permission). */
+function checkWritable(option: string, path: string): void {
+  const folder = dirname(resolve(path));
+  if (!existsSync(folder) || !statSync(folder).isDirectory()) throw new UsageError(`--${option}: the folder ${folder} does not exist`);
+  if (existsSync(path) && statSync(path).isDirectory()) throw new UsageError(`--${option}: ${path} is a folder`);
+  try {
+    accessSync(existsSync(path) ? path : folder, constants.W_OK);
+  } catch {
+    throw new UsageError(`--${option}: cannot write ${path}`);
+  }
+}
+
+/** One line of the report: a strategy, with the replacement rule where it applies. */
+interface Arm {
+  readonly label: string;
+  readonly strategy: StrategyName;
+  readonly replace: RunSettings['replace'];
+}
+
+function armsOf(strategies: readonly StrategyName[], rules: readonly RunSettings['replace'][]): Arm[] {
+  return strategies.flatMap((strategy) => {
+    const label = STRATEGY_DESCRIPTIONS[strategy].label;
+    if (resamplesEveryone(strategy)) return [{ label, strategy, replace: 'all' as const }];
+    return rules.map((replace) => ({ label: rules.length > 1 ? `${label} (replace ${replace})` : label, strategy, replace }));
+  });
+}
+
+function outcomeOf(r: RunResult): RunOutcome {
+  return {
+    seed: r.seed,
+    solved: r.solved,
+    evaluationsToAllStanding: r.solved ? r.evaluations : null,
+    evaluationsToFirstStander: r.firstStandingEvaluations,
+    evaluations: r.evaluations,
+    generations: r.generations,
+    standingAtEnd: r.history[r.history.length - 1]!.standing,
+  };
+}
+
+function formatRun(arm: Arm, r: RunOutcome, populationSize: number, seconds: number): string {
   return [
-    `success ${solved.length}/${results.length} (${((100 * solved.length) / results.length).toFixed(0)} %)`,
-    `median generations ${gens.length ? median(gens) : '-'}`,
-    `max generations ${gens.length ? Math.max(...gens) : '-'}`,
-    `mean standing at the end ${meanStanding.toFixed(2)}/${results[0]?.populationSize ?? 0}`,
-    `mean evaluations ${evals.toFixed(0)}`,
+    arm.label,
+    r.seed,
+    r.solved ? 'yes' : 'no',
+    r.generations,
+    r.evaluationsToFirstStander ?? '-',
+    `${r.standingAtEnd}/${populationSize}`,
+    r.evaluations,
+    seconds.toFixed(1),
   ].join(' | ');
+}
+
+const round = (v: number) => String(Math.round(v));
+const withInterval = (e: Estimate | null, show: (v: number) => string = round) => (e ? `${show(e.value)} [${show(e.interval.low)}, ${show(e.interval.high)}]` : '-');
+const percent = (v: number) => `${Math.round(100 * v)} %`;
+
+/** The summary table: one row per strategy. */
+function formatSummary(rows: readonly { readonly arm: Arm; readonly summary: ExperimentSummary }[], maxEvaluations: number): string {
+  const header = 'strategy | success [95 % CI] | all standing: median [95 % CI] | max [95 % CI] | first stander: median [95 % CI] | max [95 % CI]';
+  const lines = rows.map(({ arm, summary: s }) =>
+    [
+      arm.label,
+      `${s.allStanding.reached}/${s.runs} ${withInterval(s.successRate, percent)}`,
+      withInterval(s.allStanding.median),
+      withInterval(s.allStanding.max),
+      withInterval(s.firstStander.median),
+      withInterval(s.firstStander.max),
+    ].join(' | '),
+  );
+  const note =
+    `Evaluations to all standing (every skeleton of a generation stands) and to the first standing skeleton, over the runs that got there ` +
+    `within ${maxEvaluations} evaluations; an unsolved run counts in the success rate only (in the ECDF it is censored at the limit). ` +
+    `Intervals: percentile bootstrap, ${DEFAULT_BOOTSTRAP.resamples} resamples (a maximum's interval bounds it from below only).`;
+  return [header, ...lines, note].join('\n');
 }
 
 runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
   const seeds = parseSeeds(args.values.get('seeds') ?? '1..20');
-  const replaceRaw = args.values.get('replace') ?? 'both';
-  const replaceSpec = SETTING_SPECS.find((s) => s.key === 'replace')!;
-  const rules: RunSettings['replace'][] =
-    replaceRaw === 'both'
-      ? ['all', 1]
-      : [(() => {
-          try {
-            return replaceSpec.parse(replaceRaw) as RunSettings['replace'];
-          } catch (e) {
-            throw new UsageError(`--${errorMessage(e)}`);
-          }
-        })()];
-  const strategy = args.values.get('strategy') ?? 'paper';
-  if (!['paper', 'random', 'compare'].includes(strategy)) throw new UsageError(`--strategy: expected one of paper, random, compare, got "${strategy}"`);
-  for (const replace of rules) {
-    const base: RunSettings = { ...args.settings, replace, strategy: strategy === 'random' ? 'random' : 'paper' };
-    const { evaluator, close } = await createCliEvaluator(parseWorkers(args.values.get('workers'), defaultWorkerCount()), {
-      burst: burstForSettings(base),
-      propagation: base.propagation,
-    });
-    console.log(`\nstrategy ${strategy}, replace ${replace}, ${base.populationSize} skeletons, up to ${base.maxGenerations} generations`);
-    console.log(
-      strategy === 'compare'
-        ? 'seed | paper: solved | generations | standing | evaluations | random search: standing | evaluations'
-        : 'seed | solved | generations | first standing | standing | evaluations | seconds',
-    );
-    const results: RunResult[] = [];
-    const randomResults: RunResult[] = [];
+  const strategies = parseStrategies(args.values.get('strategy') ?? 'paper');
+  const rules = parseReplaceRules(args.values.get('replace') ?? 'all');
+  const maxEvaluations = parseMaxEvaluations(args.values.get('max-evaluations'), args.settings);
+  const plotX = args.values.get('plot-x') ?? 'linear';
+  if (plotX !== 'linear' && plotX !== 'log') throw new UsageError(`--plot-x: expected linear or log, got "${plotX}"`);
+  const plot = args.values.get('plot');
+  if (plot !== undefined) checkWritable('plot', plot);
+  const json = args.switches.has('json');
+  const print = (line: string) => (json ? process.stderr.write(`${line}\n`) : console.log(line));
+  const base = args.settings;
+  const { evaluator, close } = await createCliEvaluator(parseWorkers(args.values.get('workers'), defaultWorkerCount()), {
+    burst: burstForSettings(base),
+    propagation: base.propagation,
+  });
+  const arms = armsOf(strategies, rules);
+  print(`${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run`);
+  print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
+  const rows: { arm: Arm; outcomes: RunOutcome[]; summary: ExperimentSummary }[] = [];
+  for (const arm of arms) {
+    const outcomes: RunOutcome[] = [];
     for (const seed of seeds) {
       const started = performance.now();
-      const r = await runEvolution({ ...base, seed }, evaluator, {
-        maxEvaluations: strategy === 'random' ? base.populationSize * base.maxGenerations : undefined,
-      });
-      results.push(r);
-      const last = r.history[r.history.length - 1]!;
-      if (strategy === 'compare') {
-        const rs = await runEvolution({ ...base, seed, strategy: 'random', maxGenerations: 100000 }, evaluator, { maxEvaluations: r.evaluations });
-        randomResults.push(rs);
-        const lastRandom = rs.history[rs.history.length - 1]!;
-        console.log([seed, r.solved ? 'yes' : 'no', r.generations, `${last.standing}/${r.populationSize}`, r.evaluations, `${lastRandom.standing}/${rs.populationSize}`, rs.evaluations].join(' | '));
-        continue;
-      }
-      console.log(
-        [seed, r.solved ? 'yes' : 'no', r.generations, r.firstStandingGeneration ?? '-', `${last.standing}/${r.populationSize}`, r.evaluations, ((performance.now() - started) / 1000).toFixed(1)].join(' | '),
-      );
+      const settings: RunSettings = { ...base, seed, strategy: arm.strategy, replace: arm.replace, maxGenerations: NO_GENERATION_LIMIT };
+      const outcome = outcomeOf(await runEvolution(settings, evaluator, { maxEvaluations }));
+      outcomes.push(outcome);
+      print(formatRun(arm, outcome, base.populationSize, (performance.now() - started) / 1000));
     }
-    console.log(`${strategy === 'compare' ? 'paper: ' : ''}${summarize(results)}`);
-    if (strategy === 'compare') console.log(`random search, same evaluations: ${summarize(randomResults)}`);
-    close();
+    rows.push({ arm, outcomes, summary: summarizeOutcomes(outcomes) });
+  }
+  close();
+  print('');
+  print(formatSummary(rows, maxEvaluations));
+  if (plot !== undefined) {
+    const series = rows.map(({ arm, summary }) => ({ label: `${arm.label} (${summary.allStanding.reached}/${summary.runs})`, points: summary.allStanding.ecdf }));
+    const title = `Evaluations to all standing: ${seeds.length} seeds, ${base.populationSize} skeletons`;
+    writeFileSync(plot, ecdfSvg(series, { limit: maxEvaluations, scale: plotX, title, xLabel: 'physics evaluations' }));
+    print(`wrote ${plot}`);
+  }
+  if (json) {
+    const settings = { populationSize: base.populationSize, sigma: base.sigma, propagation: base.propagation, zeroForces: base.zeroForces };
+    const report = { seeds, maxEvaluations, settings, bootstrap: DEFAULT_BOOTSTRAP, strategies: rows.map(({ arm, outcomes, summary }) => ({ ...arm, summary, runs: outcomes })) };
+    console.log(JSON.stringify(report, null, 1));
   }
 });

@@ -1,0 +1,134 @@
+import { describe, expect, it } from 'vitest';
+import { ecdfSvg, linearTicks, logTicks } from '../src/cli/ecdfPlot';
+import { Rng } from '../src/core/rng';
+import type { RunOutcome } from '../src/core/statistics';
+import { DEFAULT_BOOTSTRAP, bootstrapInterval, ecdf, median, quantileOfSorted, summarizeOutcomes } from '../src/core/statistics';
+
+describe('median, quantiles and the percentile bootstrap', () => {
+  it('computes medians and interpolated quantiles', () => {
+    expect(median([5, 1, 3])).toBe(3);
+    expect(median([4, 1, 3, 2])).toBe(2.5);
+    expect(quantileOfSorted([10, 20, 30, 40, 50], 0.25)).toBe(20);
+    expect(quantileOfSorted([10, 20], 0.75)).toBe(17.5);
+    expect(() => median([])).toThrow(/no values/);
+  });
+
+  it('is deterministic for its seed and gives [c, c] for a constant sample', () => {
+    const rng = new Rng(1);
+    const sample = Array.from({ length: 30 }, () => rng.uniform(0, 100));
+    expect(bootstrapInterval(sample, median)).toEqual(bootstrapInterval(sample, median));
+    // Another seed draws other resamples: the interval moves a little.
+    expect(bootstrapInterval(sample, median, { ...DEFAULT_BOOTSTRAP, seed: 2 })).not.toEqual(bootstrapInterval(sample, median));
+    expect(bootstrapInterval([6, 6, 6, 6], median)).toEqual({ low: 6, high: 6 });
+  });
+
+  it('covers the known median of a known sample, with the width the theory gives', () => {
+    // 1..101: the sample median is 51, and the interval is near symmetric around it.
+    const uniform = Array.from({ length: 101 }, (_, i) => i + 1);
+    const u = bootstrapInterval(uniform, median);
+    expect(u.low).toBeLessThan(51);
+    expect(u.high).toBeGreaterThan(51);
+    expect(Math.abs(51 - u.low - (u.high - 51))).toBeLessThan(6);
+    // 401 standard normal deviates: the median's standard error is √(π/2)/√401 ≈ 0.063, so a
+    // 95 % interval is about 0.25 wide and covers the population median 0.
+    const rng = new Rng(8);
+    const normal = Array.from({ length: 401 }, () => rng.gaussian());
+    const n = bootstrapInterval(normal, median);
+    expect(n.low).toBeLessThan(0);
+    expect(n.high).toBeGreaterThan(0);
+    expect(n.high - n.low).toBeGreaterThan(0.15);
+    expect(n.high - n.low).toBeLessThan(0.35);
+  });
+
+  it("bounds a maximum from below only: the upper end is the sample's maximum", () => {
+    const sample = [10, 40, 20, 90, 30];
+    const interval = bootstrapInterval(sample, (s) => Math.max(...s));
+    expect(interval.high).toBe(90);
+    expect(interval.low).toBeLessThan(90);
+  });
+});
+
+describe('the ECDF and the experiment summary', () => {
+  it('gives the fraction of all runs solved by each number of evaluations, unsolved runs censored', () => {
+    expect(ecdf([30, null, 10, 10, 50])).toEqual([
+      { evaluations: 10, fraction: 0.4 },
+      { evaluations: 30, fraction: 0.6 },
+      { evaluations: 50, fraction: 0.8 },
+    ]);
+    expect(ecdf([null, null])).toEqual([]);
+  });
+
+  it('summarises runs: success rate, medians and maxima over the runs that got there', () => {
+    const run = (seed: number, all: number | null, first: number | null): RunOutcome => ({
+      seed,
+      solved: all !== null,
+      evaluationsToAllStanding: all,
+      evaluationsToFirstStander: first,
+      evaluations: all ?? 500,
+      generations: 1,
+      standingAtEnd: 0,
+    });
+    const s = summarizeOutcomes([run(1, 100, 20), run(2, null, 60), run(3, 300, 10), run(4, 200, 30), run(5, null, null)]);
+    expect(s.runs).toBe(5);
+    expect(s.successRate.value).toBeCloseTo(0.6, 12);
+    expect(s.successRate.interval.low).toBeLessThan(0.6);
+    expect(s.successRate.interval.high).toBeGreaterThan(0.6);
+    expect(s.allStanding.reached).toBe(3);
+    expect(s.allStanding.median!.value).toBe(200);
+    expect(s.allStanding.max!.value).toBe(300);
+    expect(s.firstStander.reached).toBe(4);
+    expect(s.firstStander.median!.value).toBe(25);
+    expect(s.allStanding.ecdf.at(-1)).toEqual({ evaluations: 300, fraction: 0.6 });
+    expect(summarizeOutcomes([run(1, null, null)]).allStanding.median).toBeNull();
+  });
+});
+
+/** A minimal well-formedness check: every tag closes in order, attributes are quoted, no stray `<` or `&`. */
+function expectWellFormedXml(text: string): Map<string, number> {
+  const counts = new Map<string, number>();
+  const open: string[] = [];
+  const tag = /<(\/?)([A-Za-z][\w:-]*)((?:\s+[\w:-]+="[^"<]*")*)\s*(\/?)>/g;
+  let last = 0;
+  for (let m = tag.exec(text); m; m = tag.exec(text)) {
+    const between = text.slice(last, m.index);
+    expect(between).not.toMatch(/[<>]/);
+    expect(between).not.toMatch(/&(?!amp;|lt;|gt;|quot;)/);
+    last = tag.lastIndex;
+    const [, closing, name, , selfClosing] = m;
+    if (closing) expect(open.pop()).toBe(name);
+    else {
+      counts.set(name!, (counts.get(name!) ?? 0) + 1);
+      if (!selfClosing) open.push(name!);
+    }
+  }
+  expect(text.slice(last).trim()).toBe('');
+  expect(open).toEqual([]);
+  return counts;
+}
+
+describe('the ECDF plot', () => {
+  const series = [
+    { label: 'paper', points: ecdf([120, 80, null, 300]) },
+    { label: 'random search', points: ecdf([null, null, null, null]) },
+    { label: 'CMA-ES <full> & co', points: ecdf([50, 60, 70, 400]) },
+  ];
+
+  it.each(['linear', 'log'] as const)('is well-formed SVG with one step line and one legend entry per strategy (%s x axis)', (scale) => {
+    const svg = ecdfSvg(series, { limit: 500, scale, title: 'Evaluations to all standing', xLabel: 'physics evaluations' });
+    expect(svg.startsWith('<svg xmlns="http://www.w3.org/2000/svg"')).toBe(true);
+    const counts = expectWellFormedXml(svg);
+    expect(counts.get('polyline')).toBe(3);
+    for (const label of ['paper', 'random search', 'CMA-ES &lt;full&gt; &amp; co']) expect(svg).toContain(`>${label}</text>`);
+    // Each line ends at the limit at its success rate: 3/4, 0 and 1 of the height.
+    const ends = [...svg.matchAll(/<polyline [^>]*points="([^"]*)"/g)].map((m) => m[1]!.split(' ').at(-1)!.split(',').map(Number));
+    const [top, bottom] = [40, 440 - 56];
+    expect(ends.map(([, y]) => (bottom - y!) / (bottom - top))).toEqual([expect.closeTo(0.75, 2), 0, expect.closeTo(1, 2)]);
+    expect(new Set(ends.map(([x]) => x)).size).toBe(1);
+  });
+
+  it('has round ticks', () => {
+    expect(linearTicks(500)).toEqual([0, 100, 200, 300, 400, 500]);
+    expect(linearTicks(50)).toEqual([0, 10, 20, 30, 40, 50]);
+    expect(logTicks(500)).toEqual([1, 10, 100]);
+  });
+});
