@@ -85,7 +85,9 @@ describe('npm run evolve', () => {
 
 describe('npm run experiment', () => {
   it.each([
-    [['--strategy', 'paper,bfgs'], /--strategy: expected a comma list of paper, random, es, cmaes, sep-cmaes \(or "compare"\), got "bfgs"/],
+    [['--strategy', 'paper,bfgs'], /--strategy: expected a comma list of paper, random, es, cmaes, sep-cmaes, each optionally with its own σ as name:σ \(or "compare"\), got "bfgs"/],
+    [['--strategy', 'cmaes:2'], /--strategy: cmaes:2: sigma: must be between 0 and 1, got 2/],
+    [['--strategy', 'paper,es:0'], /--strategy es: sigma: the initial step size of strategy es must be above 0, got 0/],
     [['--max-evaluations', '5'], /--max-evaluations: must be from the population \(10/],
     [['--max-evaluations', 'many'], /--max-evaluations: expected an integer, got "many"/],
     [['--plot-x', 'square'], /--plot-x: expected linear or log, got "square"/],
@@ -103,15 +105,18 @@ describe('npm run experiment', () => {
     const { stdout, stderr } = await run('npx', [
       'tsx',
       'src/cli/experiment.ts',
-      ...['--seeds', '1..2', '--population', '2', '--max-evaluations', '2', '--strategy', 'paper,cmaes', '--workers', '1', '--plot', plot, '--json'],
+      ...['--seeds', '1..2', '--population', '2', '--max-evaluations', '2', '--strategy', 'paper,cmaes:0.1', '--workers', '1', '--plot', plot, '--json'],
     ]);
     expect(stderr).toMatch(/^strategy \| seed \| solved/m);
-    expect(stderr).toMatch(/^CMA-ES \| 2 \| (yes|no) \|/m);
+    expect(stderr).toMatch(/^CMA-ES σ 0\.1 \| 2 \| (yes|no) \|/m);
     expect(stderr).toMatch(/^strategy \| success \[95 % CI\]/m);
     const report = JSON.parse(stdout);
     expect(report.seeds).toEqual([1, 2]);
     expect(report.maxEvaluations).toBe(2);
-    expect(report.strategies.map((s: { strategy: string }) => s.strategy)).toEqual(['paper', 'cmaes']);
+    expect(report.strategies.map((s: { strategy: string; sigma: number }) => [s.strategy, s.sigma])).toEqual([
+      ['paper', 0.3],
+      ['cmaes', 0.1],
+    ]);
     for (const s of report.strategies) {
       expect(s.runs.map((r: { seed: number }) => r.seed)).toEqual([1, 2]);
       for (const r of s.runs) expect(r.evaluations).toBe(2);
@@ -120,6 +125,6 @@ describe('npm run experiment', () => {
     }
     const svg = readFileSync(plot, 'utf8');
     expect(svg.match(/<polyline /g)).toHaveLength(2);
-    expect(svg).toMatch(/>CMA-ES \([012]\/2\)<\/text>/);
+    expect(svg).toMatch(/>CMA-ES σ 0\.1 \([012]\/2\)<\/text>/);
   });
 });

@@ -11,7 +11,7 @@ import { dirname, resolve } from 'node:path';
 import { burstForSettings, runEvolution } from '../core/run';
 import type { RunResult } from '../core/run';
 import type { RunSettings } from '../core/settings';
-import { SETTING_SPECS } from '../core/settings';
+import { SETTING_SPECS, validateSettings } from '../core/settings';
 import type { ExperimentSummary, Estimate, RunOutcome } from '../core/statistics';
 import { DEFAULT_BOOTSTRAP, summarizeOutcomes } from '../core/statistics';
 import type { StrategyName } from '../core/strategy';
@@ -27,7 +27,7 @@ const EXTRA: OptionSpec[] = [
   {
     name: 'strategy',
     kind: 'value',
-    description: `comma list of ${STRATEGY_NAMES.join(', ')} (default paper); "compare" is paper,random (both now get the same evaluation limit)`,
+    description: `comma list of ${STRATEGY_NAMES.join(', ')}, each optionally with its own σ as name:σ, e.g. paper,cmaes:0.1 (default paper); "compare" is paper,random (both now get the same evaluation limit)`,
   },
   { name: 'seeds', kind: 'value', description: 'seed range A..B (inclusive) or a single seed (default 1..20)' },
   { name: 'max-evaluations', kind: 'value', description: 'evaluation limit of every run, the same for every strategy (default population × max-generations)' },
@@ -52,15 +52,30 @@ function parseSeeds(raw: string): number[] {
   return Array.from({ length: b - a + 1 }, (_, i) => a + i);
 }
 
+/** A strategy of --strategy, with its own σ when given as `name:σ`. */
+interface StrategyChoice {
+  readonly strategy: StrategyName;
+  readonly sigma?: number;
+}
+
 /** The strategies of --strategy, in the order given, each once. */
-function parseStrategies(raw: string): StrategyName[] {
-  const names = raw === 'compare' ? ['paper', 'random'] : raw.split(',').map((s) => s.trim());
-  for (const name of names) {
-    if (!(STRATEGY_NAMES as readonly string[]).includes(name)) {
-      throw new UsageError(`--strategy: expected a comma list of ${STRATEGY_NAMES.join(', ')} (or "compare"), got "${name}"`);
+function parseStrategies(raw: string): StrategyChoice[] {
+  const items = raw === 'compare' ? ['paper', 'random'] : raw.split(',').map((s) => s.trim());
+  const sigmaSpec = SETTING_SPECS.find((s) => s.key === 'sigma')!;
+  const choices = items.map((item): StrategyChoice => {
+    const [name, sigma, extra] = item.split(':');
+    if (!(STRATEGY_NAMES as readonly string[]).includes(name!) || extra !== undefined) {
+      throw new UsageError(`--strategy: expected a comma list of ${STRATEGY_NAMES.join(', ')}, each optionally with its own σ as name:σ (or "compare"), got "${item}"`);
     }
-  }
-  return [...new Set(names)] as StrategyName[];
+    if (sigma === undefined) return { strategy: name as StrategyName };
+    try {
+      return { strategy: name as StrategyName, sigma: sigmaSpec.parse(sigma) as number };
+    } catch (e) {
+      throw new UsageError(`--strategy: ${item}: ${errorMessage(e)}`);
+    }
+  });
+  const seen = new Set<string>();
+  return choices.filter((c) => !seen.has(`${c.strategy}:${c.sigma}`) && seen.add(`${c.strategy}:${c.sigma}`));
 }
 
 function parseReplaceRules(raw: string): RunSettings['replace'][] {
@@ -100,14 +115,24 @@ interface Arm {
   readonly label: string;
   readonly strategy: StrategyName;
   readonly replace: RunSettings['replace'];
+  readonly sigma: number;
 }
 
-function armsOf(strategies: readonly StrategyName[], rules: readonly RunSettings['replace'][]): Arm[] {
-  return strategies.flatMap((strategy) => {
-    const label = STRATEGY_DESCRIPTIONS[strategy].label;
-    if (resamplesEveryone(strategy)) return [{ label, strategy, replace: 'all' as const }];
-    return rules.map((replace) => ({ label: rules.length > 1 ? `${label} (replace ${replace})` : label, strategy, replace }));
+/** The runs' settings per arm (checked here, so that a bad combination fails before anything is simulated). */
+function armsOf(choices: readonly StrategyChoice[], rules: readonly RunSettings['replace'][], base: RunSettings): Arm[] {
+  const arms = choices.flatMap(({ strategy, sigma = base.sigma }) => {
+    const name = `${STRATEGY_DESCRIPTIONS[strategy].label}${sigma === base.sigma ? '' : ` σ ${sigma}`}`;
+    if (resamplesEveryone(strategy)) return [{ label: name, strategy, replace: 'all' as const, sigma }];
+    return rules.map((replace) => ({ label: rules.length > 1 ? `${name} (replace ${replace})` : name, strategy, replace, sigma }));
   });
+  for (const arm of arms) {
+    try {
+      validateSettings({ ...base, strategy: arm.strategy, replace: arm.replace, sigma: arm.sigma });
+    } catch (e) {
+      throw new UsageError(`--strategy ${arm.strategy}: ${errorMessage(e)}`);
+    }
+  }
+  return arms;
 }
 
 function outcomeOf(r: RunResult): RunOutcome {
@@ -162,8 +187,8 @@ function formatSummary(rows: readonly { readonly arm: Arm; readonly summary: Exp
 runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
   const seeds = parseSeeds(args.values.get('seeds') ?? '1..20');
-  const strategies = parseStrategies(args.values.get('strategy') ?? 'paper');
-  const rules = parseReplaceRules(args.values.get('replace') ?? 'all');
+  const base = args.settings;
+  const arms = armsOf(parseStrategies(args.values.get('strategy') ?? 'paper'), parseReplaceRules(args.values.get('replace') ?? 'all'), base);
   const maxEvaluations = parseMaxEvaluations(args.values.get('max-evaluations'), args.settings);
   const plotX = args.values.get('plot-x') ?? 'linear';
   if (plotX !== 'linear' && plotX !== 'log') throw new UsageError(`--plot-x: expected linear or log, got "${plotX}"`);
@@ -171,12 +196,10 @@ runMain(USAGE, async () => {
   if (plot !== undefined) checkWritable('plot', plot);
   const json = args.switches.has('json');
   const print = (line: string) => (json ? process.stderr.write(`${line}\n`) : console.log(line));
-  const base = args.settings;
   const { evaluator, close } = await createCliEvaluator(parseWorkers(args.values.get('workers'), defaultWorkerCount()), {
     burst: burstForSettings(base),
     propagation: base.propagation,
   });
-  const arms = armsOf(strategies, rules);
   print(`${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run`);
   print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
   const rows: { arm: Arm; outcomes: RunOutcome[]; summary: ExperimentSummary }[] = [];
@@ -184,7 +207,7 @@ runMain(USAGE, async () => {
     const outcomes: RunOutcome[] = [];
     for (const seed of seeds) {
       const started = performance.now();
-      const settings: RunSettings = { ...base, seed, strategy: arm.strategy, replace: arm.replace, maxGenerations: NO_GENERATION_LIMIT };
+      const settings: RunSettings = { ...base, seed, strategy: arm.strategy, replace: arm.replace, sigma: arm.sigma, maxGenerations: NO_GENERATION_LIMIT };
       const outcome = outcomeOf(await runEvolution(settings, evaluator, { maxEvaluations }));
       outcomes.push(outcome);
       print(formatRun(arm, outcome, base.populationSize, (performance.now() - started) / 1000));
