@@ -259,7 +259,8 @@ export interface SepCmaEsState extends GaussianStateFields {
 
 export type GaussianState = EsState | CmaEsState | SepCmaEsState;
 
-function isGaussianStrategy(name: string): name is GaussianStrategyName {
+/** Whether a strategy name is one of this module's. */
+export function isGaussianStrategy(name: string): name is GaussianStrategyName {
   return name === 'es' || name === 'cmaes' || name === 'sep-cmaes';
 }
 

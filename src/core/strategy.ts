@@ -9,7 +9,7 @@ import type { GeneBounds } from './box';
 import type { EvolutionSettings, PaperState, Strategy } from './evolution';
 import { EvolutionStrategy, SIGMA_SCHEDULE } from './evolution';
 import type { GaussianState } from './cmaes';
-import { GaussianStrategy } from './cmaes';
+import { GaussianStrategy, isGaussianStrategy } from './cmaes';
 import type { RunSettings } from './settings';
 
 /** Every strategy, in the order the help and the experiment list them. */
@@ -74,7 +74,7 @@ export const STRATEGY_DESCRIPTIONS: Readonly<Record<StrategyName, StrategyDescri
 
 /** Whether a strategy samples a whole new population every generation (es and the CMA-ES variants). */
 export function resamplesEveryone(name: StrategyName): boolean {
-  return name === 'es' || name === 'cmaes' || name === 'sep-cmaes';
+  return isGaussianStrategy(name);
 }
 
 /** The strategy settings of a run: its η, σ, replacement rule and strategy, over the genome's bounds. */
