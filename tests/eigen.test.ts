@@ -54,7 +54,7 @@ describe('the Jacobi eigendecomposition', () => {
     [30, true],
     [30, false],
     [121, true],
-  ])('reconstructs a random symmetric %i × %i matrix (definite: %s) with orthonormal eigenvectors', (n, definite) => {
+  ])('reconstructs a random symmetric matrix of order %i (definite: %s) with orthonormal eigenvectors', (n, definite) => {
     const a = randomSymmetric(n, n, definite);
     const { reconstruction, orthogonality, scale } = errors(a, n);
     expect(reconstruction / scale).toBeLessThan(1e-12);
