@@ -1,12 +1,50 @@
+import type { Plugin } from 'vite';
 import { defineConfig } from 'vitest/config';
+
+/**
+ * The built page's Content-Security-Policy. Everything comes from the page's own origin; the
+ * physics engine compiles its WebAssembly from bytes, which needs 'wasm-unsafe-eval' (and
+ * nothing else: no 'unsafe-eval', no inline script or style sheet; uPlot sets styles through
+ * the CSSOM, which style-src allows). Blob URLs are the downloads the page makes.
+ */
+export const CONTENT_SECURITY_POLICY = [
+  "default-src 'self'",
+  "script-src 'self' 'wasm-unsafe-eval'",
+  "worker-src 'self'",
+  "style-src 'self'",
+  "img-src 'self' data: blob:",
+  "connect-src 'self'",
+  "object-src 'none'",
+  "base-uri 'self'",
+  "form-action 'self'",
+].join('; ');
+
+/**
+ * Puts the policy into the built index.html as a meta element (any static host then serves the
+ * page with it). Build only: the dev server injects inline scripts and style elements for hot
+ * reloading, which the policy would block.
+ */
+function contentSecurityPolicy(): Plugin {
+  return {
+    name: 'standup-content-security-policy',
+    apply: 'build',
+    transformIndexHtml: {
+      order: 'post',
+      handler: () => [{ tag: 'meta', attrs: { 'http-equiv': 'Content-Security-Policy', content: CONTENT_SECURITY_POLICY }, injectTo: 'head-prepend' }],
+    },
+  };
+}
 
 export default defineConfig({
   root: 'src',
   publicDir: '../public',
+  plugins: [contentSecurityPolicy()],
   build: { outDir: '../dist', emptyOutDir: true, target: 'es2022' },
   worker: { format: 'es' },
   server: { host: '127.0.0.1', port: 5173 },
-  preview: { host: '127.0.0.1', port: 4173 },
+  // vite preview (the browser tests, bench:page) also sends the policy as a header, which
+  // covers the physics worker too: a worker script takes its policy from its own response.
+  preview: { host: '127.0.0.1', port: 4173, headers: { 'Content-Security-Policy': CONTENT_SECURITY_POLICY } },
   test: {
     root: '.',
     include: ['tests/**/*.test.ts'],

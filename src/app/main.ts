@@ -1,43 +1,46 @@
 /**
  * The live demo: the paper's Fig. 4, alive. The evolution loop (src/core/run.ts, the same code
- * `npm run evolve` runs) drives a physics worker; three.js draws the row of skeletons.
+ * `npm run evolve` runs) drives the physics worker pool; three.js draws the row of skeletons.
+ * This file is the page's state machine and wires the parts: the playback clock
+ * (playbackClock.ts), the status (pageState.ts), replays (replay.ts), exports (exports.ts),
+ * saved runs (runFiles.ts), the autosave (autosaveStore.ts) and the automation hooks
+ * (automation.ts).
  */
-import type { EvaluationOutcome, EvaluationRequest, Evaluator, GenerationEvent } from '../core/run';
+import type { EvaluationOutcome, EvaluationRequest, Evaluator, GenerationEvent, RunResult } from '../core/run';
 import { burstForSettings, runEvolution } from '../core/run';
 import type { GenerationRecord } from '../core/evolution';
 import type { BodyPose } from '../core/skeleton';
-import { BODY_BONES } from '../core/skeleton';
 import { INTRO_SECONDS, introPose } from '../core/intro';
-import type { PackedFrames } from '../core/frames';
-import { decodeFrames, interpolateFrame, motionFromStart } from '../core/frames';
 import { PHYSICS } from '../core/physicsModel';
+import type { Genome } from '../core/genome';
+import { errorMessage } from '../core/errors';
+import { parseRunFile } from '../core/runFile';
+import { sameSettings } from '../core/settings';
+import type { RunSettings } from '../core/settings';
+import { EvaluatorPool } from '../worker/pool';
+import type { StartInfo } from '../worker/protocol';
 import { StandupView } from './view';
 import { StandupUi } from './ui';
 import type { PageSettings } from './pageSettings';
-import { parsePageSettings, settingsToQuery } from './pageSettings';
-import { EvaluatorPool } from '../worker/pool';
-import type { StartInfo } from '../worker/protocol';
+import { changedRunSettings, parsePageSettings, parseSpeed, readPanelRunSettings, settingsToQuery } from './pageSettings';
 import { browserWorkerPort } from './browserWorker';
-import type { Genome } from '../core/genome';
-import { writeBvh } from '../core/bvh';
-import { writeGlb } from '../export/glb';
-import type { RunResult } from '../core/run';
-import { parseRunFile } from '../core/runFile';
-import { errorMessage } from '../core/errors';
-import { sameSettings } from '../core/settings';
 import { AutosaveStore } from './autosaveStore';
+import type { Activity } from './pageState';
+import { describeActivity, describeProgress, stateOf } from './pageState';
+import { Timeline, WallClock } from './playbackClock';
+import { FRAME_STRIDE, ReplayPlayer, drawMotionsAt } from './replay';
+import { ExportPanel } from './exports';
+import { bindFileButton, readRunFile, saveRunFile } from './runFiles';
+import { bindHelp, confirmNewRun } from './dialogs';
+import { exposeForAutomation } from './automation';
 
-
-type PageState = 'intro' | 'running' | 'paused' | 'solved' | 'error';
-
-/** Physics steps per recorded frame: 30 frames per simulated second, interpolated when drawn. */
-const FRAME_STRIDE = 2;
 const FRAME_SECONDS = FRAME_STRIDE * PHYSICS.dt;
+/** "Skip to result" has no real-time pace: its replays play at this speed. */
+const SKIP_REPLAY_SPEED = 16;
 
-interface Playback {
-  /** Simulated seconds shown so far. */
-  time: number;
-  readonly duration: number;
+/** A stretch of simulated time the frame loop plays, and what to do at its end. */
+interface Playing {
+  readonly timeline: Timeline;
   readonly done: () => void;
 }
 
@@ -46,24 +49,27 @@ class StandupApp {
   private readonly view = new StandupView(document.querySelector('#scene')!);
   private settings: PageSettings;
   private readonly evaluator: EvaluatorPool;
+  private readonly clock = new WallClock(() => performance.now());
   private start: StartInfo | null = null;
   private runId = 0;
-  private state: PageState = 'intro';
+  private activity: Activity = { kind: 'loading' };
+  /** What the run itself does (the activity before a replay took over the status). */
+  private runActivity: Activity = { kind: 'loading' };
   private paused = false;
   private stepping = false;
   private resumeWaiters: (() => void)[] = [];
-  private playback: Playback | null = null;
-  private intro: { time: number; done: () => void } | null = null;
+  /** The generation being played back. */
+  private playback: Playing | null = null;
+  private intro: Playing | null = null;
   private generation = 0;
   private records: GenerationRecord[] = [];
-  private lastFrameTime = performance.now();
   /** The run ended (all stand, the generation limit, or an error). */
   private finished = false;
   /** Final body transforms of every skeleton's last evaluation (drawn after playback). */
   private finals: (readonly BodyPose[] | null)[] = [];
   /** The genomes of the last generation, by skeleton index (what an export re-simulates). */
   private genomes: readonly Genome[] = [];
-  /** Skeleton picked for export (0-based), or null for the best. */
+  /** Skeleton picked for replay and export (0-based), or null for the best. */
   private picked: number | null = null;
   /** The run so far, as a saved run. */
   private current: (() => RunResult) | null = null;
@@ -72,16 +78,12 @@ class StandupApp {
   private readonly autosave = new AutosaveStore();
   /** Main-thread time (ms) of serialising the run for the last autosave. */
   private autosaveSerializeMs = 0;
-  /** A replay of an earlier generation: its own motions and clock (the run stays paused). */
-  private replaying: { motions: Map<number, PackedFrames>; time: number; duration: number } | null = null;
-  /** The last replay: which generation and skeleton, and the Ψ each re-simulation gave (automation). */
-  private lastReplay: { generation: number; skeleton: number | null; fitness: Record<number, number> } | null = null;
+  private readonly replays: ReplayPlayer;
 
   constructor() {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
     this.settings = parsed.settings;
     for (const e of parsed.errors) this.ui.showMessage(e);
-    const badFromUrl = parsed.errors.map((e) => e.split(':')[0]!);
     this.evaluator = new EvaluatorPool(browserWorkerPort, {
       size: this.settings.workers,
       burst: burstForSettings(this.settings.run),
@@ -90,11 +92,22 @@ class StandupApp {
     });
     this.evaluator.onWorkerLost = (reason, jobRunAgain) =>
       this.ui.showMessage(`${reason}; a new worker was started${jobRunAgain ? ' and its skeleton is simulated again' : ''}.`, 'error');
-    this.ui.fillForm(this.settings);
-    this.ui.markInvalid(badFromUrl);
+    this.replays = new ReplayPlayer({ evaluator: this.evaluator, view: this.view, setActivity: (a) => this.setActivity(a), frameSeconds: FRAME_SECONDS });
+    this.ui.fillRunForm(this.settings.run);
+    this.ui.speed.value = this.settings.speed;
     this.bindControls();
-    this.exposeForAutomation();
-    requestAnimationFrame((t) => this.frame(t));
+    exposeForAutomation({
+      evaluator: this.evaluator,
+      view: this.view,
+      autosave: this.autosave,
+      records: () => this.records,
+      populationSize: () => this.settings.run.populationSize,
+      autosaveSerializeMs: () => this.autosaveSerializeMs,
+      pick: (index) => this.setPicked(index),
+      lastReplay: () => this.replays.last,
+    });
+    this.setActivity({ kind: 'loading' });
+    requestAnimationFrame(() => this.frame());
     this.autosave.onError = (message) => {
       if (!this.autosaveFailed) this.ui.showMessage(`Autosave failed (${message}); save the run by hand.`);
       this.autosaveFailed = true;
@@ -123,99 +136,84 @@ class StandupApp {
     }
   }
 
-  private clearAutosave(): void {
-    void this.autosave.clear();
-  }
-
-  private saveRun(): void {
-    if (!this.current) {
-      this.ui.showMessage('Save: no generation has finished yet.');
-      return;
-    }
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(new Blob([JSON.stringify(this.current())], { type: 'application/json' }));
-    a.download = `standup-seed${this.settings.run.seed}-g${this.generation}.json`;
-    a.click();
-    setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
-  }
-
   private async loadRun(file: File): Promise<void> {
     let saved: RunResult;
     try {
-      saved = parseRunFile(await file.text());
+      saved = await readRunFile(file);
     } catch (e) {
       // The current run goes on untouched.
       this.ui.showMessage(`${file.name} was not loaded: ${errorMessage(e)}`, 'error');
       return;
     }
     this.ui.clearMessages();
-    this.settings = { ...this.settings, run: saved.settings };
-    history.replaceState(null, '', `${location.pathname}${settingsToQuery(this.settings)}`);
-    this.ui.fillForm(this.settings);
+    this.setRunSettings(saved.settings);
     this.ui.showMessage(`Loaded ${file.name}: generation ${saved.history.length}, continuing.`);
     void this.restart(saved);
   }
 
-  private setState(state: PageState): void {
-    this.state = state;
-    document.body.dataset.state = state;
+  private setRunSettings(run: RunSettings): void {
+    this.settings = { ...this.settings, run };
+    this.writeUrl();
+    this.ui.fillRunForm(run);
+  }
+
+  private writeUrl(): void {
+    history.replaceState(null, '', `${location.pathname}${settingsToQuery(this.settings)}`);
+  }
+
+  /** Says what the page is doing: the status line and `document.body.dataset`. */
+  private setActivity(activity: Activity): void {
+    this.activity = activity;
+    if (activity.kind !== 'replaying' && activity.kind !== 'replay-simulating') this.runActivity = activity;
+    const state = stateOf(activity, this.paused);
+    const body = document.body.dataset;
+    body.state = state;
+    body.activity = activity.kind;
+    const n = this.settings.run.populationSize;
+    const standing = this.records.at(-1)?.standing ?? 0;
+    body.generation = String(this.generation);
+    body.standing = String(standing);
     const over = state === 'solved' || state === 'error' || (state === 'paused' && this.finished);
     this.ui.pauseButton.disabled = over;
     this.ui.stepButton.disabled = over;
-    this.updateStatus();
-  }
-
-  private updateStatus(): void {
-    const n = this.settings.run.populationSize;
-    const last = this.records[this.records.length - 1];
-    const standing = last?.standing ?? 0;
-    document.body.dataset.generation = String(this.generation);
-    document.body.dataset.standing = String(standing);
-    const words: Record<PageState, string> = {
-      intro: 'lying down, sitting up…',
-      running: this.playback ? `showing generation ${this.generation + 1}` : `simulating generation ${this.generation + 1}…`,
-      paused: 'paused',
-      solved: 'all skeletons stand',
-      error: 'stopped by an error',
-    };
-    this.ui.status.textContent = `Generation ${this.generation} done · ${standing}/${n} standing · seed ${this.settings.run.seed} · ${words[this.state]}`;
+    const shown = state === 'paused' && activity.kind !== 'replaying' && activity.kind !== 'replay-simulating' && activity.kind !== 'limit' ? { kind: 'paused' as const } : activity;
+    const text = `${describeActivity(shown)} · ${describeProgress(this.generation, this.settings.run.maxGenerations, standing, n, this.settings.run.seed)}`;
+    if (this.ui.status.textContent !== text) this.ui.status.textContent = text;
   }
 
   private bindControls(): void {
     this.ui.form.addEventListener('submit', (event) => {
       event.preventDefault();
-      const url = new URLSearchParams(location.search);
-      const parsed = parsePageSettings((name) => this.ui.formValue(name) ?? url.get(name));
-      this.ui.clearMessages();
-      for (const e of parsed.errors) this.ui.showMessage(e);
-      const bad = parsed.errors.map((e) => e.split(':')[0]!);
-      this.settings = parsed.settings;
-      history.replaceState(null, '', `${location.pathname}${settingsToQuery(this.settings)}`);
-      this.ui.fillForm(this.settings);
-      this.ui.markInvalid(bad);
-      this.clearAutosave();
-      void this.restart();
+      void this.applyRunSettings();
     });
+    this.ui.speed.addEventListener('change', () => this.setSpeed(this.ui.speed.value));
     this.ui.pauseButton.addEventListener('click', () => (this.paused ? this.resume() : this.pause()));
     this.ui.stepButton.addEventListener('click', () => {
       this.stepping = true;
       this.resume();
     });
     this.ui.resetButton.addEventListener('click', () => {
-      this.clearAutosave();
+      void this.autosave.clear();
       void this.restart();
     });
-    document.querySelector('#save-run')!.addEventListener('click', () => this.saveRun());
-    document.querySelector('#table2 tbody')!.addEventListener('click', (e) => {
-      const row = (e.target as HTMLElement).closest('tr');
-      if (row?.dataset.generation) void this.replay(Number(row.dataset.generation));
+    document.querySelector('#save-run')!.addEventListener('click', () => {
+      if (this.current) saveRunFile(this.current());
+      else this.ui.showMessage('Save: no generation has finished yet.');
     });
-    const loader = document.querySelector('#load-run') as HTMLInputElement;
-    loader.addEventListener('change', () => {
-      const file = loader.files?.[0];
-      loader.value = '';
-      if (file) void this.loadRun(file);
+    bindFileButton(document.querySelector('#load-run-button')!, document.querySelector('#load-run')!, (file) => void this.loadRun(file));
+    const rowGeneration = (target: EventTarget | null) => Number((target as HTMLElement).closest('tr')?.dataset.generation ?? NaN);
+    this.ui.tbody.addEventListener('click', (e) => {
+      const g = rowGeneration(e.target);
+      if (g) void this.replay(g);
     });
+    this.ui.tbody.addEventListener('keydown', (e) => {
+      if (e.key !== 'Enter' && e.key !== ' ') return;
+      const g = rowGeneration(e.target);
+      if (!g) return;
+      e.preventDefault();
+      void this.replay(g);
+    });
+    this.ui.picker.addEventListener('change', () => this.setPicked(this.ui.picker.value === '' ? null : Number(this.ui.picker.value) - 1));
     const canvas = this.view.renderer.domElement;
     let down: { x: number; y: number } | null = null;
     canvas.addEventListener('pointerdown', (e) => (down = { x: e.clientX, y: e.clientY }));
@@ -228,43 +226,88 @@ class StandupApp {
       down = null;
     });
     document.querySelector('#replay-skeleton')!.addEventListener('click', () => this.replayPicked());
-    document.querySelector('#download-bvh')!.addEventListener('click', () => void this.download('bvh'));
-    document.querySelector('#download-glb')!.addEventListener('click', () => void this.download('glb'));
+    new ExportPanel({
+      evaluator: this.evaluator,
+      start: () => this.start,
+      target: () => this.exportTarget(),
+      showError: (text) => this.ui.showMessage(text, 'error'),
+    });
+    const follow = document.querySelector('#camera-follow') as HTMLButtonElement;
+    const setFollow = (on: boolean) => {
+      this.view.setFollowing(on);
+      follow.setAttribute('aria-pressed', String(on));
+    };
+    document.querySelector('#camera-frame')!.addEventListener('click', () => {
+      setFollow(false);
+      this.view.frameAll();
+    });
+    follow.addEventListener('click', () => setFollow(!this.view.isFollowing));
+    document.querySelector('#camera-reset')!.addEventListener('click', () => {
+      setFollow(false);
+      this.view.resetView();
+    });
+    bindHelp();
+    // A hidden tab draws no frames: its time is not played when it comes back.
+    document.addEventListener('visibilitychange', () => {
+      if (document.hidden) this.clock.suspend();
+    });
   }
 
   /**
-   * Replays generation g exactly: the genomes of that generation (every skeleton's, or only
-   * skeleton `only`, 0-based, shown alone) are simulated again, an evaluation being
-   * deterministic, and played back; the run pauses meanwhile.
+   * The panel's run settings: bad values are marked and refused (what was typed stays, the run
+   * goes on); a valid change asks before the current run and its autosave are dropped.
    */
+  private async applyRunSettings(): Promise<void> {
+    const reading = readPanelRunSettings((name) => this.ui.formValue(name), this.settings.run);
+    if (reading.problems) {
+      this.ui.showProblems(reading.problems);
+      return;
+    }
+    this.ui.showProblems([]);
+    const changed = changedRunSettings(this.settings.run, reading.run);
+    if (!changed.length) {
+      this.ui.fillRunForm(this.settings.run);
+      this.ui.showMessage('The run settings are those of the current run: nothing to change.');
+      return;
+    }
+    const generations = this.records.length;
+    const confirmed = await confirmNewRun(
+      `Changing ${changed.join(', ')} starts a new run from generation 1. The current run` +
+        `${generations ? ` (${generations} generation${generations === 1 ? '' : 's'} so far)` : ''} and its autosave are dropped; save it first if you want to keep it.`,
+    );
+    if (!confirmed) return;
+    this.ui.clearMessages();
+    this.setRunSettings(reading.run);
+    void this.autosave.clear();
+    void this.restart();
+  }
+
+  /** Playback speed applies at once: the run, its autosave and its generation go on. */
+  private setSpeed(raw: string): void {
+    const speed = parseSpeed(raw);
+    if (!speed) return;
+    this.settings = { ...this.settings, speed };
+    this.writeUrl();
+    if (speed === 'skip') {
+      // Skip what is playing now, too.
+      if (this.intro) this.intro.timeline.time = this.intro.timeline.duration;
+      if (this.playback) this.playback.timeline.time = this.playback.timeline.duration;
+    }
+  }
+
+  /** Replays generation g (every skeleton, or only skeleton `only`, 0-based); the run pauses meanwhile. */
   private async replay(g: number, only: number | null = null): Promise<void> {
-    const result = this.current?.();
-    const genomes = result?.genomes[g - 1];
+    const genomes = this.current?.().genomes[g - 1];
     if (!genomes || (only !== null && !genomes[only])) return;
     this.pause();
+    this.replays.stop();
     const runId = this.runId;
-    const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
-    this.ui.status.textContent = `Simulating ${what} again for its replay…`;
-    const motions = new Map<number, PackedFrames>();
-    const fitness: Record<number, number> = {};
-    for (const i of only === null ? genomes.map((_, k) => k) : [only]) {
-      const { outcome, motion } = await this.evaluator.record(genomes[i]!, FRAME_STRIDE);
-      if (runId !== this.runId) return;
-      motions.set(i, motion);
-      fitness[i + 1] = outcome.fitness;
-    }
-    let frames = 0;
-    for (const m of motions.values()) frames = Math.max(frames, m.frameCount);
-    this.view.setSolo(only);
-    this.replaying = { motions, time: 0, duration: frames * FRAME_SECONDS };
-    this.lastReplay = { generation: g, skeleton: only, fitness };
-    document.body.dataset.replay = only === null ? String(g) : `${g}:${only + 1}`;
-    this.ui.status.textContent = `Replaying ${what}${only === null ? '' : ' alone'} (paused run: Resume to go on)`;
+    await this.replays.start(genomes, g, only, () => runId === this.runId);
   }
 
   /** Replays the picked skeleton (else the best) of the generation last replayed, else the latest. */
   private replayPicked(): void {
-    const g = this.lastReplay?.generation ?? this.records.length;
+    const g = this.replays.last?.generation ?? this.records.length;
     const record = this.records[g - 1];
     if (!record) {
       this.ui.showMessage('Replay: no generation has finished yet.');
@@ -273,67 +316,58 @@ class StandupApp {
     void this.replay(g, this.picked ?? record.best - 1);
   }
 
-  /** Ends a replay: every skeleton shown again at its pose in the run. */
-  private endReplay(): void {
-    this.replaying = null;
-    this.view.setSolo(null);
-    delete document.body.dataset.replay;
+  private exportTarget(): { seed: number; generation: number; skeleton: number; genome: Genome } | null {
+    const last = this.records.at(-1);
+    if (!last) {
+      this.ui.showMessage('Export: no generation has finished yet.');
+      return null;
+    }
+    const skeleton = this.picked ?? last.best - 1;
+    const genome = this.genomes[skeleton];
+    return genome ? { seed: this.settings.run.seed, generation: last.generation, skeleton, genome } : null;
   }
 
   private setPicked(index: number | null): void {
     this.picked = index;
     this.view.setHighlight(index);
+    this.ui.picker.value = index === null ? '' : String(index + 1);
     document.querySelector('#export-target')!.textContent =
-      index === null ? 'Skeleton: the best (click a skeleton to pick another)' : `Skeleton ${index + 1} (picked; click another to change)`;
-  }
-
-  /** Re-simulates the chosen skeleton with frames and downloads its motion. */
-  private async download(format: 'bvh' | 'glb'): Promise<void> {
-    const last = this.records[this.records.length - 1];
-    if (!last) {
-      this.ui.showMessage('Export: no generation has finished yet.');
-      return;
-    }
-    const index = this.picked ?? last.best - 1;
-    const genome = this.genomes[index];
-    if (!genome) return;
-    const fps = (document.querySelector('#export-fps') as HTMLSelectElement).value === '60' ? 60 : 30;
-    const withIntro = (document.querySelector('#export-intro') as HTMLInputElement).checked;
-    try {
-      const { motion } = await this.evaluator.record(genome, fps === 60 ? 1 : 2);
-      const start = new Map(BODY_BONES.map((name, k) => [name, this.start!.startBodies[k]!]));
-      const m = motionFromStart(fps === 60 ? PHYSICS.dt : 2 * PHYSICS.dt, start, decodeFrames(motion), withIntro);
-      const name = `standup-seed${this.settings.run.seed}-g${last.generation}-skeleton${index + 1}`;
-      const blob =
-        format === 'bvh' ? new Blob([writeBvh(m)], { type: 'text/plain' }) : new Blob([await writeGlb(m)], { type: 'model/gltf-binary' });
-      const a = document.createElement('a');
-      a.href = URL.createObjectURL(blob);
-      a.download = `${name}.${format}`;
-      a.click();
-      setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
-    } catch (e) {
-      this.ui.showMessage(`Export failed: ${errorMessage(e)}`, 'error');
-    }
+      index === null ? 'Skeleton: the best (pick one here or click it in the scene)' : `Skeleton ${index + 1} (picked; pick another here or in the scene)`;
   }
 
   private pause(): void {
-    if (this.state === 'solved' || this.state === 'error') return;
+    if (this.finished) return;
     this.paused = true;
     this.ui.pauseButton.textContent = 'Resume';
-    if (this.state === 'running') this.setState('paused');
+    this.setActivity(this.activity);
   }
 
   private resume(): void {
+    if (this.replays.playing) this.endReplay();
     this.paused = false;
     this.ui.pauseButton.textContent = 'Pause';
-    if (this.state === 'paused') this.setState('running');
+    this.setActivity(this.runActivity);
     const waiters = this.resumeWaiters;
     this.resumeWaiters = [];
     for (const w of waiters) w();
   }
 
+  private endReplay(): void {
+    this.replays.stop();
+    this.finals.forEach((f, i) => f && this.view.setPose(i, f));
+  }
+
   private whenRunning(): Promise<void> {
     return this.paused ? new Promise((resolve) => this.resumeWaiters.push(resolve)) : Promise.resolve();
+  }
+
+  /** Plays `duration` simulated seconds through the frame loop; resolves at its end. */
+  private play(duration: number, slot: 'intro' | 'playback'): Promise<void> {
+    return new Promise<void>((done) => {
+      const playing = { timeline: new Timeline(duration), done };
+      if (slot === 'intro') this.intro = playing;
+      else this.playback = playing;
+    });
   }
 
   private async restart(resume?: RunResult): Promise<void> {
@@ -341,7 +375,6 @@ class StandupApp {
     this.evaluator.invalidate();
     this.evaluator.burst = burstForSettings(this.settings.run);
     this.evaluator.propagation = this.settings.run.propagation;
-    this.evaluator.frameStride = this.settings.speed === 'skip' ? 0 : FRAME_STRIDE;
     this.evaluator.motions.clear();
     this.playback?.done();
     this.playback = null;
@@ -351,16 +384,16 @@ class StandupApp {
     this.records = [];
     this.genomes = [];
     this.current = null;
-    this.endReplay();
-    this.lastReplay = null;
-    this.setPicked(null);
+    this.replays.stop();
+    this.replays.last = null;
     this.paused = false;
     this.stepping = false;
     this.ui.pauseButton.textContent = 'Pause';
     this.ui.reset(this.settings.run.populationSize);
+    this.setPicked(null);
     this.view.setBalloons(-1, -1);
     this.finished = false;
-    this.setState('intro');
+    this.setActivity({ kind: 'loading' });
     try {
       this.start ??= await this.evaluator.start();
       if (runId !== this.runId) return;
@@ -376,19 +409,20 @@ class StandupApp {
         this.generation = resume.history.length;
         this.genomes = resume.genomes[resume.genomes.length - 1]!;
         this.current = () => resume;
-        const last = resume.history[resume.history.length - 1]!;
-        this.view.setBalloons(last.best - 1, last.worst - 1);
+        this.showBalloons(resume.history[resume.history.length - 1]!);
         resume.checkpoint.outcomes.forEach((o, i) => {
           this.finals[i] = o.bodies;
           this.view.setPose(i, o.bodies);
         });
       } else {
-        if (this.settings.speed !== 'skip') await new Promise<void>((done) => (this.intro = { time: 0, done }));
+        if (this.settings.speed !== 'skip') {
+          this.setActivity({ kind: 'intro' });
+          await this.play(INTRO_SECONDS, 'intro');
+        }
         this.intro = null;
         if (runId !== this.runId) return;
         for (let i = 0; i < n; i++) this.view.setPose(i, this.start.startBodies);
       }
-      this.setState('running');
       const result = await runEvolution(this.settings.run, this.pacedEvaluator(runId), {
         resume,
         shouldStop: () => runId !== this.runId,
@@ -399,41 +433,54 @@ class StandupApp {
       if (result.solved) {
         this.ui.banner.hidden = false;
         this.ui.banner.textContent = `All ${n} skeletons stand after ${result.generations} generations!`;
-        this.setState('solved');
+        this.setActivity({ kind: 'solved' });
       } else {
         this.ui.showMessage(`Generation limit reached: ${this.records.at(-1)?.standing ?? 0}/${n} standing.`);
         this.paused = true;
-        this.setState('paused');
+        this.setActivity({ kind: 'limit' });
       }
     } catch (e) {
       if (runId !== this.runId) return;
       this.finished = true;
       this.ui.showMessage(`The run stopped: ${errorMessage(e)}`, 'error');
-      this.setState('error');
+      this.setActivity({ kind: 'error' });
     }
   }
 
-  /** Wraps the worker: waits while paused, then plays the generation back before scoring it. */
+  /** Wraps the pool: waits while paused, says how far the simulation is, then plays the generation back. */
   private pacedEvaluator(runId: number): Evaluator {
     return {
       evaluate: async (requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> => {
         await this.whenRunning();
-        this.updateStatus();
+        const generation = this.generation + 1;
+        const total = requests.length;
+        const unchanged = this.settings.run.populationSize - total;
+        this.setActivity({ kind: 'simulating', generation, done: 0, total, unchanged });
+        this.evaluator.onProgress = (done) => {
+          if (runId === this.runId && this.activity.kind === 'simulating') this.setActivity({ kind: 'simulating', generation, done, total, unchanged });
+        };
+        // Read per generation: playback speed applies live, "skip" records no frames.
+        this.evaluator.frameStride = this.settings.speed === 'skip' ? 0 : FRAME_STRIDE;
         const outcomes = await this.evaluator.evaluate(requests);
         if (runId !== this.runId) return outcomes;
         requests.forEach((r, k) => (this.finals[r.index] = outcomes[k]!.bodies));
-        if (this.settings.speed !== 'skip') {
-          let frames = 0;
-          for (const m of this.evaluator.motions.values()) frames = Math.max(frames, m.frameCount);
-          await new Promise<void>((done) => {
-            this.playback = { time: 0, duration: frames * FRAME_SECONDS, done };
-            this.updateStatus();
-          });
+        let frames = 0;
+        for (const m of this.evaluator.motions.values()) frames = Math.max(frames, m.frameCount);
+        if (this.settings.speed !== 'skip' && frames > 0) {
+          const playing = this.play(frames * FRAME_SECONDS, 'playback');
+          this.setActivity({ kind: 'playing', generation, speed: this.settings.speed });
+          await playing;
           this.playback = null;
         }
         return outcomes;
       },
     };
+  }
+
+  /** Balloons over the best and the worst; no worst once all stand or all score the same. */
+  private showBalloons(record: GenerationRecord): void {
+    const allEqual = record.fitness.every((f) => f === record.fitness[record.best - 1]);
+    this.view.setBalloons(record.best - 1, record.standing === record.fitness.length || allEqual ? -1 : record.worst - 1);
   }
 
   private onGeneration(event: GenerationEvent, runId: number): void {
@@ -446,83 +493,53 @@ class StandupApp {
     this.autosave.save(JSON.stringify(event.result()));
     this.autosaveSerializeMs = performance.now() - started;
     this.ui.addGeneration(event.record);
-    this.view.setBalloons(event.record.best - 1, event.record.worst - 1);
+    this.showBalloons(event.record);
     event.outcomes.forEach((o, i) => this.view.setPose(i, o.bodies));
     if (this.stepping) {
       this.stepping = false;
       this.pause();
     }
-    this.updateStatus();
+    this.setActivity(this.activity);
   }
 
   private speedFactor(): number {
-    return this.settings.speed === 'skip' ? 1 : Number(this.settings.speed);
+    return this.settings.speed === 'skip' ? SKIP_REPLAY_SPEED : Number(this.settings.speed);
   }
 
-  private frame(now: number): void {
-    const dt = Math.min(0.1, (now - this.lastFrameTime) / 1000);
-    this.lastFrameTime = now;
+  private frame(): void {
+    const wallSeconds = this.clock.tick();
+    const n = this.settings.run.populationSize;
     if (this.intro) {
-      this.intro.time += dt;
-      const pose = introPose(Math.min(this.intro.time, INTRO_SECONDS));
-      for (let i = 0; i < this.settings.run.populationSize; i++) this.view.setPose(i, pose);
-      if (this.intro.time >= INTRO_SECONDS) this.intro.done();
-    } else if (this.replaying) {
-      const r = this.replaying;
-      // "Skip to result" has no real-time pace: its replays play at 16×.
-      r.time += dt * (this.settings.speed === 'skip' ? 16 : this.speedFactor());
-      this.drawPlayback(Math.min(r.time, r.duration), r.motions);
-      if (r.time >= r.duration + 1) {
-        this.endReplay();
+      const finished = this.intro.timeline.advance(wallSeconds, 1);
+      const pose = introPose(this.intro.timeline.time);
+      for (let i = 0; i < n; i++) this.view.setPose(i, pose);
+      if (finished) this.intro.done();
+    } else if (this.replays.playing) {
+      if (this.replays.advance(wallSeconds, this.speedFactor(), n, this.finals)) {
         this.finals.forEach((f, i) => f && this.view.setPose(i, f));
-        this.updateStatus();
+        this.setActivity(this.runActivity);
       }
     } else if (this.playback) {
-      if (!this.paused) this.playback.time += dt * this.speedFactor();
-      this.drawPlayback(this.playback.time);
-      if (this.playback.time >= this.playback.duration) {
+      const timeline = this.playback.timeline;
+      if (!this.paused) timeline.advance(wallSeconds, this.speedFactor());
+      drawMotionsAt(this.view, n, timeline.time, this.evaluator.motions, this.finals, FRAME_SECONDS);
+      this.showPlaybackTime(timeline);
+      if (timeline.finished) {
         const done = this.playback.done;
         this.playback = null;
         done();
       }
     }
-    this.view.render();
-    requestAnimationFrame((t) => this.frame(t));
+    this.view.render(wallSeconds);
+    requestAnimationFrame(() => this.frame());
   }
 
-  /** Every skeleton at simulated time t of its last motion, interpolated between frames. */
-  private drawPlayback(t: number, motions: ReadonlyMap<number, PackedFrames> = this.evaluator.motions): void {
-    for (let i = 0; i < this.settings.run.populationSize; i++) {
-      const motion = motions.get(i);
-      if (!motion || motion.frameCount === 0) {
-        const final = this.finals[i];
-        if (final) this.view.setPose(i, final);
-        continue;
-      }
-      this.view.setPose(i, interpolateFrame(motion, t / FRAME_SECONDS));
-    }
-  }
-
-  /** State for automation (tests, the frame benchmark). */
-  private exposeForAutomation(): void {
-    (window as unknown as { standup: unknown }).standup = {
-      rows: () => this.records.map((r) => ({ generation: r.generation, best: r.best, worst: r.worst, replaced: r.replaced, passed: r.passed })),
-      balloons: () => ({ best: this.view.balloonPosition('best')?.toArray() ?? null, worst: this.view.balloonPosition('worst')?.toArray() ?? null }),
-      heads: () => this.view.heads.map((h) => h.toArray()),
-      killWorker: () => this.evaluator.kill(),
-      crashWorker: () => this.evaluator.crash(),
-      workerRestarts: () => this.evaluator.restarts,
-      workers: () => this.evaluator.size,
-      autosave: async () => {
-        await this.autosave.flushed();
-        return { ...this.autosave.stats, serializeMs: this.autosaveSerializeMs };
-      },
-      pick: (index: number | null) => this.setPicked(index),
-      lastReplay: () => this.lastReplay,
-      shown: () => Array.from({ length: this.settings.run.populationSize }, (_, i) => this.view.isShown(i)),
-      engineHeapBytes: () => this.evaluator.engineHeapBytes(),
-      renderInfo: () => ({ calls: this.view.renderer.info.render.calls, triangles: this.view.renderer.info.render.triangles }),
-    };
+  /** The playback's simulated time, outside the status live region (it changes every frame). */
+  private showPlaybackTime(timeline: Timeline): void {
+    const text = `${timeline.time.toFixed(1)} of ${timeline.duration.toFixed(1)} s`;
+    const el = document.querySelector('#playback-time') as HTMLElement;
+    if (el.textContent !== text) el.textContent = text;
+    document.body.dataset.playbackTime = timeline.time.toFixed(2);
   }
 }
 

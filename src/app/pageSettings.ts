@@ -1,7 +1,9 @@
 /**
  * The page's settings: the core run settings plus playback speed, read from and written to the
- * URL (?seed=…&population=…). A bad value gets a message naming the setting and falls back to
- * its default; the others still apply.
+ * URL (?seed=…&population=…) and the settings panel. Two kinds: run settings (they change the
+ * run: a new value means a new run) and view settings (playback speed: applied live). A bad
+ * value in the URL gets a message naming the setting and falls back to its default; a bad value
+ * in the panel is refused, naming the setting, and nothing changes.
  */
 import type { RunSettings } from '../core/settings';
 import { DEFAULT_SETTINGS, SETTING_SPECS, SettingError, validateSettings } from '../core/settings';
@@ -24,26 +26,24 @@ const cores = typeof navigator !== 'undefined' ? Math.min(16, Math.max(1, naviga
 
 export const DEFAULT_PAGE_SETTINGS: PageSettings = { run: DEFAULT_SETTINGS, speed: '1', workers: cores };
 
-/** URL parameters the page reads, with their setting spec names. */
-const URL_SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation'] as const;
+/**
+ * The run settings the page reads, by URL parameter and panel field name (the names of the
+ * core's setting specs). A new run setting is one more name here and one more field in the
+ * panel's run settings (index.html).
+ */
+export const RUN_SETTING_NAMES = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation'] as const;
 
-export interface ParsedPageSettings {
-  readonly settings: PageSettings;
-  /**
-   * Test hook, URL `test-engine-failures=N` (not a setting: the panel neither shows nor writes
-   * it): the first N physics workers the page starts report an engine-start failure, which
-   * exercises the pool's recovery (N of 3 or more: the run stops with the error). Default 0.
-   */
-  readonly testEngineFailures: number;
-  /** One message per rejected value, naming the setting. */
-  readonly errors: string[];
+/** A rejected value: the setting's name and what is wrong with it. */
+export interface SettingProblem {
+  readonly name: string;
+  readonly message: string;
 }
 
-/** Reads settings from `key → raw value` pairs (URL parameters or the panel's fields). */
-export function parsePageSettings(get: (name: string) => string | null): ParsedPageSettings {
-  const errors: string[] = [];
-  let run: RunSettings = { ...DEFAULT_SETTINGS };
-  for (const name of URL_SETTINGS) {
+/** Parses the run settings present in `get` over `base`; every bad value is one problem. */
+function parseRunSettings(get: (name: string) => string | null, base: RunSettings): { run: RunSettings; problems: SettingProblem[] } {
+  const problems: SettingProblem[] = [];
+  let run: RunSettings = { ...base };
+  for (const name of RUN_SETTING_NAMES) {
     const raw = get(name);
     if (raw === null) continue;
     const spec = SETTING_SPECS.find((s) => s.name === name)!;
@@ -54,19 +54,53 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
       }
       run = { ...run, [spec.key]: value };
     } catch (e) {
-      errors.push(`${errorMessage(e)}; using the default ${String(DEFAULT_SETTINGS[spec.key])}`);
+      problems.push({ name, message: errorMessage(e) });
     }
   }
+  if (!problems.length) {
+    try {
+      validateSettings(run);
+    } catch (e) {
+      problems.push({ name: e instanceof SettingError ? e.setting : 'replace', message: errorMessage(e) });
+    }
+  }
+  return { run, problems };
+}
+
+export interface ParsedPageSettings {
+  readonly settings: PageSettings;
+  /**
+   * Test hook, URL `test-engine-failures=N` (not a setting: the panel neither shows nor writes
+   * it): the first N physics workers the page starts report an engine-start failure, which
+   * exercises the pool's recovery (N of 3 or more: the run stops with the error). Default 0.
+   */
+  readonly testEngineFailures: number;
+  /** One message per rejected value, naming the setting and the default used instead. */
+  readonly errors: string[];
+}
+
+/** Reads the page's settings from URL parameters; a bad value falls back to its default. */
+export function parsePageSettings(get: (name: string) => string | null): ParsedPageSettings {
+  const errors: string[] = [];
+  const parsed = parseRunSettings(get, DEFAULT_SETTINGS);
+  let run = parsed.run;
+  for (const p of parsed.problems) {
+    const spec = SETTING_SPECS.find((s) => s.name === p.name)!;
+    errors.push(`${p.message}; using the default ${String(DEFAULT_SETTINGS[spec.key])}`);
+  }
+  // A bad value is left out (its default stays); a replace count that only conflicts with
+  // another setting falls back too.
   try {
     validateSettings(run);
   } catch (e) {
-    errors.push(`${errorMessage(e)}; using the default ${String(DEFAULT_SETTINGS.replace)}`);
+    if (!parsed.problems.some((p) => p.name === 'replace')) errors.push(`${errorMessage(e)}; using the default ${String(DEFAULT_SETTINGS.replace)}`);
     run = { ...run, replace: DEFAULT_SETTINGS.replace };
   }
   let speed: Speed = DEFAULT_PAGE_SETTINGS.speed;
   const rawSpeed = get('speed');
   if (rawSpeed !== null) {
-    if ((SPEEDS as readonly string[]).includes(rawSpeed)) speed = rawSpeed as Speed;
+    const checked = parseSpeed(rawSpeed);
+    if (checked) speed = checked;
     else errors.push(`speed: expected one of ${SPEEDS.join(', ')}, got "${rawSpeed}"; using the default 1`);
   }
   let workers = DEFAULT_PAGE_SETTINGS.workers;
@@ -84,16 +118,38 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
   return { settings: { run, speed, workers }, testEngineFailures, errors };
 }
 
+/** A playback speed, or null for anything else. */
+export function parseSpeed(raw: string): Speed | null {
+  return (SPEEDS as readonly string[]).includes(raw) ? (raw as Speed) : null;
+}
+
+/** What the panel's run settings say: the new run settings, or the problems (nothing applies then). */
+export type PanelReading = { readonly run: RunSettings; readonly problems?: undefined } | { readonly run?: undefined; readonly problems: SettingProblem[] };
+
+/**
+ * Reads the panel's run settings over the current run's (settings the panel does not show, such
+ * as the strategy, are kept). Any bad value refuses the whole change.
+ */
+export function readPanelRunSettings(get: (name: string) => string | null, current: RunSettings): PanelReading {
+  const { run, problems } = parseRunSettings(get, current);
+  return problems.length ? { problems } : { run };
+}
+
+/** The run settings (by name) in which two runs differ; none means the same run. */
+export function changedRunSettings(a: RunSettings, b: RunSettings): string[] {
+  return RUN_SETTING_NAMES.filter((name) => {
+    const key = SETTING_SPECS.find((s) => s.name === name)!.key;
+    return a[key] !== b[key];
+  });
+}
+
 /** The URL query for a page's settings (only values that differ from the defaults). */
 export function settingsToQuery(s: PageSettings): string {
   const params = new URLSearchParams();
-  const d = DEFAULT_SETTINGS;
-  if (s.run.seed !== d.seed) params.set('seed', String(s.run.seed));
-  if (s.run.populationSize !== d.populationSize) params.set('population', String(s.run.populationSize));
-  if (s.run.maxGenerations !== d.maxGenerations) params.set('max-generations', String(s.run.maxGenerations));
-  if (s.run.sigma !== d.sigma) params.set('sigma', String(s.run.sigma));
-  if (s.run.replace !== d.replace) params.set('replace', String(s.run.replace));
-  if (s.run.propagation !== d.propagation) params.set('propagation', s.run.propagation);
+  for (const name of RUN_SETTING_NAMES) {
+    const key = SETTING_SPECS.find((spec) => spec.name === name)!.key;
+    if (s.run[key] !== DEFAULT_SETTINGS[key]) params.set(name, String(s.run[key]));
+  }
   if (s.speed !== DEFAULT_PAGE_SETTINGS.speed) params.set('speed', s.speed);
   if (s.workers !== DEFAULT_PAGE_SETTINGS.workers) params.set('workers', String(s.workers));
   const q = params.toString();

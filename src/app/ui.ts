@@ -1,7 +1,13 @@
-/** DOM side of the page: status line, messages, settings form, Table 2, the fitness chart. */
+/**
+ * DOM side of the page: the status line, messages, the run settings form, Table 2, the
+ * skeleton picker and the fitness chart (chart.ts).
+ */
 import type { GenerationRecord } from '../core/evolution';
-import { WORST_FITNESS } from '../core/fitness';
-import type { PageSettings } from './pageSettings';
+import type { RunSettings } from '../core/settings';
+import { FitnessChart } from './chart';
+import type { SettingProblem } from './pageSettings';
+import { RUN_SETTING_NAMES } from './pageSettings';
+import { SETTING_SPECS } from '../core/settings';
 
 const $ = <T extends HTMLElement>(selector: string) => document.querySelector(selector) as T;
 
@@ -13,10 +19,11 @@ export class StandupUi {
   readonly pauseButton = $<HTMLButtonElement>('#pause');
   readonly stepButton = $<HTMLButtonElement>('#step');
   readonly resetButton = $<HTMLButtonElement>('#reset');
-  private readonly tbody = $<HTMLTableSectionElement>('#table2 tbody');
-  private readonly chart = $<HTMLCanvasElement>('#chart');
-  private rows: GenerationRecord[] = [];
-  private populationSize = 10;
+  readonly speed = $<HTMLSelectElement>('#speed');
+  readonly picker = $<HTMLSelectElement>('#skeleton-picker');
+  readonly tbody = $<HTMLTableSectionElement>('#table2 tbody');
+  private readonly problems = $<HTMLParagraphElement>('#settings-problems');
+  private readonly chart = new FitnessChart($('#chart'), $('#chart-figure'), $<HTMLTableSectionElement>('#chart-table tbody'));
 
   showMessage(text: string, kind: 'warning' | 'error' = 'warning'): void {
     const p = document.createElement('p');
@@ -29,19 +36,15 @@ export class StandupUi {
     this.messages.replaceChildren();
   }
 
-  fillForm(s: PageSettings): void {
-    const set = (name: string, value: string) => {
-      const el = this.form.elements.namedItem(name) as HTMLInputElement | HTMLSelectElement;
-      el.value = value;
+  /** Shows a run's settings in the form, replacing what was typed, with no field marked. */
+  fillRunForm(run: RunSettings): void {
+    for (const name of RUN_SETTING_NAMES) {
+      const key = SETTING_SPECS.find((s) => s.name === name)!.key;
+      const el = this.field(name);
+      el.value = String(run[key]);
       el.removeAttribute('aria-invalid');
-    };
-    set('seed', String(s.run.seed));
-    set('population', String(s.run.populationSize));
-    set('max-generations', String(s.run.maxGenerations));
-    set('sigma', String(s.run.sigma));
-    set('replace', String(s.run.replace));
-    set('propagation', s.run.propagation);
-    set('speed', s.speed);
+    }
+    this.problems.textContent = '';
   }
 
   formValue(name: string): string | null {
@@ -49,25 +52,41 @@ export class StandupUi {
     return el ? el.value.trim() : null;
   }
 
-  markInvalid(names: readonly string[]): void {
-    for (const name of names) (this.form.elements.namedItem(name) as HTMLElement | null)?.setAttribute('aria-invalid', 'true');
+  /**
+   * Marks the fields with a bad value and says what is wrong; what was typed stays. The first
+   * bad field gets the focus.
+   */
+  showProblems(problems: readonly SettingProblem[]): void {
+    for (const name of RUN_SETTING_NAMES) this.field(name).removeAttribute('aria-invalid');
+    for (const p of problems) this.field(p.name).setAttribute('aria-invalid', 'true');
+    this.problems.textContent = problems.length ? `Not applied, nothing changed: ${problems.map((p) => p.message).join('; ')}.` : '';
+    if (problems[0]) this.field(problems[0].name).focus();
   }
 
+  private field(name: string): HTMLInputElement | HTMLSelectElement {
+    return this.form.elements.namedItem(name) as HTMLInputElement | HTMLSelectElement;
+  }
+
+  /** Empties Table 2, the chart and the picker for a new run. */
   reset(populationSize: number): void {
-    this.rows = [];
-    this.populationSize = populationSize;
     this.tbody.replaceChildren();
     this.banner.hidden = true;
-    this.drawChart();
+    this.chart.reset(populationSize);
+    const options = [new Option('the best of the last generation', '')];
+    for (let i = 1; i <= populationSize; i++) options.push(new Option(`skeleton ${i}`, String(i)));
+    this.picker.replaceChildren(...options);
   }
 
   addGeneration(r: GenerationRecord): void {
-    this.rows.push(r);
     this.tbody.querySelector('tr.current')?.classList.remove('current');
     const tr = document.createElement('tr');
     tr.className = 'current';
     tr.dataset.generation = String(r.generation);
-    for (const text of [r.generation, r.best, r.replaced.join(',') || '–', r.passed.join(',') || '–', `${r.standing}/${r.fitness.length}`]) {
+    // In the Tab order: Enter or Space replays it (main.ts).
+    tr.tabIndex = 0;
+    tr.title = `Replay generation ${r.generation}`;
+    // Lists joined with a space after each comma, so that a long one wraps.
+    for (const text of [r.generation, r.best, r.replaced.join(', ') || '–', r.passed.join(', ') || '–', `${r.standing}/${r.fitness.length}`]) {
       const td = document.createElement('td');
       td.textContent = String(text);
       tr.appendChild(td);
@@ -78,64 +97,6 @@ export class StandupUi {
     const atBottom = wrap.scrollHeight - wrap.scrollTop - wrap.clientHeight < 40;
     this.tbody.appendChild(tr);
     if (atBottom) wrap.scrollTop = wrap.scrollHeight;
-    this.drawChart();
-  }
-
-  /** Best Ψ and mean Ψ (left axis, m) and skeletons standing (right axis) per generation. */
-  drawChart(): void {
-    const c = this.chart;
-    const ctx = c.getContext('2d')!;
-    const w = c.width;
-    const h = c.height;
-    const pad = { l: 34, r: 28, t: 10, b: 22 };
-    ctx.clearRect(0, 0, w, h);
-    ctx.fillStyle = '#fff';
-    ctx.fillRect(0, 0, w, h);
-    const rows = this.rows;
-    const finite = (f: number[]) => f.filter((v) => Number.isFinite(v) && v < WORST_FITNESS);
-    const best = rows.map((r) => Math.min(...finite(r.fitness), Infinity));
-    const mean = rows.map((r) => {
-      const f = finite(r.fitness);
-      return f.length ? f.reduce((a, b) => a + b, 0) / f.length : NaN;
-    });
-    const maxPsi = Math.max(1, ...mean.filter(Number.isFinite), ...best.filter(Number.isFinite));
-    const n = Math.max(2, rows.length);
-    const x = (i: number) => pad.l + ((w - pad.l - pad.r) * i) / (n - 1);
-    const yPsi = (v: number) => h - pad.b - ((h - pad.t - pad.b) * v) / maxPsi;
-    const yStand = (v: number) => h - pad.b - ((h - pad.t - pad.b) * v) / this.populationSize;
-    ctx.strokeStyle = '#d5dbe3';
-    ctx.lineWidth = 1;
-    ctx.beginPath();
-    ctx.moveTo(pad.l, pad.t);
-    ctx.lineTo(pad.l, h - pad.b);
-    ctx.lineTo(w - pad.r, h - pad.b);
-    ctx.lineTo(w - pad.r, pad.t);
-    ctx.stroke();
-    ctx.fillStyle = '#55606c';
-    ctx.font = '10px system-ui, sans-serif';
-    ctx.fillText(`Ψ ${maxPsi.toFixed(1)} m`, 2, pad.t + 8);
-    ctx.fillText('0', pad.l - 10, h - pad.b);
-    ctx.fillText(String(this.populationSize), w - pad.r + 4, pad.t + 8);
-    ctx.fillText('generation', w / 2 - 24, h - 6);
-    const line = (values: number[], y: (v: number) => number, color: string) => {
-      ctx.strokeStyle = color;
-      ctx.lineWidth = 2;
-      ctx.beginPath();
-      let started = false;
-      values.forEach((v, i) => {
-        if (!Number.isFinite(v)) return;
-        if (started) ctx.lineTo(x(i), y(v));
-        else ctx.moveTo(x(i), y(v));
-        started = true;
-      });
-      ctx.stroke();
-      ctx.fillStyle = color;
-      values.forEach((v, i) => {
-        if (Number.isFinite(v)) ctx.fillRect(x(i) - 2, y(v) - 2, 4, 4);
-      });
-    };
-    line(mean, yPsi, '#7b8794');
-    line(best, yPsi, '#e53935');
-    line(rows.map((r) => r.standing), yStand, '#2fbf4f');
+    this.chart.add(r);
   }
 }

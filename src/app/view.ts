@@ -1,7 +1,12 @@
 /**
  * The three.js view: the row of skeletons on a ground plane with soft shadows, each drawn as its
  * 20 bones with joint spheres, its three fitness boxes as wireframes (green when their condition
- * holds), numbers under the skeletons and the red (best) and blue (worst) balloons.
+ * holds), numbers under the skeletons and the vermilion (best) and blue (worst) balloons.
+ *
+ * Colours are chosen for contrast against the lit ground (about #c9c2b4 on screen): the box
+ * wireframes, unlit lines, are at least 3:1 against it (WCAG's non-text contrast) in both states,
+ * and the two states also differ in lightness, not in hue alone; the balloons are Okabe-Ito
+ * colours, told apart with the common colour-vision deficiencies.
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
@@ -17,10 +22,14 @@ export const SPACING = 1.3;
 
 const BONE_COLOR = 0xe8dcc6;
 const JOINT_COLOR = 0x7a5c3e;
-const BOX_IDLE = 0x8aa4c8;
-const BOX_OK = 0x2fbf4f;
-const BEST_COLOR = 0xe53935;
-const WORST_COLOR = 0x1e63d6;
+/** Dark slate: about 7:1 against the ground. */
+const BOX_IDLE = 0x22324a;
+/** Dark green: about 3.5:1 against the ground, and lighter than the idle colour. */
+const BOX_OK = 0x137333;
+const BEST_COLOR = 0xd55e00;
+const WORST_COLOR = 0x0072b2;
+/** Height of a standing skeleton (m), about: a fallen one reaches this far from its seat. */
+const SKELETON_REACH = 1.8;
 
 /**
  * One geometry for everything a body carries (its bones and the joint it hangs from), in the
@@ -74,7 +83,7 @@ function boxRow(box: { min: readonly number[]; max: readonly number[] }, offsets
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
-  const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.8 }));
+  const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true }));
   lines.userData.verticesPerBox = one.count;
   return lines;
 }
@@ -156,9 +165,12 @@ function numberLabels(positions: readonly THREE.Vector3[]): THREE.Mesh {
       }`,
     transparent: true,
     depthWrite: false,
+    // Drawn over the skeletons in front: the numbers of back rows stay readable.
+    depthTest: false,
   });
   const mesh = new THREE.Mesh(geometry, material);
   mesh.frustumCulled = false;
+  mesh.renderOrder = 1;
   return mesh;
 }
 
@@ -176,6 +188,22 @@ function balloon(color: number): THREE.Group {
   group.add(ball, string);
   group.visible = false;
   return group;
+}
+
+/** The reader asked for less motion (`prefers-reduced-motion`). */
+export function reducedMotion(): boolean {
+  return window.matchMedia('(prefers-reduced-motion: reduce)').matches;
+}
+
+/**
+ * Skeletons per row: one row up to 12 on a landscape view (the paper's Fig. 4), else as many
+ * rows as make the grid about as wide, in view, as the canvas.
+ */
+export function skeletonsPerRow(count: number, aspect: number): number {
+  if (count <= 12 && aspect >= 1.3) return count;
+  // A row behind another shows about 1.2 m of it above the one in front, seen from above.
+  const perRow = Math.ceil(Math.sqrt((count * 1.2 * Math.max(aspect, 0.4)) / SPACING));
+  return Math.max(1, Math.min(count, perRow));
 }
 
 export class StandupView {
@@ -209,7 +237,8 @@ export class StandupView {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
     this.renderer.shadowMap.enabled = true;
-    this.renderer.shadowMap.type = THREE.PCFSoftShadowMap;
+    // PCFSoftShadowMap was removed in three r186 (and warns); PCF with a radius softens as well.
+    this.renderer.shadowMap.type = THREE.PCFShadowMap;
     container.appendChild(this.renderer.domElement);
     this.scene.background = new THREE.Color(0xdfe8f1);
     this.scene.fog = new THREE.Fog(0xdfe8f1, 40, 120);
@@ -234,12 +263,18 @@ export class StandupView {
     this.scene.add(grid, this.row, this.bestBalloon, this.worstBalloon);
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.enableDamping = true;
+    // Easing after a drag is motion the reader did not ask for: off with reduced motion.
+    this.controls.enableDamping = !reducedMotion();
+    this.controls.addEventListener('start', () => (this.cameraMoved = true));
     new ResizeObserver(() => this.resize(container)).observe(container);
     this.resize(container);
   }
 
   private readonly sun: THREE.DirectionalLight;
+  /** The reader moved the camera: a resize keeps their view instead of framing the row again. */
+  private cameraMoved = false;
+  /** Keep the best skeleton in the middle of the view. */
+  private following = false;
 
   private resize(container: HTMLElement): void {
     const w = Math.max(1, container.clientWidth);
@@ -247,6 +282,25 @@ export class StandupView {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    if (!this.cameraMoved && !this.following) this.frameAll();
+  }
+
+  /** Follows the best skeleton (true) or stops following (false). */
+  setFollowing(on: boolean): void {
+    this.following = on;
+    if (!on) return;
+    this.cameraMoved = true;
+  }
+
+  get isFollowing(): boolean {
+    return this.following;
+  }
+
+  /** Back to the starting view: the whole row framed, not following. */
+  resetView(): void {
+    this.following = false;
+    this.cameraMoved = false;
+    this.frameAll();
   }
 
   /**
@@ -271,9 +325,13 @@ export class StandupView {
     this.row = new THREE.Group();
     this.scene.add(this.row);
     this.boxes = boxes;
-    const perRow = count <= 20 ? count : Math.ceil(Math.sqrt(count * 2.5));
+    const perRow = skeletonsPerRow(count, this.camera.aspect);
     const rows = Math.ceil(count / perRow);
-    const depth = boxes.feet.max[2] - boxes.head.min[2] + 1.2;
+    // Rows never overlap: a row is as deep as the boxes plus the reach of a skeleton that fell
+    // forwards or backwards from its seat.
+    const boxMin = Math.min(boxes.feet.min[2], boxes.hips.min[2], boxes.head.min[2]);
+    const boxMax = Math.max(boxes.feet.max[2], boxes.hips.max[2], boxes.head.max[2]);
+    const depth = boxMax - boxMin + SKELETON_REACH;
     this.offsets = Array.from({ length: count }, (_, i) => {
       const r = Math.floor(i / perRow);
       const c = i % perRow;
@@ -319,19 +377,43 @@ export class StandupView {
     this.frameAll();
   }
 
-  /** Places the camera so that the whole population is in view. */
+  /**
+   * Places the camera so that the whole population, boxes and balloons included, fills the
+   * view: every corner of the row's bounding box is brought inside the frustum, from a fixed
+   * direction (a little above the row, looking down more when there are rows behind).
+   */
   frameAll(): void {
-    if (!this.offsets.length) return;
+    if (!this.offsets.length || !this.boxes) return;
     const xs = this.offsets.map((o) => o.x);
     const zs = this.offsets.map((o) => o.z);
-    const width = Math.max(...xs) - Math.min(...xs) + SPACING;
-    const depth = Math.max(...zs) - Math.min(...zs);
-    const centerZ = (Math.max(...zs) + Math.min(...zs)) / 2 + 0.2;
-    const fov = (this.camera.fov * Math.PI) / 180;
-    const horizontal = 2 * Math.atan(Math.tan(fov / 2) * this.camera.aspect);
-    const distance = Math.max((width / 2 + 0.2) / Math.tan(horizontal / 2), (2.2 + depth * 0.5) / Math.tan(fov / 2)) + depth * 0.5;
-    this.camera.position.set(0, 1.2 + distance * 0.3, centerZ + distance);
-    this.controls.target.set(0, 0.75, centerZ);
+    const b = this.boxes;
+    const min = new THREE.Vector3(Math.min(...xs) + b.feet.min[0], 0, Math.min(...zs) + b.head.min[2]);
+    const max = new THREE.Vector3(Math.max(...xs) + b.feet.max[0], b.head.max[1] + 0.6, Math.max(...zs) + b.feet.max[2] + 0.4);
+    const center = min.clone().add(max).multiplyScalar(0.5);
+    const rows = new Set(zs).size;
+    const elevation = rows > 1 ? 0.6 : 0.22;
+    const direction = new THREE.Vector3(0, Math.sin(elevation), Math.cos(elevation));
+    const tanV = Math.tan((this.camera.fov * Math.PI) / 360);
+    const tanH = tanV * this.camera.aspect;
+    // For each corner, the distance along `direction` at which it enters the frustum.
+    const up = new THREE.Vector3(0, Math.cos(elevation), -Math.sin(elevation));
+    const right = new THREE.Vector3(1, 0, 0);
+    let distance = 0;
+    for (const x of [min.x, max.x]) {
+      for (const y of [min.y, max.y]) {
+        for (const z of [min.z, max.z]) {
+          const d = new THREE.Vector3(x, y, z).sub(center);
+          const along = d.dot(direction);
+          distance = Math.max(distance, along + Math.abs(d.dot(right)) / tanH, along + Math.abs(d.dot(up)) / tanV);
+        }
+      }
+    }
+    distance *= 1.04;
+    this.camera.position.copy(center).addScaledVector(direction, distance);
+    this.camera.near = Math.max(0.05, distance / 200);
+    this.camera.far = distance * 6 + 50;
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(center);
     this.controls.update();
   }
 
@@ -405,7 +487,7 @@ export class StandupView {
     return { feet: (s & 1) !== 0, hips: (s & 2) !== 0, head: (s & 4) !== 0 };
   }
 
-  /** Red balloon over the best skeleton, blue over the worst (0-based indices; -1 hides). */
+  /** The balloon over the best skeleton and the one over the worst (0-based indices; -1 hides). */
   setBalloons(best: number, worst: number): void {
     this.bestIndex = best;
     this.worstIndex = worst;
@@ -417,7 +499,19 @@ export class StandupView {
     return b.visible ? b.position.clone() : null;
   }
 
-  render(): void {
+  /** Moves the view sideways (and back) with the best skeleton, eased unless motion is reduced. */
+  private follow(wallSeconds: number): void {
+    const head = this.heads[this.bestIndex];
+    if (!head) return;
+    const goal = new THREE.Vector3(head.x, 0.9, head.z);
+    const step = reducedMotion() ? 1 : 1 - Math.exp(-4 * wallSeconds);
+    const shift = goal.sub(this.controls.target).multiplyScalar(step);
+    this.controls.target.add(shift);
+    this.camera.position.add(shift);
+  }
+
+  /** Draws a frame; `wallSeconds` since the last one (for the camera's easing). */
+  render(wallSeconds = 0): void {
     const place = (b: THREE.Group, index: number, side: number) => {
       const head = this.heads[index];
       // A balloon over a skeleton hidden by a solo replay would float over nothing.
@@ -427,6 +521,7 @@ export class StandupView {
     };
     place(this.bestBalloon, this.bestIndex, -1);
     place(this.worstBalloon, this.worstIndex, 1);
+    if (this.following) this.follow(wallSeconds);
     this.controls.update();
     this.renderer.render(this.scene, this.camera);
   }

@@ -95,3 +95,29 @@ export async function openPage(browser: Browser, url: string): Promise<{ page: P
   await page.goto(url);
   return { page, errors };
 }
+
+export interface WaitOptions {
+  /** Milliseconds before giving up (default 120 s). */
+  readonly timeout?: number;
+  /** Milliseconds between checks (default 250). */
+  readonly interval?: number;
+  /** Called after every check with the page's state, so that a slow wait shows life. */
+  readonly onCheck?: (state: Readonly<Record<string, string | undefined>>) => void;
+}
+
+/**
+ * Waits until `condition` (an expression, evaluated in the page) is true, polling from Node.
+ * Not `page.waitForFunction`, which evaluates its predicate with `eval` inside the page: the
+ * built page's Content-Security-Policy (no 'unsafe-eval') refuses that. On a timeout the error
+ * names the condition and the page's last `document.body.dataset`.
+ */
+export async function waitForPage(page: Page, condition: string, options: WaitOptions = {}): Promise<void> {
+  const deadline = Date.now() + (options.timeout ?? 120_000);
+  for (;;) {
+    const [met, state] = (await page.evaluate(`[Boolean(${condition}), { ...document.body.dataset }]`)) as [boolean, Record<string, string | undefined>];
+    options.onCheck?.(state);
+    if (met) return;
+    if (Date.now() > deadline) throw new Error(`timed out waiting for ${condition}; the page's state: ${JSON.stringify(state)}`);
+    await new Promise((r) => setTimeout(r, options.interval ?? 250));
+  }
+}

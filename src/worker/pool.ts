@@ -115,6 +115,8 @@ export class EvaluatorPool implements Evaluator {
   readonly motions = new Map<number, PackedFrames>();
   /** Called when a worker was replaced: why, and whether its job is simulated again. */
   onWorkerLost: (reason: string, jobRunAgain: boolean) => void = () => {};
+  /** Called whenever a result of the batch in progress arrives: results so far, and the batch's size. */
+  onProgress: (done: number, total: number) => void = () => {};
 
   private readonly spawnPort: SpawnWorker;
   private slots: Slot[] = [];
@@ -269,6 +271,7 @@ export class EvaluatorPool implements Evaluator {
         this.motions.set(message.index, { frames: message.frames, frameCount: message.frameCount });
         batch.results.set(message.index, message.outcome);
         this.steps += message.steps;
+        this.onProgress(batch.results.size, batch.expected);
         return;
       }
       case 'done':

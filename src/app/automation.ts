@@ -1,0 +1,44 @@
+/**
+ * `window.standup`: the page's state for automation (the browser tests, `npm run bench:page`).
+ * Read-only views and test hooks; the page works the same without them.
+ */
+import type { GenerationRecord } from '../core/evolution';
+import type { EvaluatorPool } from '../worker/pool';
+import type { AutosaveStore } from './autosaveStore';
+import type { ReplayInfo } from './replay';
+import type { StandupView } from './view';
+
+/** What the hooks read from the page. */
+export interface AutomationSource {
+  readonly evaluator: EvaluatorPool;
+  readonly view: StandupView;
+  readonly autosave: AutosaveStore;
+  readonly records: () => readonly GenerationRecord[];
+  readonly populationSize: () => number;
+  readonly autosaveSerializeMs: () => number;
+  readonly pick: (index: number | null) => void;
+  readonly lastReplay: () => ReplayInfo | null;
+}
+
+export function exposeForAutomation(source: AutomationSource): void {
+  const { evaluator, view, autosave } = source;
+  (window as unknown as { standup: unknown }).standup = {
+    rows: () => source.records().map((r) => ({ generation: r.generation, best: r.best, worst: r.worst, replaced: r.replaced, passed: r.passed })),
+    balloons: () => ({ best: view.balloonPosition('best')?.toArray() ?? null, worst: view.balloonPosition('worst')?.toArray() ?? null }),
+    heads: () => view.heads.map((h) => h.toArray()),
+    killWorker: () => evaluator.kill(),
+    crashWorker: () => evaluator.crash(),
+    workerRestarts: () => evaluator.restarts,
+    workers: () => evaluator.size,
+    autosave: async () => {
+      await autosave.flushed();
+      return { ...autosave.stats, serializeMs: source.autosaveSerializeMs() };
+    },
+    pick: (index: number | null) => source.pick(index),
+    lastReplay: () => source.lastReplay(),
+    shown: () => Array.from({ length: source.populationSize() }, (_, i) => view.isShown(i)),
+    engineHeapBytes: () => evaluator.engineHeapBytes(),
+    renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),
+    camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray() }),
+  };
+}

@@ -1,0 +1,154 @@
+/**
+ * The fitness chart under the settings (uPlot: a small canvas chart that draws crisp at any
+ * pixel ratio, with axes, ticks and a legend that shows the values under the pointer), and its
+ * text alternative: the same values as a table. Series are data (CHART_SERIES), so another line
+ * is one more entry there.
+ */
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+import type { GenerationRecord } from '../core/evolution';
+import { summarizeFitness } from '../core/fitnessStats';
+
+/** One generation as the chart shows it. */
+export interface ChartRow {
+  readonly generation: number;
+  readonly best: number | null;
+  readonly mean: number | null;
+  readonly standing: number;
+}
+
+export function chartRow(record: GenerationRecord): ChartRow {
+  const f = summarizeFitness(record.fitness);
+  return { generation: record.generation, best: f.best, mean: f.mean, standing: record.standing };
+}
+
+interface SeriesSpec {
+  readonly label: string;
+  /** The axis it is drawn against: Ψ in metres (left) or a count of skeletons (right). */
+  readonly scale: 'psi' | 'count';
+  /** A CSS variable of style.css, so that the dark scheme can change it. */
+  readonly colourVariable: string;
+  /** Canvas dash pattern (px): the series differ by line style, not by colour alone. */
+  readonly dash: number[];
+  readonly marker: number;
+  readonly value: (row: ChartRow) => number | null;
+  readonly format: (v: number) => string;
+}
+
+/**
+ * Okabe-Ito colours (told apart with the common colour-vision deficiencies), each with its own
+ * line style and marker size; every one is at least 3:1 against the chart's background.
+ */
+export const CHART_SERIES: readonly SeriesSpec[] = [
+  { label: 'best Ψ', scale: 'psi', colourVariable: '--best', dash: [], marker: 6, value: (r) => r.best, format: (v) => `${v.toFixed(3)} m` },
+  { label: 'mean Ψ (at rest)', scale: 'psi', colourVariable: '--text', dash: [6, 4], marker: 4, value: (r) => r.mean, format: (v) => `${v.toFixed(3)} m` },
+  { label: 'standing', scale: 'count', colourVariable: '--worst', dash: [2, 3], marker: 5, value: (r) => r.standing, format: (v) => String(v) },
+];
+
+const CHART_HEIGHT = 210;
+
+export class FitnessChart {
+  private rows: ChartRow[] = [];
+  private populationSize = 10;
+  private plot: uPlot | null = null;
+
+  constructor(
+    private readonly container: HTMLElement,
+    private readonly figure: HTMLElement,
+    private readonly table: HTMLTableSectionElement,
+  ) {
+    new ResizeObserver(() => this.plot?.setSize({ width: this.width(), height: CHART_HEIGHT })).observe(container);
+  }
+
+  /** Empties the chart for a run of `populationSize` skeletons. */
+  reset(populationSize: number): void {
+    this.rows = [];
+    this.populationSize = populationSize;
+    this.table.replaceChildren();
+    this.plot?.destroy();
+    this.plot = new uPlot(this.options(), this.data(), this.container);
+    this.update();
+  }
+
+  add(record: GenerationRecord): void {
+    const row = chartRow(record);
+    this.rows.push(row);
+    const tr = document.createElement('tr');
+    for (const text of [String(row.generation), ...CHART_SERIES.map((s) => (s.value(row) === null ? '–' : s.format(s.value(row)!)))]) {
+      const td = document.createElement('td');
+      td.textContent = text;
+      tr.appendChild(td);
+    }
+    this.table.appendChild(tr);
+    this.plot?.setData(this.data());
+    this.update();
+  }
+
+  private update(): void {
+    this.figure.classList.toggle('has-data', this.rows.length > 0);
+    const last = this.rows.at(-1);
+    const latest = last
+      ? `; latest, generation ${last.generation}: ${CHART_SERIES.map((s) => `${s.label} ${s.value(last) === null ? 'none' : s.format(s.value(last)!)}`).join(', ')} of ${this.populationSize}`
+      : '; no generation yet';
+    this.container.setAttribute('aria-label', `Chart of best Ψ, mean Ψ and skeletons standing per generation${latest}. The values are in the table below it.`);
+  }
+
+  private width(): number {
+    return Math.max(200, this.container.clientWidth);
+  }
+
+  private data(): uPlot.AlignedData {
+    return [this.rows.map((r) => r.generation), ...CHART_SERIES.map((s) => this.rows.map((r) => s.value(r)))];
+  }
+
+  private options(): uPlot.Options {
+    const css = getComputedStyle(document.documentElement);
+    const colour = (name: string) => css.getPropertyValue(name).trim() || '#000';
+    const text = colour('--text');
+    const grid = { stroke: colour('--rule'), width: 1 };
+    const population = this.populationSize;
+    const integerTicks = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000];
+    return {
+      width: this.width(),
+      height: CHART_HEIGHT,
+      scales: {
+        x: { time: false, range: (_u, _min, max) => [1, Math.max(2, max ?? 2)] },
+        psi: { range: (_u, _min, max) => [0, Math.max(0.5, (max ?? 0) * 1.05)] },
+        count: { range: [0, population] },
+      },
+      axes: [
+        { stroke: text, grid, ticks: grid, label: 'generation', incrs: integerTicks, values: (_u, ticks) => ticks.map((t) => String(t)) },
+        { scale: 'psi', stroke: text, grid, ticks: grid, label: 'Ψ (m)', size: 46, values: (_u, ticks) => ticks.map((t) => t.toFixed(t < 10 ? 1 : 0)) },
+        {
+          scale: 'count',
+          side: 1,
+          stroke: text,
+          grid: { show: false },
+          ticks: grid,
+          label: 'standing',
+          size: 40,
+          incrs: integerTicks,
+          values: (_u, ticks) => ticks.map((t) => String(t)),
+        },
+      ],
+      series: [
+        { label: 'generation', value: (_u, v) => (v === null ? '–' : String(v)) },
+        ...CHART_SERIES.map((s): uPlot.Series => {
+          const stroke = colour(s.colourVariable);
+          return {
+            label: s.label,
+            scale: s.scale,
+            stroke,
+            width: 2,
+            dash: s.dash,
+            spanGaps: true,
+            points: { show: true, size: s.marker, stroke, fill: stroke },
+            value: (_u, v) => (v === null || v === undefined ? '–' : s.format(v)),
+          };
+        }),
+      ],
+      legend: { live: true },
+      cursor: { drag: { x: false, y: false } },
+    };
+  }
+}

@@ -1,0 +1,94 @@
+/**
+ * Exporting a skeleton's motion as BVH or binary glTF: the skeleton is simulated again (an
+ * evaluation is deterministic) with a frame every step (60 fps) or every other step (30 fps),
+ * from the seated start until it rests. While that runs the buttons are disabled and the panel
+ * says what is happening.
+ */
+import { writeBvh } from '../core/bvh';
+import { errorMessage } from '../core/errors';
+import { decodeFrames, motionFromStart } from '../core/frames';
+import type { Genome } from '../core/genome';
+import { PHYSICS } from '../core/physicsModel';
+import { BODY_BONES } from '../core/skeleton';
+import { writeGlb } from '../export/glb';
+import type { EvaluatorPool } from '../worker/pool';
+import type { StartInfo } from '../worker/protocol';
+import { downloadBlob } from './runFiles';
+
+export type ExportFormat = 'bvh' | 'glb';
+
+/** What an export writes: which skeleton of which generation of which run, at which frame rate. */
+export interface ExportTarget {
+  readonly seed: number;
+  readonly generation: number;
+  /** 0-based. */
+  readonly skeleton: number;
+  readonly genome: Genome;
+}
+
+/** The file name: seed, generation, skeleton (1-based) and frame rate, e.g. `standup-seed7-g12-skeleton3-30fps.bvh`. */
+export function exportFileName(target: Pick<ExportTarget, 'seed' | 'generation' | 'skeleton'>, fps: 30 | 60, format: ExportFormat): string {
+  return `standup-seed${target.seed}-g${target.generation}-skeleton${target.skeleton + 1}-${fps}fps.${format}`;
+}
+
+export interface ExportDependencies {
+  readonly evaluator: EvaluatorPool;
+  readonly start: () => StartInfo | null;
+  /** The skeleton to export now, or null (with the reason shown) when there is none yet. */
+  readonly target: () => ExportTarget | null;
+  readonly showError: (text: string) => void;
+}
+
+/** The export buttons, their options and their progress line. */
+export class ExportPanel {
+  private readonly buttons: HTMLButtonElement[];
+  private readonly progress = document.querySelector('#export-progress') as HTMLElement;
+  private busy = false;
+
+  constructor(private readonly deps: ExportDependencies) {
+    const bvh = document.querySelector('#download-bvh') as HTMLButtonElement;
+    const glb = document.querySelector('#download-glb') as HTMLButtonElement;
+    this.buttons = [bvh, glb];
+    bvh.addEventListener('click', () => void this.run('bvh'));
+    glb.addEventListener('click', () => void this.run('glb'));
+  }
+
+  private async run(format: ExportFormat): Promise<void> {
+    if (this.busy) return;
+    const target = this.deps.target();
+    const start = this.deps.start();
+    if (!target || !start) return;
+    const fps = (document.querySelector('#export-fps') as HTMLSelectElement).value === '60' ? 60 : 30;
+    const withIntro = (document.querySelector('#export-intro') as HTMLInputElement).checked;
+    const name = exportFileName(target, fps, format);
+    const what = `skeleton ${target.skeleton + 1} of generation ${target.generation}`;
+    this.setBusy(true);
+    const began = performance.now();
+    const say = (text: string) => (this.progress.textContent = text);
+    const tick = () => say(`Simulating ${what} again for ${name} (${Math.round((performance.now() - began) / 1000)} s)…`);
+    tick();
+    const timer = setInterval(tick, 1000);
+    try {
+      const { motion } = await this.deps.evaluator.record(target.genome, fps === 60 ? 1 : 2);
+      clearInterval(timer);
+      say(`Writing ${name}…`);
+      const startPoses = new Map(BODY_BONES.map((bone, k) => [bone, start.startBodies[k]!]));
+      const m = motionFromStart(fps === 60 ? PHYSICS.dt : 2 * PHYSICS.dt, startPoses, decodeFrames(motion), withIntro);
+      const blob = format === 'bvh' ? new Blob([writeBvh(m)], { type: 'text/plain' }) : new Blob([await writeGlb(m)], { type: 'model/gltf-binary' });
+      downloadBlob(blob, name);
+      say(`Saved ${name}: ${m.frames.length} frames at ${fps} fps.`);
+    } catch (e) {
+      say('');
+      this.deps.showError(`Export failed: ${errorMessage(e)}`);
+    } finally {
+      clearInterval(timer);
+      this.setBusy(false);
+    }
+  }
+
+  private setBusy(busy: boolean): void {
+    this.busy = busy;
+    document.body.dataset.exporting = busy ? 'true' : 'false';
+    for (const b of this.buttons) b.disabled = busy;
+  }
+}

@@ -1,0 +1,78 @@
+/**
+ * What the page is doing, for the reader (the status line) and for automation
+ * (`document.body.dataset`). `state` keeps its coarse values (intro, running, paused, solved,
+ * error) that tests and scripts wait on; `activity` says more, from the first frame on.
+ */
+
+/** The coarse state in `dataset.state`. */
+export type PageState = 'intro' | 'running' | 'paused' | 'solved' | 'error';
+
+/** What the page is doing right now (`dataset.activity`). */
+export type Activity =
+  | { readonly kind: 'loading' }
+  | { readonly kind: 'intro' }
+  | { readonly kind: 'simulating'; readonly generation: number; readonly done: number; readonly total: number; readonly unchanged: number }
+  | { readonly kind: 'playing'; readonly generation: number; readonly speed: string }
+  | { readonly kind: 'replay-simulating'; readonly what: string; readonly done: number; readonly total: number }
+  | { readonly kind: 'replaying'; readonly what: string }
+  | { readonly kind: 'paused' }
+  | { readonly kind: 'limit' }
+  | { readonly kind: 'solved' }
+  | { readonly kind: 'error' };
+
+/** The coarse state an activity belongs to. */
+export function stateOf(activity: Activity, paused: boolean): PageState {
+  switch (activity.kind) {
+    case 'loading':
+    case 'intro':
+      return 'intro';
+    case 'solved':
+      return 'solved';
+    case 'error':
+      return 'error';
+    case 'paused':
+    case 'limit':
+    case 'replay-simulating':
+    case 'replaying':
+      return 'paused';
+    default:
+      return paused ? 'paused' : 'running';
+  }
+}
+
+/** The sentence that says what is happening. */
+export function describeActivity(a: Activity): string {
+  switch (a.kind) {
+    case 'loading':
+      return 'Starting the physics engine…';
+    case 'intro':
+      return 'Intro: every skeleton lies down, then sits up; evolution starts from the seated pose';
+    case 'simulating': {
+      const rest = a.unchanged > 0 ? ` (${a.unchanged} unchanged, not simulated again)` : '';
+      return `Simulating generation ${a.generation}: ${a.done} of ${a.total} skeletons done${rest}…`;
+    }
+    case 'playing':
+      return `Playing generation ${a.generation} back ${a.speed === '1' ? 'in real time' : a.speed === 'skip' ? '(skipping to its result)' : `at ${a.speed}×`}`;
+    case 'replay-simulating':
+      return `Simulating ${a.what} again for its replay: ${a.done} of ${a.total} done…`;
+    case 'replaying':
+      return `Replaying ${a.what} (the run is paused: Resume goes on)`;
+    case 'paused':
+      return 'Paused';
+    case 'limit':
+      return 'Stopped at the generation limit';
+    case 'solved':
+      return 'All skeletons stand';
+    case 'error':
+      return 'Stopped by an error (see the message above)';
+    default: {
+      const never: never = a;
+      return String(never);
+    }
+  }
+}
+
+/** The facts after the activity: generations done, how many stand, the seed. */
+export function describeProgress(generationsDone: number, maxGenerations: number, standing: number, population: number, seed: number): string {
+  return `${generationsDone} of at most ${maxGenerations} generations done · ${standing}/${population} standing · seed ${seed}`;
+}

@@ -1,0 +1,113 @@
+/**
+ * Replays: a generation of the run (every skeleton, or one alone) simulated again, an evaluation
+ * being deterministic, and played back on its own clock while the run is paused. Also the one
+ * function that draws recorded motions at a simulated time, for replays and for the run's own
+ * playback.
+ */
+import type { PackedFrames } from '../core/frames';
+import { interpolateFrame } from '../core/frames';
+import type { Genome } from '../core/genome';
+import type { BodyPose } from '../core/skeleton';
+import type { EvaluatorPool } from '../worker/pool';
+import type { Activity } from './pageState';
+import { Timeline } from './playbackClock';
+import type { StandupView } from './view';
+
+/** Physics steps per recorded frame: 30 frames per simulated second, interpolated when drawn. */
+export const FRAME_STRIDE = 2;
+
+/** Seconds a replay holds its last pose before the run's poses come back. */
+const REPLAY_HOLD_SECONDS = 1;
+
+/**
+ * Draws every skeleton at simulated time `t` (s) of its recorded motion, interpolated between
+ * frames; a skeleton without one is drawn in its final pose.
+ */
+export function drawMotionsAt(
+  view: StandupView,
+  count: number,
+  t: number,
+  motions: ReadonlyMap<number, PackedFrames>,
+  finals: readonly (readonly BodyPose[] | null)[],
+  frameSeconds: number,
+): void {
+  for (let i = 0; i < count; i++) {
+    const motion = motions.get(i);
+    if (!motion || motion.frameCount === 0) {
+      const final = finals[i];
+      if (final) view.setPose(i, final);
+      continue;
+    }
+    view.setPose(i, interpolateFrame(motion, t / frameSeconds));
+  }
+}
+
+/** The last replay: which generation and skeleton (0-based, or null for all) and the Ψ each re-simulation gave (1-based keys). */
+export interface ReplayInfo {
+  readonly generation: number;
+  readonly skeleton: number | null;
+  readonly fitness: Record<number, number>;
+}
+
+export interface ReplayDependencies {
+  readonly evaluator: EvaluatorPool;
+  readonly view: StandupView;
+  readonly setActivity: (activity: Activity) => void;
+  readonly frameSeconds: number;
+}
+
+export class ReplayPlayer {
+  /** The replay being played, with its own motions and clock. */
+  private active: { motions: Map<number, PackedFrames>; timeline: Timeline } | null = null;
+  /** The last replay started (automation, and "replay it alone" acts on its generation). */
+  last: ReplayInfo | null = null;
+
+  constructor(private readonly deps: ReplayDependencies) {}
+
+  get playing(): boolean {
+    return this.active !== null;
+  }
+
+  /**
+   * Simulates generation `g` again (its `genomes`; only skeleton `only` when given) and starts
+   * playing it; `stillWanted` is asked after each simulation (a reset abandons the replay).
+   */
+  async start(genomes: readonly Genome[], g: number, only: number | null, stillWanted: () => boolean): Promise<void> {
+    const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
+    const indices = only === null ? genomes.map((_, k) => k) : [only];
+    const motions = new Map<number, PackedFrames>();
+    const fitness: Record<number, number> = {};
+    for (const [k, i] of indices.entries()) {
+      this.deps.setActivity({ kind: 'replay-simulating', what, done: k, total: indices.length });
+      const { outcome, motion } = await this.deps.evaluator.record(genomes[i]!, FRAME_STRIDE);
+      if (!stillWanted()) return;
+      motions.set(i, motion);
+      fitness[i + 1] = outcome.fitness;
+    }
+    let frames = 0;
+    for (const m of motions.values()) frames = Math.max(frames, m.frameCount);
+    this.deps.view.setSolo(only);
+    this.active = { motions, timeline: new Timeline(frames * this.deps.frameSeconds + REPLAY_HOLD_SECONDS) };
+    this.last = { generation: g, skeleton: only, fitness };
+    document.body.dataset.replay = only === null ? String(g) : `${g}:${only + 1}`;
+    this.deps.setActivity({ kind: 'replaying', what: only === null ? what : `${what} alone` });
+  }
+
+  /** Plays `wallSeconds` at `speed`; true when the replay has ended (and was taken down). */
+  advance(wallSeconds: number, speed: number, count: number, finals: readonly (readonly BodyPose[] | null)[]): boolean {
+    const r = this.active;
+    if (!r) return false;
+    r.timeline.advance(wallSeconds, speed);
+    drawMotionsAt(this.deps.view, count, r.timeline.time, r.motions, finals, this.deps.frameSeconds);
+    if (!r.timeline.finished) return false;
+    this.stop();
+    return true;
+  }
+
+  /** Ends the replay: every skeleton shown again. */
+  stop(): void {
+    this.active = null;
+    this.deps.view.setSolo(null);
+    delete document.body.dataset.replay;
+  }
+}
