@@ -4,7 +4,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
 import { describe, expect, it } from 'vitest';
-import { parseArgs, UsageError } from '../src/cli/args';
+import { HELP_HINT, parseArgs, UsageError } from '../src/cli/args';
+import { formatFitness, formatSummary } from '../src/cli/format';
+import { formatDuration, formatExperimentProgress } from '../src/cli/progress';
 import { TEST_ENGINE_FAILURES_VARIABLE } from '../src/cli/nodePool';
 import { BONE_NAMES } from '../src/core/skeleton';
 
@@ -39,18 +41,59 @@ describe('command-line parsing', () => {
   });
 });
 
-describe('npm run evolve', () => {
-  it('exits non-zero with a message naming a bad option', async () => {
-    const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--population', '1']).catch((e) => e);
-    expect(err.code).toBe(2);
-    expect(err.stderr).toMatch(/--population/);
+describe('command-line output', () => {
+  it('leaves skeletons that never came to rest out of the mean Ψ and says how many there were', () => {
+    expect(formatFitness([0.2, 0.4, 1000])).toBe('best Ψ 0.200 m | mean Ψ 0.300 m over 2 at rest; 1 never came to rest');
+    expect(formatFitness([0.5])).toBe('best Ψ 0.500 m | mean Ψ 0.500 m over 1 at rest');
+    expect(formatFitness([1000, 1000])).toBe('no skeleton came to rest (2)');
   });
 
-  it('--help prints the options and exits 0 without running', async () => {
+  it('says "no skeleton stood" rather than "first standing at never"', () => {
+    const record = { generation: 1, best: 1, worst: 2, replaced: [2], passed: [], fitness: [0.3, 1000], standing: 0 };
+    const result = { solved: false, populationSize: 2, generations: 1, firstStandingGeneration: null, evaluations: 2, history: [record] };
+    const line = formatSummary(result as unknown as Parameters<typeof formatSummary>[0], 1.5);
+    expect(line).toBe('not solved: 0/2 standing after 1 generation(s); no skeleton stood; last generation: best Ψ 0.300 m | mean Ψ 0.300 m over 1 at rest; 1 never came to rest; 2 evaluations; 1.5 s');
+  });
+
+  it('estimates what remains of an experiment from the runs and generations done', () => {
+    expect(formatDuration(59)).toBe('59s');
+    expect(formatDuration(125)).toBe('2m05s');
+    expect(formatDuration(3720)).toBe('1h02m');
+    expect(formatExperimentProgress({ runsDone: 1, runs: 4, seed: 2, generation: 25, maxGenerations: 50, elapsedSeconds: 90 })).toBe(
+      'run 2 of 4 (seed 2), generation 25/50, 1m30s elapsed, about 2m30s left at most',
+    );
+    expect(formatExperimentProgress({ runsDone: 0, runs: 4, seed: 1, generation: 0, maxGenerations: 50, elapsedSeconds: 0 })).toBe('run 1 of 4 (seed 1), generation 0/50, 0s elapsed');
+  });
+});
+
+describe('npm run evolve', () => {
+  it('a bad option: one line naming it and pointing at --help, exit code 2', async () => {
+    const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--population', '1']).catch((e) => e);
+    expect(err.code).toBe(2);
+    expect(err.stderr).toBe(`error: --population: must be between 2 and 1000, got 1 ${HELP_HINT}\n`);
+  });
+
+  it('--help prints each option with its value type and default, and exits 0 without running', async () => {
     const { stdout } = await run('npx', ['tsx', 'src/cli/evolve.ts', '--help']);
     expect(stdout).toMatch(/^usage: npm run evolve/);
-    expect(stdout).toMatch(/--seed X/);
+    expect(stdout).toMatch(/--seed <integer 0\.\.4294967295> +seed of the random generator .*\(default: 1\)/);
+    expect(stdout).toMatch(/--sigma <number 0\.\.1> .*\(default: 0\.3\)/);
+    expect(stdout).toMatch(/--out <file> +write the run as JSON/);
+    expect(stdout).toMatch(/--fps <30\|60> .*\(default: 30\)/);
     expect(stdout).not.toMatch(/standing after/);
+  });
+
+  it('checks output paths before simulating anything: a missing directory or a directory as the file exits 2', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'outputs-'));
+    const missing = join(dir, 'no-such-dir', 'run.json');
+    const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--population', '2', '--max-generations', '50', '--out', missing]).catch((e) => e);
+    expect(err.code).toBe(2);
+    expect(err.stderr).toBe(`error: --out: directory ${join(dir, 'no-such-dir')} does not exist ${HELP_HINT}\n`);
+    expect(err.stdout).not.toMatch(/g +1 \|/);
+    const asDirectory = await run('npx', ['tsx', 'src/cli/evolve.ts', '--population', '2', '--bvh', dir]).catch((e) => e);
+    expect(asDirectory.code).toBe(2);
+    expect(asDirectory.stderr).toMatch(/^error: --bvh: .* is a directory, not a file/);
+    expect(asDirectory.stdout).toBe('');
   });
 
   it('an engine that cannot start exits with code 1 and a one-line message naming the cause', async () => {
@@ -66,6 +109,7 @@ describe('npm run evolve', () => {
     const out = join(mkdtempSync(join(tmpdir(), 'evolve-')), 'run.json');
     const { stdout } = await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', '2', '--population', '2', '--max-generations', '2', '--out', out]);
     expect(stdout).toMatch(/g +1 \| best +\d/);
+    expect(stdout).toMatch(/mean Ψ \d+\.\d{3} m over \d at rest|no skeleton came to rest/);
     const json = JSON.parse(readFileSync(out, 'utf8'));
     expect(json.seed).toBe(2);
     expect(json.populationSize).toBe(2);
@@ -76,5 +120,32 @@ describe('npm run evolve', () => {
     expect(json.final).toHaveLength(2);
     expect(Object.keys(json.final[0].bones).sort()).toEqual([...BONE_NAMES].sort());
     for (const p of Object.values(json.final[0].bones) as number[][]) expect(p).toHaveLength(3);
+  });
+});
+
+describe('npm run experiment', () => {
+  const args = ['src/cli/experiment.ts', '--seeds', '1..2', '--population', '2', '--max-generations', '1', '--replace', 'all', '--workers', '1'];
+
+  it('shows its progress on a terminal: run k of n, the generation, elapsed time and what remains', async () => {
+    // `script` gives the command a terminal; its output is the terminal's.
+    const { stdout } = await run('script', ['-qec', `npx tsx ${args.join(' ')}`, '/dev/null']);
+    expect(stdout).toMatch(/run 1 of 2 \(seed 1\), generation 0\/1, \d+s elapsed/);
+    expect(stdout).toMatch(/run 2 of 2 \(seed 2\), generation 1\/1, \d+s elapsed, about \d+s left at most/);
+    expect(stdout).toMatch(/success \d\/2/);
+  });
+
+  it('stays quiet when piped, and with --quiet on a terminal', async () => {
+    const piped = await run('npx', ['tsx', ...args]);
+    expect(piped.stderr).toBe('');
+    expect(piped.stdout).toMatch(/success \d\/2/);
+    const quiet = await run('script', ['-qec', `npx tsx ${args.join(' ')} --quiet`, '/dev/null']);
+    expect(quiet.stdout).not.toMatch(/elapsed/);
+    expect(quiet.stdout).toMatch(/success \d\/2/);
+  });
+
+  it('a bad option prints one line and exits 2', async () => {
+    const err = await run('npx', ['tsx', 'src/cli/experiment.ts', '--seeds', '5..1']).catch((e) => e);
+    expect(err.code).toBe(2);
+    expect(err.stderr).toBe(`error: --seeds: the range 5..1 is empty ${HELP_HINT}\n`);
   });
 });

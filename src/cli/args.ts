@@ -2,17 +2,39 @@
  * Command-line parsing shared by the CLI entry points: `--name value` pairs and boolean
  * switches, validated through the core's setting specs. Errors name the option.
  */
+import { accessSync, constants, statSync } from 'node:fs';
+import { dirname, resolve } from 'node:path';
 import type { RunSettings } from '../core/settings';
 import { DEFAULT_SETTINGS, SettingError, specByName, validateSettings } from '../core/settings';
 import { EngineStartError, EvaluationError, errorMessage } from '../core/errors';
 
+/** Bad command-line input: printed as one line, exit code 2. */
 export class UsageError extends Error {}
 
+/** A command-specific option. */
 export interface OptionSpec {
   readonly name: string;
   readonly kind: 'value' | 'switch';
   readonly description: string;
+  /** What the value is, for --help (`file`, `integer 1..64`, …); values only. */
+  readonly value?: string;
+  /** The default, for --help, when there is one. */
+  readonly default?: string;
 }
+
+/** The value type of each core setting, for --help (the specs' descriptions say what it means). */
+const SETTING_VALUES: Readonly<Record<string, string>> = {
+  seed: 'integer 0..4294967295',
+  population: 'integer 2..1000',
+  'max-generations': 'integer 1..100000',
+  sigma: 'number 0..1',
+  replace: 'integer|all',
+  propagation: 'subtree|bone',
+  strategy: 'paper|random',
+};
+
+/** The line after every usage error. */
+export const HELP_HINT = '(run with --help for the options)';
 
 export interface ParsedArgs {
   readonly settings: RunSettings;
@@ -75,9 +97,9 @@ export function parseArgs(
 }
 
 /**
- * Runs a CLI main: a usage error prints its message and the usage and exits with code 2; an
- * engine that cannot start or an evaluation that fails prints its one-line message and exits
- * with code 1; anything else (a bug) prints its stack and exits with code 1.
+ * Runs a CLI main: a usage error prints its one-line message and a pointer to --help and exits
+ * with code 2; an engine that cannot start or an evaluation that fails prints its one-line
+ * message and exits with code 1; anything else (a bug) prints its stack and exits with code 1.
  */
 export function runMain(usage: string, main: () => Promise<void>): void {
   const argv = process.argv.slice(2);
@@ -87,7 +109,7 @@ export function runMain(usage: string, main: () => Promise<void>): void {
   }
   main().catch((e: unknown) => {
     if (e instanceof UsageError) {
-      process.stderr.write(`error: ${e.message}\n\n${usage}\n`);
+      process.stderr.write(`error: ${e.message} ${HELP_HINT}\n`);
       process.exit(2);
     }
     const expected = e instanceof EngineStartError || e instanceof EvaluationError;
@@ -96,20 +118,56 @@ export function runMain(usage: string, main: () => Promise<void>): void {
   });
 }
 
-/** Usage text for settings and extra options, one per line. */
-export function describeOptions(settingNames: readonly string[], extra: readonly OptionSpec[]): string {
-  const lines: string[] = [];
+/**
+ * Usage text for settings and extra options, one per line: the option with its value type,
+ * what it does, and its default. `defaults` overrides the core defaults a command starts from.
+ */
+export function describeOptions(settingNames: readonly string[], extra: readonly OptionSpec[], defaults: Partial<RunSettings> = {}): string {
+  const options: OptionSpec[] = [];
   for (const name of settingNames) {
     if (name === 'zero-forces') {
-      lines.push('  --zero-forces            every impulse is zero (a control: nothing may stand)');
+      options.push({ name, kind: 'switch', description: 'every impulse is zero (a control: nothing may stand)' });
       continue;
     }
     const spec = specByName(name);
-    if (spec) lines.push(`  --${`${name} X`.padEnd(22)} ${spec.description}`);
+    if (spec) {
+      const value = { ...DEFAULT_SETTINGS, ...defaults }[spec.key];
+      options.push({ name, kind: 'value', description: spec.description, value: SETTING_VALUES[name] ?? 'value', default: String(value) });
+    }
   }
-  for (const o of extra) lines.push(`  --${(o.kind === 'value' ? `${o.name} X` : o.name).padEnd(22)} ${o.description}`);
-  lines.push(`  --${'help, -h'.padEnd(22)} print this help and exit`);
-  return lines.join('\n');
+  options.push(...extra, { name: 'help, -h', kind: 'switch', description: 'print this help and exit' });
+  const heads = options.map((o) => (o.kind === 'value' ? `--${o.name} <${o.value ?? 'value'}>` : `--${o.name}`));
+  const width = Math.max(...heads.map((h) => h.length)) + 2;
+  return options.map((o, i) => `  ${heads[i]!.padEnd(width)}${o.description}${o.default !== undefined ? ` (default: ${o.default})` : ''}`).join('\n');
+}
+
+/**
+ * Checks, before anything is simulated, that `path` can be written: its directory exists (and
+ * is a directory we may write to), and the path is not a directory or a read-only file. A
+ * problem is a UsageError naming the option.
+ */
+export function checkOutputPath(option: string, path: string): void {
+  const full = resolve(path);
+  const dir = dirname(full);
+  let dirStat;
+  try {
+    dirStat = statSync(dir);
+  } catch {
+    throw new UsageError(`--${option}: directory ${dir} does not exist`);
+  }
+  if (!dirStat.isDirectory()) throw new UsageError(`--${option}: ${dir} is not a directory`);
+  let fileStat;
+  try {
+    fileStat = statSync(full);
+  } catch {
+    fileStat = null;
+  }
+  if (fileStat?.isDirectory()) throw new UsageError(`--${option}: ${full} is a directory, not a file`);
+  try {
+    accessSync(fileStat ? full : dir, constants.W_OK);
+  } catch {
+    throw new UsageError(fileStat ? `--${option}: ${full} is not writable` : `--${option}: directory ${dir} is not writable`);
+  }
 }
 
 /** Parses --workers: an integer from 1 to 64, or the default when absent. */

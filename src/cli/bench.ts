@@ -20,15 +20,17 @@ import { describeOptions, parseArgs, parseWorkers, runMain } from './args';
 const EXTRA: OptionSpec[] = [
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
   { name: 'skip-run', kind: 'switch', description: 'skip the default evolution run (defaultRunSeconds is null)' },
-  { name: 'evaluations', kind: 'value', description: 'evaluations timed for the steps-per-second figures (default 8)' },
+  { name: 'evaluations', kind: 'value', value: 'integer', default: '8', description: 'evaluations timed for the steps-per-second figures' },
   { name: 'skip-pool', kind: 'switch', description: 'skip the pool speedup (poolSpeedup is null)' },
-  { name: 'pool-skeletons', kind: 'value', description: 'skeletons in the generation timed for the pool speedup (default 100)' },
-  { name: 'workers', kind: 'value', description: 'pool size for the speedup, the default run and the memory run (default: the number of cores)' },
+  { name: 'pool-skeletons', kind: 'value', value: 'integer', default: '100', description: 'skeletons in the generation timed for the pool speedup' },
+  { name: 'workers', kind: 'value', value: 'integer 1..64', default: 'the number of cores', description: 'pool size for the speedup, the default run and the memory run' },
   {
     name: 'memory-generations',
     kind: 'value',
+    value: 'integer above 10',
+    default: '0: skipped',
     description:
-      'also run this many generations of the long-run workload (2 skeletons, one replaced a generation, σ 0.01, seed 5) on the pool and report the live-memory growth from generation 10 (default 0: skipped)',
+      'also run this many generations of the long-run workload (2 skeletons, one replaced a generation, σ 0.01, seed 5) on the pool and report the live-memory growth from generation 10',
   },
 ];
 /** The default run is timed this many times; the median is reported. */

@@ -7,17 +7,18 @@
  * workers' Rapier WASM heaps, after generation 10 and at the end.
  */
 import type { Page } from 'playwright-core';
-import { launch, servePreview } from './browser';
+import { launch, servePreview, waitForPage } from './browser';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, runMain } from './args';
 
 const EXTRA: OptionSpec[] = [
-  { name: 'population', kind: 'value', description: 'skeletons on the page (default 10)' },
-  { name: 'seconds', kind: 'value', description: 'measured window in seconds (default 6)' },
+  { name: 'population', kind: 'value', value: 'integer 2..100', default: '10', description: 'skeletons on the page' },
+  { name: 'seconds', kind: 'value', value: 'number', default: '6', description: 'measured window in seconds' },
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
   {
     name: 'memory-generations',
     kind: 'value',
+    value: 'integer above 10',
     description: `instead, run ${'`'}${memoryQuery('N')}${'`'} for N generations at skip speed and report the page's and workers' memory growth from generation 10`,
   },
 ];
@@ -38,7 +39,7 @@ runMain(USAGE, async () => {
   await withAppPage(`?population=${population}&seed=1`, async (page) => {
     // Measure while skeletons move: wait for the first generation's playback to start (100
     // skeletons take a minute or more to simulate on two cores).
-    await page.waitForFunction("/showing generation/.test(document.querySelector('#status')?.textContent ?? '')", null, { timeout: 900_000 });
+    await waitForPage(page, "document.body.dataset.activity === 'playing'", { timeout: 900_000 });
     const cdp = await page.context().newCDPSession(page);
     await cdp.send('Performance.enable');
     const metrics = async () => {
@@ -57,7 +58,7 @@ runMain(USAGE, async () => {
     const renderInfo = await page.evaluate('window.standup.renderInfo()');
     // The autosave of generation 1, once its playback has ended (the cost recurs every
     // generation, growing with the run).
-    await page.waitForFunction('Number(document.body.dataset.generation) >= 1', null, { timeout: 900_000 });
+    await waitForPage(page, 'Number(document.body.dataset.generation) >= 1', { timeout: 900_000 });
     const autosave = (await page.evaluate('window.standup.autosave()')) as { bytes: number; serializeMs: number; writeMs: number; backend: string };
     const scriptMs = ((after.ScriptDuration! - before.ScriptDuration!) * 1000) / frames;
     const taskMs = ((after.TaskDuration! - before.TaskDuration!) * 1000) / frames;
@@ -122,9 +123,9 @@ function pageMemory(generations: number, json: boolean): Promise<void> {
       return { generation, jsHeapMB: heap.usedSize / 1048576, domNodes: dom.nodes, engineMB: engine.map((b) => (b ?? 0) / 1048576) };
     };
     const hours = 3_600_000;
-    await page.waitForFunction('Number(document.body.dataset.generation) >= 10', null, { timeout: hours, polling: 200 });
+    await waitForPage(page, 'Number(document.body.dataset.generation) >= 10', { timeout: hours, interval: 200 });
     const atTen = await sample();
-    await page.waitForFunction("document.body.dataset.state !== 'running'", null, { timeout: hours, polling: 1000 });
+    await waitForPage(page, "document.body.dataset.state !== 'running'", { timeout: hours, interval: 1000 });
     const atEnd = await sample();
     if (atEnd.generation !== generations) throw new Error(`the page run stopped at generation ${atEnd.generation} (${errors.join('; ') || 'no page error'})`);
     const sum = (xs: number[]) => xs.reduce((a, b) => a + b, 0);

@@ -83,17 +83,30 @@ export async function launch(): Promise<Browser> {
   return chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
 }
 
-/** Opens a page and collects console errors and page errors. */
-export async function openPage(browser: Browser, url: string): Promise<{ page: Page; errors: string[] }> {
-  const context = await browser.newContext({ viewport: { width: 1400, height: 820 } });
+/** Records every Content-Security-Policy violation the page reports, in `window.cspViolations`. */
+const CSP_LISTENER = `window.cspViolations = [];
+document.addEventListener('securitypolicyviolation', (e) => window.cspViolations.push(e.violatedDirective + ' ' + e.blockedURI));`;
+
+export interface OpenedPage {
+  readonly page: Page;
+  /** Console errors and uncaught page errors, as they come. */
+  readonly errors: string[];
+  /** The Content-Security-Policy violations the page reported so far. */
+  readonly cspViolations: () => Promise<string[]>;
+}
+
+/** Opens a page (1400x820 unless `viewport` says otherwise) and collects errors and CSP violations. */
+export async function openPage(browser: Browser, url: string, options: { viewport?: { width: number; height: number }; deviceScaleFactor?: number } = {}): Promise<OpenedPage> {
+  const context = await browser.newContext({ viewport: options.viewport ?? { width: 1400, height: 820 }, deviceScaleFactor: options.deviceScaleFactor ?? 1 });
   const page = await context.newPage();
   const errors: string[] = [];
   page.on('console', (m) => {
     if (m.type() === 'error') errors.push(m.text());
   });
   page.on('pageerror', (e) => errors.push(String(e)));
+  await page.addInitScript(CSP_LISTENER);
   await page.goto(url);
-  return { page, errors };
+  return { page, errors, cspViolations: async () => (await page.evaluate('window.cspViolations')) as string[] };
 }
 
 export interface WaitOptions {

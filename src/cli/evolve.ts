@@ -10,9 +10,9 @@ import type { RunResult } from '../core/run';
 import { burstForSettings, runEvolution } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import { parseWorkers } from './args';
-import { formatGenerationRow } from './format';
+import { formatGenerationRow, formatSummary } from './format';
 import type { OptionSpec } from './args';
-import { UsageError, describeOptions, parseArgs, runMain } from './args';
+import { UsageError, checkOutputPath, describeOptions, parseArgs, runMain } from './args';
 import { loadRapier } from '../physics/rapier';
 import { settleSeatedStart } from '../physics/evaluate';
 import { recordMotion } from '../physics/record';
@@ -21,16 +21,18 @@ import { writeGlb } from '../export/glb';
 
 const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
-  { name: 'out', kind: 'value', description: 'write the run as JSON to this file' },
-  { name: 'resume', kind: 'value', description: 'continue a run saved with --out (its settings; --max-generations may raise the limit)' },
+  { name: 'out', kind: 'value', value: 'file', description: 'write the run as JSON to this file' },
+  { name: 'resume', kind: 'value', value: 'file', description: 'continue a run saved with --out (its settings; --max-generations may raise the limit)' },
   { name: 'quiet', kind: 'switch', description: 'print only the final summary' },
-  { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
-  { name: 'bvh', kind: 'value', description: "write the chosen skeleton's motion (seated start to rest) as BVH to this file" },
-  { name: 'glb', kind: 'value', description: "write the chosen skeleton's motion as binary glTF to this file" },
-  { name: 'export-skeleton', kind: 'value', description: 'skeleton (1-based) whose motion --bvh/--glb write (default: the best of the last generation)' },
-  { name: 'fps', kind: 'value', description: 'frames per second of the exported motion: 30 or 60 (default 30)' },
+  { name: 'workers', kind: 'value', value: 'integer 1..64', default: 'the number of cores', description: 'physics worker threads (1 = in-process)' },
+  { name: 'bvh', kind: 'value', value: 'file', description: "write the chosen skeleton's motion (seated start to rest) as BVH to this file" },
+  { name: 'glb', kind: 'value', value: 'file', description: "write the chosen skeleton's motion as binary glTF to this file" },
+  { name: 'export-skeleton', kind: 'value', value: 'integer 1..population', default: 'the best of the last generation', description: 'skeleton whose motion --bvh/--glb write' },
+  { name: 'fps', kind: 'value', value: '30|60', default: '30', description: 'frames per second of the exported motion' },
   { name: 'with-intro', kind: 'switch', description: 'start the exported motion with the lying-to-seated intro' },
 ];
+/** Options that name a file the command writes: checked before anything is simulated. */
+const OUTPUTS = ['out', 'bvh', 'glb'];
 const USAGE = `usage: npm run evolve -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
 runMain(USAGE, async () => {
@@ -61,6 +63,10 @@ runMain(USAGE, async () => {
   if (exportRaw !== undefined && (!/^\d+$/.test(exportRaw) || Number(exportRaw) < 1 || Number(exportRaw) > s.populationSize)) {
     throw new UsageError(`--export-skeleton: expected a skeleton from 1 to ${s.populationSize}, got "${exportRaw}"`);
   }
+  for (const option of OUTPUTS) {
+    const path = args.values.get(option);
+    if (path !== undefined) checkOutputPath(option, path);
+  }
   const { evaluator, close } = await createCliEvaluator(workers, { burst: burstForSettings(s), propagation: s.propagation });
   const quiet = args.switches.has('quiet');
   const started = performance.now();
@@ -81,12 +87,7 @@ runMain(USAGE, async () => {
   });
   close();
   const seconds = (performance.now() - started) / 1000;
-  const last = result.history[result.history.length - 1]!;
-  console.log(
-    `${result.solved ? 'solved' : 'not solved'}: ${last.standing}/${s.populationSize} standing after ${result.generations} ` +
-      `generation(s); first standing at ${result.firstStandingGeneration ?? 'never'}; ` +
-      `${result.evaluations} evaluations; ${seconds.toFixed(1)} s`,
-  );
+  console.log(formatSummary(result, seconds));
   const bvh = args.values.get('bvh');
   const glb = args.values.get('glb');
   if (bvh || glb) {

@@ -12,6 +12,7 @@ import { errorMessage } from '../core/errors';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, parseWorkers, runMain } from './args';
+import { ProgressLine, formatExperimentProgress } from './progress';
 
 const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
@@ -21,9 +22,10 @@ const EXTRA: OptionSpec[] = [
     description:
       '"paper", "random" (random search, at most population × max-generations evaluations) or "compare" (paper, then random search with the evaluations the paper run spent on the same seed)',
   },
-  { name: 'seeds', kind: 'value', description: 'seed range A..B (inclusive) or a single seed (default 1..20)' },
-  { name: 'replace', kind: 'value', description: 'replacement rule: a count, "all", or "both" (1 and all; the default)' },
-  { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
+  { name: 'seeds', kind: 'value', value: 'A..B|seed', default: '1..20', description: 'seed range (inclusive) or a single seed' },
+  { name: 'replace', kind: 'value', value: 'integer|all|both', default: 'both', description: 'replacement rule: a count, "all", or "both" (1 and all)' },
+  { name: 'workers', kind: 'value', value: 'integer 1..64', default: 'the number of cores', description: 'physics worker threads (1 = in-process)' },
+  { name: 'quiet', kind: 'switch', description: 'no progress line on stderr (there is none when stderr is not a terminal either)' },
 ];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
@@ -75,14 +77,28 @@ runMain(USAGE, async () => {
         })()];
   const strategy = args.values.get('strategy') ?? 'paper';
   if (!['paper', 'random', 'compare'].includes(strategy)) throw new UsageError(`--strategy: expected one of paper, random, compare, got "${strategy}"`);
+  const progress = new ProgressLine(process.stderr.isTTY === true && !args.switches.has('quiet'));
+  const began = performance.now();
+  const runs = seeds.length * rules.length;
+  let runsDone = 0;
+  const print = (line: string) => {
+    progress.clear();
+    console.log(line);
+  };
+  const tracked = (seed: number) => ({
+    onGeneration: ({ record }: { record: { generation: number } }) =>
+      progress.show(
+        formatExperimentProgress({ runsDone, runs, seed, generation: record.generation, maxGenerations: args.settings.maxGenerations, elapsedSeconds: (performance.now() - began) / 1000 }),
+      ),
+  });
   for (const replace of rules) {
     const base: RunSettings = { ...args.settings, replace, strategy: strategy === 'random' ? 'random' : 'paper' };
     const { evaluator, close } = await createCliEvaluator(parseWorkers(args.values.get('workers'), defaultWorkerCount()), {
       burst: burstForSettings(base),
       propagation: base.propagation,
     });
-    console.log(`\nstrategy ${strategy}, replace ${replace}, ${base.populationSize} skeletons, up to ${base.maxGenerations} generations`);
-    console.log(
+    print(`\nstrategy ${strategy}, replace ${replace}, ${base.populationSize} skeletons, up to ${base.maxGenerations} generations`);
+    print(
       strategy === 'compare'
         ? 'seed | paper: solved | generations | standing | evaluations | random search: standing | evaluations'
         : 'seed | solved | generations | first standing | standing | evaluations | seconds',
@@ -91,24 +107,27 @@ runMain(USAGE, async () => {
     const randomResults: RunResult[] = [];
     for (const seed of seeds) {
       const started = performance.now();
+      progress.show(formatExperimentProgress({ runsDone, runs, seed, generation: 0, maxGenerations: base.maxGenerations, elapsedSeconds: (performance.now() - began) / 1000 }));
       const r = await runEvolution({ ...base, seed }, evaluator, {
         maxEvaluations: strategy === 'random' ? base.populationSize * base.maxGenerations : undefined,
+        ...tracked(seed),
       });
+      runsDone++;
       results.push(r);
       const last = r.history[r.history.length - 1]!;
       if (strategy === 'compare') {
         const rs = await runEvolution({ ...base, seed, strategy: 'random', maxGenerations: 100000 }, evaluator, { maxEvaluations: r.evaluations });
         randomResults.push(rs);
         const lastRandom = rs.history[rs.history.length - 1]!;
-        console.log([seed, r.solved ? 'yes' : 'no', r.generations, `${last.standing}/${r.populationSize}`, r.evaluations, `${lastRandom.standing}/${rs.populationSize}`, rs.evaluations].join(' | '));
+        print([seed, r.solved ? 'yes' : 'no', r.generations, `${last.standing}/${r.populationSize}`, r.evaluations, `${lastRandom.standing}/${rs.populationSize}`, rs.evaluations].join(' | '));
         continue;
       }
-      console.log(
+      print(
         [seed, r.solved ? 'yes' : 'no', r.generations, r.firstStandingGeneration ?? '-', `${last.standing}/${r.populationSize}`, r.evaluations, ((performance.now() - started) / 1000).toFixed(1)].join(' | '),
       );
     }
-    console.log(`${strategy === 'compare' ? 'paper: ' : ''}${summarize(results)}`);
-    if (strategy === 'compare') console.log(`random search, same evaluations: ${summarize(randomResults)}`);
+    print(`${strategy === 'compare' ? 'paper: ' : ''}${summarize(results)}`);
+    if (strategy === 'compare') print(`random search, same evaluations: ${summarize(randomResults)}`);
     close();
   }
 });
