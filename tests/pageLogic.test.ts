@@ -1,0 +1,139 @@
+/**
+ * The page's pure parts, in Node: the playback clock (with an injected time source), the status
+ * sentences, reading and comparing settings, and export file names.
+ */
+import { describe, expect, it } from 'vitest';
+import { MAX_PLAYED_GAP_SECONDS, Timeline, WallClock } from '../src/app/playbackClock';
+import { describeActivity, stateOf } from '../src/app/pageState';
+import { changedRunSettings, parsePageSettings, readPanelRunSettings, settingsToQuery, DEFAULT_PAGE_SETTINGS } from '../src/app/pageSettings';
+import { exportFileName } from '../src/app/exports';
+import { DEFAULT_SETTINGS } from '../src/core/settings';
+import { summarizeFitness } from '../src/core/fitnessStats';
+
+/** A clock whose time the test sets (ms). */
+function fakeTime() {
+  let now = 0;
+  return { now: () => now, set: (ms: number) => (now = ms) };
+}
+
+describe('the playback clock', () => {
+  it('plays a generation in its simulated time at 1x whatever the frame rate', () => {
+    for (const framesPerSecond of [4, 60]) {
+      const time = fakeTime();
+      const clock = new WallClock(time.now);
+      const timeline = new Timeline(10);
+      clock.tick();
+      let frames = 0;
+      while (!timeline.advance(clock.tick(), 1)) {
+        frames++;
+        time.set((frames * 1000) / framesPerSecond);
+      }
+      // 10 simulated seconds at 1x end after 10 s of wall time, give or take one frame.
+      expect(time.now() / 1000).toBeGreaterThanOrEqual(10);
+      expect(time.now() / 1000).toBeLessThanOrEqual(10 + 1 / framesPerSecond + 1e-9);
+    }
+  });
+
+  it('runs at the playback speed', () => {
+    const time = fakeTime();
+    const clock = new WallClock(time.now);
+    const timeline = new Timeline(16);
+    clock.tick();
+    time.set(250);
+    timeline.advance(clock.tick(), 16);
+    expect(timeline.time).toBe(4);
+    expect(timeline.progress).toBe(0.25);
+  });
+
+  it('does not play the time a hidden tab was away, nor a long freeze', () => {
+    const time = fakeTime();
+    const clock = new WallClock(time.now);
+    const timeline = new Timeline(20);
+    clock.tick();
+    time.set(500);
+    timeline.advance(clock.tick(), 1);
+    clock.suspend();
+    time.set(60_000);
+    timeline.advance(clock.tick(), 1);
+    expect(timeline.time).toBeCloseTo(0.5, 9);
+    time.set(60_250);
+    timeline.advance(clock.tick(), 1);
+    expect(timeline.time).toBeCloseTo(0.75, 9);
+    // No visibility event (a frozen page): a gap beyond the limit is not played either.
+    time.set(60_250 + (MAX_PLAYED_GAP_SECONDS + 1) * 1000);
+    timeline.advance(clock.tick(), 1);
+    expect(timeline.time).toBeCloseTo(0.75, 9);
+  });
+
+  it('stops at the end of the timeline', () => {
+    const timeline = new Timeline(1);
+    expect(timeline.advance(5, 1)).toBe(true);
+    expect(timeline.time).toBe(1);
+  });
+});
+
+describe('the page status', () => {
+  it('says what the page does, and keeps the coarse states scripts wait on', () => {
+    expect(describeActivity({ kind: 'loading' })).toMatch(/Starting the physics engine/);
+    expect(describeActivity({ kind: 'simulating', generation: 3, done: 2, total: 8, unchanged: 2 })).toBe(
+      'Simulating generation 3: 2 of 8 skeletons done (2 unchanged, not simulated again)…',
+    );
+    expect(stateOf({ kind: 'loading' }, false)).toBe('intro');
+    expect(stateOf({ kind: 'playing', generation: 1, speed: '1' }, false)).toBe('running');
+    expect(stateOf({ kind: 'playing', generation: 1, speed: '1' }, true)).toBe('paused');
+    expect(stateOf({ kind: 'limit' }, true)).toBe('paused');
+  });
+});
+
+describe('the page settings', () => {
+  const current = { ...DEFAULT_SETTINGS, seed: 3 };
+  const panel = (values: Record<string, string>) => (name: string) => values[name] ?? null;
+
+  it('refuses a panel change with a bad value, naming every bad field', () => {
+    const reading = readPanelRunSettings(panel({ population: 'abc', sigma: '-1', seed: '5' }), current);
+    expect(reading.run).toBeUndefined();
+    expect(reading.problems?.map((p) => p.name)).toEqual(['population', 'sigma']);
+    expect(reading.problems?.[0]?.message).toMatch(/population: expected an integer, got "abc"/);
+  });
+
+  it('refuses a replace count the population does not allow', () => {
+    const reading = readPanelRunSettings(panel({ population: '4', replace: '4' }), current);
+    expect(reading.problems?.map((p) => p.name)).toEqual(['replace']);
+  });
+
+  it('reads a valid change over the current run and says which settings changed', () => {
+    const reading = readPanelRunSettings(panel({ seed: '9', population: '12', sigma: '0.3' }), current);
+    expect(reading.run).toMatchObject({ seed: 9, populationSize: 12, sigma: 0.3 });
+    expect(changedRunSettings(current, reading.run!)).toEqual(['seed', 'population']);
+    expect(changedRunSettings(current, { ...current })).toEqual([]);
+  });
+
+  it('falls back to the default for a bad URL value and keeps the good ones', () => {
+    const url = new URLSearchParams('population=abc&sigma=-1&seed=4&speed=skip');
+    const parsed = parsePageSettings((name) => url.get(name));
+    expect(parsed.settings.run).toMatchObject({ seed: 4, populationSize: 10, sigma: DEFAULT_SETTINGS.sigma });
+    expect(parsed.settings.speed).toBe('skip');
+    expect(parsed.errors).toEqual([
+      'population: expected an integer, got "abc"; using the default 10',
+      'sigma: must be between 0 and 1, got -1; using the default 0.3',
+    ]);
+  });
+
+  it('writes only what differs from the defaults into the URL', () => {
+    expect(settingsToQuery({ ...DEFAULT_PAGE_SETTINGS, run: { ...DEFAULT_SETTINGS, seed: 7 }, speed: '4' })).toBe('?seed=7&speed=4');
+  });
+});
+
+describe('export file names', () => {
+  it('carry the seed, generation, skeleton and frame rate', () => {
+    expect(exportFileName({ seed: 7, generation: 12, skeleton: 2 }, 30, 'bvh')).toBe('standup-seed7-g12-skeleton3-30fps.bvh');
+    expect(exportFileName({ seed: 7, generation: 12, skeleton: 2 }, 60, 'glb')).toBe('standup-seed7-g12-skeleton3-60fps.glb');
+  });
+});
+
+describe('fitness figures', () => {
+  it('leave skeletons that never came to rest out of the mean and count them', () => {
+    expect(summarizeFitness([0.2, 0.4, 1000, Number.NaN])).toEqual({ best: 0.2, mean: 0.30000000000000004, atRest: 2, neverAtRest: 2 });
+    expect(summarizeFitness([1000])).toEqual({ best: null, mean: null, atRest: 0, neverAtRest: 1 });
+  });
+});
