@@ -10,58 +10,55 @@ import { exportFileName } from '../src/app/exports';
 import { DEFAULT_SETTINGS } from '../src/core/settings';
 import { summarizeFitness } from '../src/core/fitnessStats';
 
-/** A clock whose time the test sets (ms). */
-function fakeTime() {
+/**
+ * A wall clock on a time source the test sets (ms), already ticked once at 0, and a timeline of
+ * `duration` simulated seconds; `playAt(ms, speed)` moves the time there and plays the gap.
+ */
+function playbackAt(duration: number) {
   let now = 0;
-  return { now: () => now, set: (ms: number) => (now = ms) };
+  const clock = new WallClock(() => now);
+  const timeline = new Timeline(duration);
+  clock.tick();
+  return {
+    clock,
+    timeline,
+    now: () => now,
+    playAt: (ms: number, speed = 1) => {
+      now = ms;
+      return timeline.advance(clock.tick(), speed);
+    },
+  };
 }
 
 describe('the playback clock', () => {
   it('plays a generation in its simulated time at 1x whatever the frame rate', () => {
     for (const framesPerSecond of [4, 60]) {
-      const time = fakeTime();
-      const clock = new WallClock(time.now);
-      const timeline = new Timeline(10);
-      clock.tick();
+      const playback = playbackAt(10);
       let frames = 0;
-      while (!timeline.advance(clock.tick(), 1)) {
-        frames++;
-        time.set((frames * 1000) / framesPerSecond);
-      }
+      while (!playback.playAt((++frames * 1000) / framesPerSecond));
       // 10 simulated seconds at 1x end after 10 s of wall time, give or take one frame.
-      expect(time.now() / 1000).toBeGreaterThanOrEqual(10);
-      expect(time.now() / 1000).toBeLessThanOrEqual(10 + 1 / framesPerSecond + 1e-9);
+      expect(playback.now() / 1000).toBeGreaterThanOrEqual(10);
+      expect(playback.now() / 1000).toBeLessThanOrEqual(10 + 1 / framesPerSecond + 1e-9);
     }
   });
 
   it('runs at the playback speed', () => {
-    const time = fakeTime();
-    const clock = new WallClock(time.now);
-    const timeline = new Timeline(16);
-    clock.tick();
-    time.set(250);
-    timeline.advance(clock.tick(), 16);
+    const { timeline, playAt } = playbackAt(16);
+    playAt(250, 16);
     expect(timeline.time).toBe(4);
     expect(timeline.progress).toBe(0.25);
   });
 
   it('does not play the time a hidden tab was away, nor a long freeze', () => {
-    const time = fakeTime();
-    const clock = new WallClock(time.now);
-    const timeline = new Timeline(20);
-    clock.tick();
-    time.set(500);
-    timeline.advance(clock.tick(), 1);
+    const { clock, timeline, playAt } = playbackAt(20);
+    playAt(500);
     clock.suspend();
-    time.set(60_000);
-    timeline.advance(clock.tick(), 1);
+    playAt(60_000);
     expect(timeline.time).toBeCloseTo(0.5, 9);
-    time.set(60_250);
-    timeline.advance(clock.tick(), 1);
+    playAt(60_250);
     expect(timeline.time).toBeCloseTo(0.75, 9);
     // No visibility event (a frozen page): a gap beyond the limit is not played either.
-    time.set(60_250 + (MAX_PLAYED_GAP_SECONDS + 1) * 1000);
-    timeline.advance(clock.tick(), 1);
+    playAt(60_250 + (MAX_PLAYED_GAP_SECONDS + 1) * 1000);
     expect(timeline.time).toBeCloseTo(0.75, 9);
   });
 

@@ -18,6 +18,7 @@ export interface AutomationSource {
   readonly autosaveSerializeMs: () => number;
   readonly pick: (index: number | null) => void;
   readonly lastReplay: () => ReplayInfo | null;
+  readonly activityLog: () => readonly string[];
 }
 
 export function exposeForAutomation(source: AutomationSource): void {
@@ -36,6 +37,7 @@ export function exposeForAutomation(source: AutomationSource): void {
     },
     pick: (index: number | null) => source.pick(index),
     lastReplay: () => source.lastReplay(),
+    activityLog: () => source.activityLog(),
     shown: () => Array.from({ length: source.populationSize() }, (_, i) => view.isShown(i)),
     engineHeapBytes: () => evaluator.engineHeapBytes(),
     renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),

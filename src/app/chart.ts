@@ -45,7 +45,7 @@ export const CHART_SERIES: readonly SeriesSpec[] = [
   { label: 'standing', scale: 'count', colourVariable: '--worst', dash: [2, 3], marker: 5, value: (r) => r.standing, format: (v) => String(v) },
 ];
 
-const CHART_HEIGHT = 210;
+const CHART_HEIGHT = 180;
 
 export class FitnessChart {
   private rows: ChartRow[] = [];

@@ -53,6 +53,8 @@ class StandupApp {
   private start: StartInfo | null = null;
   private runId = 0;
   private activity: Activity = { kind: 'loading' };
+  /** The kinds of activity so far, in order (for automation: a short one may pass between two polls). */
+  private readonly activityLog: Activity['kind'][] = [];
   /** What the run itself does (the activity before a replay took over the status). */
   private runActivity: Activity = { kind: 'loading' };
   private paused = false;
@@ -105,7 +107,11 @@ class StandupApp {
       autosaveSerializeMs: () => this.autosaveSerializeMs,
       pick: (index) => this.setPicked(index),
       lastReplay: () => this.replays.last,
+      activityLog: () => this.activityLog,
     });
+    // A short screen (a laptop): the export section starts closed, so that the chart and
+    // Table 2 are in view beside the scene.
+    if (window.innerHeight < 820) (document.querySelector('#skeleton-section') as HTMLDetailsElement).open = false;
     this.setActivity({ kind: 'loading' });
     requestAnimationFrame(() => this.frame());
     this.autosave.onError = (message) => {
@@ -164,6 +170,7 @@ class StandupApp {
   /** Says what the page is doing: the status line and `document.body.dataset`. */
   private setActivity(activity: Activity): void {
     this.activity = activity;
+    if (this.activityLog.at(-1) !== activity.kind && this.activityLog.length < 1000) this.activityLog.push(activity.kind);
     if (activity.kind !== 'replaying' && activity.kind !== 'replay-simulating') this.runActivity = activity;
     const state = stateOf(activity, this.paused);
     const body = document.body.dataset;

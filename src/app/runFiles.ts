@@ -27,7 +27,11 @@ export async function readRunFile(file: File): Promise<RunResult> {
  * around it is not in the Tab order): the button opens the file chooser, `onFile` gets the file.
  */
 export function bindFileButton(button: HTMLButtonElement, input: HTMLInputElement, onFile: (file: File) => void): void {
-  button.addEventListener('click', () => input.click());
+  button.addEventListener('click', () => {
+    // showPicker is the documented way to open a chooser from script; older browsers lack it.
+    if (typeof input.showPicker === 'function') input.showPicker();
+    else input.click();
+  });
   input.addEventListener('change', () => {
     const file = input.files?.[0];
     input.value = '';

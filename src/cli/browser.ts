@@ -95,8 +95,15 @@ export interface OpenedPage {
   readonly cspViolations: () => Promise<string[]>;
 }
 
+export interface OpenOptions {
+  readonly viewport?: { width: number; height: number };
+  readonly deviceScaleFactor?: number;
+  /** Script run in the page before its own (an observer a test needs from the start). */
+  readonly initScript?: string;
+}
+
 /** Opens a page (1400x820 unless `viewport` says otherwise) and collects errors and CSP violations. */
-export async function openPage(browser: Browser, url: string, options: { viewport?: { width: number; height: number }; deviceScaleFactor?: number } = {}): Promise<OpenedPage> {
+export async function openPage(browser: Browser, url: string, options: OpenOptions = {}): Promise<OpenedPage> {
   const context = await browser.newContext({ viewport: options.viewport ?? { width: 1400, height: 820 }, deviceScaleFactor: options.deviceScaleFactor ?? 1 });
   const page = await context.newPage();
   const errors: string[] = [];
@@ -105,6 +112,7 @@ export async function openPage(browser: Browser, url: string, options: { viewpor
   });
   page.on('pageerror', (e) => errors.push(String(e)));
   await page.addInitScript(CSP_LISTENER);
+  if (options.initScript) await page.addInitScript(options.initScript);
   await page.goto(url);
   return { page, errors, cspViolations: async () => (await page.evaluate('window.cspViolations')) as string[] };
 }

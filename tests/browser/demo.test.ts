@@ -1,6 +1,9 @@
 /**
  * End-to-end tests of the live demo in Debian's Chromium (headless, software WebGL) against the
  * built app served by `vite preview`. They are never skipped in CI: without Chromium they fail.
+ * They wait on the page's own state (`document.body.dataset`), never on fixed times, and use
+ * `speed=skip` wherever playback itself is not under test, so that a busy machine only makes
+ * them slower; every wait prints the page's state when it changes, so a slow run shows life.
  */
 import { execFile } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
@@ -14,9 +17,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
 import type { Browser, Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
 import type { Served } from '../../src/cli/browser';
-import { chromiumAvailable, launch, openPage, servePreview } from '../../src/cli/browser';
+import { chromiumAvailable, launch, openPage as open, servePreview, waitForPage } from '../../src/cli/browser';
 
 const run = promisify(execFile);
 let served: Served;
@@ -26,6 +29,12 @@ beforeAll(async () => {
   if (!chromiumAvailable()) throw new Error('Chromium is missing: install it with `apt-get install -y chromium` (see README)');
   served = await servePreview();
   browser = await launch();
+});
+
+// A failed test leaves its page open: close it, so that it does not keep drawing (and taking
+// the CPU) while the next tests run.
+afterEach(async () => {
+  for (const context of browser?.contexts() ?? []) await context.close();
 });
 
 afterAll(async () => {
@@ -42,8 +51,50 @@ interface Row {
 
 const rows = (page: Page) => page.evaluate(() => (window as unknown as { standup: { rows: () => Row[] } }).standup.rows());
 
-async function waitForGeneration(page: Page, n: number, timeout = 90_000) {
-  await page.waitForFunction((g) => Number(document.body.dataset.generation) >= g, n, { timeout });
+/** Prints a line on stderr for the test in progress, so that a slow run shows where it is. */
+function progress(text: string): void {
+  const name = (expect.getState().currentTestName ?? '').replace(/^the live demo > /, '');
+  process.stderr.write(`[browser] ${name.length > 48 ? `${name.slice(0, 47)}…` : name}: ${text}\n`);
+}
+
+/**
+ * Waits for `condition` (an expression in the page) on the page's state, with no deadline of its
+ * own beyond the test's (a busy machine is slow, not wrong); prints each new state it sees.
+ */
+async function waitFor(page: Page, condition: string): Promise<void> {
+  let last = '';
+  await waitForPage(page, condition, {
+    timeout: 600_000,
+    onCheck: (state) => {
+      const now = `${state.state}/${state.activity} generation ${state.generation}${state.replay ? ` replay ${state.replay}` : ''}`;
+      if (now !== last) progress(`waiting for ${condition}; page: ${now}`);
+      last = now;
+    },
+  });
+}
+
+/** Characters of the run autosaved in the page's IndexedDB (0: none), once pending writes are done. */
+async function storedAutosaveLength(page: Page): Promise<number> {
+  await page.evaluate('window.standup.autosave()');
+  return page.evaluate(
+    () =>
+      new Promise<number>((resolve, reject) => {
+        const open = indexedDB.open('standup-evolution');
+        open.onerror = () => reject(open.error);
+        open.onsuccess = () => {
+          const get = open.result.transaction('runs').objectStore('runs').get('autosave');
+          get.onsuccess = () => resolve(typeof get.result === 'string' ? get.result.length : 0);
+        };
+      }),
+  );
+}
+
+const waitForGeneration = (page: Page, n: number) => waitFor(page, `Number(document.body.dataset.generation) >= ${n}`);
+
+/** Opens a page, saying so. */
+async function openPage(...args: Parameters<typeof open>) {
+  progress(`opening ${args[1]}`);
+  return open(...args);
 }
 
 /** Fraction of distinct colours in a screenshot: a blank canvas has one. */
@@ -62,13 +113,13 @@ async function canvasIsDrawn(page: Page): Promise<boolean> {
   });
 }
 
-describe('the live demo', () => {
+describe('the live demo', { timeout: 900_000 }, () => {
   it('runs the same evolution as `npm run evolve`: Table 2 rows are equal', async () => {
     const query = { seed: 2, population: 4, gens: 3 };
     const dir = mkdtempSync(join(tmpdir(), 'demo-'));
     const out = join(dir, 'run.json');
     const cli = run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', String(query.seed), '--population', String(query.population), '--max-generations', String(query.gens), '--out', out, '--quiet']);
-    const { page, errors } = await openPage(browser, `${served.url}?seed=${query.seed}&population=${query.population}&max-generations=${query.gens}&speed=skip`);
+    const { page, errors, cspViolations } = await openPage(browser, `${served.url}?seed=${query.seed}&population=${query.population}&max-generations=${query.gens}&speed=skip`);
     await cli;
     const expected = JSON.parse(readFileSync(out, 'utf8')).history as Row[];
     await waitForGeneration(page, expected.length);
@@ -79,16 +130,25 @@ describe('the live demo', () => {
     expect(await page.locator('#table2 tbody tr').count()).toBe(expected.length);
     expect(await canvasIsDrawn(page)).toBe(true);
     expect(errors).toEqual([]);
+    expect(await cspViolations()).toEqual([]);
     await page.context().close();
   });
 
   it('plays the intro and the motion, advances the generation counter, and puts the balloons over the best and worst', async () => {
-    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&speed=16`);
+    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&speed=4`);
+    // From the first frame the page says what it does: starting the engine, then the intro.
     expect(await page.evaluate(() => document.body.dataset.state)).toBe('intro');
-    await page.waitForFunction(() => document.body.dataset.state === 'running', null, { timeout: 30_000 });
+    expect(['loading', 'intro']).toContain(await page.evaluate(() => document.body.dataset.activity));
+    expect(await page.locator('#status').textContent()).toMatch(/^(Starting the physics engine|Intro: every skeleton lies down)/);
+    // Each wait is on the status the activity shows, read in the same check.
+    await waitFor(page, "document.body.dataset.activity === 'simulating' && /^Simulating generation \\d+: \\d of \\d skeletons done/.test(document.querySelector('#status').textContent)");
+    await waitFor(page, "document.body.dataset.state === 'running' && /^Playing generation \\d+ back at 4×/.test(document.querySelector('#status').textContent)");
     await waitForGeneration(page, 1);
+    // Every step was shown, in order, whatever the polls above saw.
+    const log = (await page.evaluate('window.standup.activityLog()')) as string[];
+    expect(log.slice(0, 4)).toEqual(['loading', 'intro', 'simulating', 'playing']);
     await page.locator('#pause').click();
-    await page.waitForFunction(() => ['paused', 'solved'].includes(document.body.dataset.state!));
+    await waitFor(page, "['paused', 'solved'].includes(document.body.dataset.state)");
     const state = await page.evaluate(() => {
       const s = (window as unknown as { standup: { rows: () => Row[]; balloons: () => { best: number[] | null; worst: number[] | null }; heads: () => number[][] } }).standup;
       return { rows: s.rows(), balloons: s.balloons(), heads: s.heads() };
@@ -99,9 +159,14 @@ describe('the live demo', () => {
     expect(state.balloons.best).not.toBeNull();
     expect(Math.abs(state.balloons.best![0]! - bestHead[0]!)).toBeLessThan(0.2);
     expect(state.balloons.best![1]!).toBeGreaterThan(bestHead[1]!);
-    expect(Math.abs(state.balloons.worst![0]! - worstHead[0]!)).toBeLessThan(0.2);
+    if (Number(await page.evaluate(() => document.body.dataset.standing)) < 4) {
+      expect(Math.abs(state.balloons.worst![0]! - worstHead[0]!)).toBeLessThan(0.2);
+    } else {
+      // All stand: the worst means nothing, its balloon is hidden.
+      expect(state.balloons.worst).toBeNull();
+    }
     expect(await page.locator('#table2 tbody tr.current').count()).toBe(1);
-    expect(await page.locator('#status').textContent()).toMatch(/Generation \d+ done · \d+\/4 standing/);
+    expect(await page.locator('#status').textContent()).toMatch(/\d+ of at most 50 generations done · \d+\/4 standing · seed 3/);
     mkdirSync('test-results', { recursive: true });
     await page.screenshot({ path: 'test-results/demo.png' });
     expect(errors).toEqual([]);
@@ -115,8 +180,9 @@ describe('the live demo', () => {
     expect(await messages.textContent()).toMatch(/sigma: must be between 0 and 1, got -1/);
     await waitForGeneration(page, 1);
     expect(await page.locator('#table2 tbody tr').count()).toBeGreaterThan(0);
-    const population = await page.locator('input[name=population]').inputValue();
-    expect(population).toBe('10');
+    // The field shows the value the run uses, and that value is not marked as wrong.
+    expect(await page.locator('input[name=population]').inputValue()).toBe('10');
+    expect(await page.locator('input[name=population]').getAttribute('aria-invalid')).toBeNull();
     await page.context().close();
   });
 
@@ -129,7 +195,7 @@ describe('the live demo', () => {
     await reference.context().close();
 
     const { page } = await openPage(browser, `${served.url}?${query}&workers=2`);
-    await page.waitForFunction(() => document.body.dataset.state === 'running');
+    await waitFor(page, "document.body.dataset.activity === 'simulating'");
     await page.evaluate(() => (window as unknown as { standup: { killWorker: () => void } }).standup.killWorker());
     await waitForGeneration(page, 1);
     await page.evaluate(() => (window as unknown as { standup: { crashWorker: () => void } }).standup.crashWorker());
@@ -153,25 +219,43 @@ describe('the live demo', () => {
     await recovered.context().close();
     // Three in a row: the pool gives up, and the page says why and stops.
     const { page } = await openPage(browser, `${served.url}?seed=2&population=2&max-generations=1&speed=skip&workers=1&test-engine-failures=3`);
-    await page.waitForFunction(() => document.body.dataset.state === 'error');
+    await waitFor(page, "document.body.dataset.state === 'error'");
     expect(await page.locator('#messages').textContent()).toContain('The run stopped: the physics engine could not start in 3 workers in a row');
-    expect(await page.locator('#status').textContent()).toMatch(/stopped by an error/);
+    expect(await page.locator('#status').textContent()).toMatch(/^Stopped by an error/);
     expect(await page.evaluate(() => document.body.dataset.generation)).toBe('0');
     await page.context().close();
   });
 
-  it('downloads a picked skeleton and the best one as BVH and glTF that three reads back', async () => {
+  it('downloads a picked skeleton and the best one as BVH and glTF that three reads back, showing progress meanwhile', async () => {
     const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=3&max-generations=1&speed=skip`);
     await waitForGeneration(page, 1);
+    // What the export panel shows while it works, recorded in the page: the re-simulation can
+    // end between two checks from here.
+    await page.evaluate(() => {
+      const log: string[] = ((window as unknown as { exportLog: string[] }).exportLog = []);
+      const note = () => {
+        const bvh = document.querySelector('#download-bvh') as HTMLButtonElement;
+        const glb = document.querySelector('#download-glb') as HTMLButtonElement;
+        log.push(`${bvh.disabled && glb.disabled ? 'disabled' : 'enabled'}: ${document.querySelector('#export-progress')!.textContent}`);
+      };
+      new MutationObserver(note).observe(document.querySelector('#export')!, { attributes: true, subtree: true, childList: true, characterData: true });
+    });
     const [bvhDownload] = await Promise.all([page.waitForEvent('download'), page.locator('#download-bvh').click()]);
-    expect(bvhDownload.suggestedFilename()).toMatch(/^standup-seed2-g1-skeleton\d\.bvh$/);
+    expect(bvhDownload.suggestedFilename()).toMatch(/^standup-seed2-g1-skeleton\d-30fps\.bvh$/);
+    await waitFor(page, "document.body.dataset.exporting === 'false'");
+    expect(await page.locator('#download-bvh').isDisabled()).toBe(false);
+    expect(await page.locator('#export-progress').textContent()).toMatch(/^Saved standup-seed2-g1-skeleton\d-30fps\.bvh: \d+ frames at 30 fps/);
+    // While the skeleton was simulated again, the buttons were off and the panel said so.
+    const log = (await page.evaluate('window.exportLog')) as string[];
+    expect(log.some((l) => /^disabled: Simulating skeleton \d of generation 1 again for standup-seed2-g1-skeleton\d-30fps\.bvh/.test(l))).toBe(true);
     const bvh = new BVHLoader().parse(readFileSync((await bvhDownload.path())!, 'utf8'));
     expect(bvh.skeleton.bones.filter((b) => (BONE_NAMES as readonly string[]).includes(b.name))).toHaveLength(20);
     expect(bvh.clip.duration).toBeGreaterThan(5);
     await page.evaluate(() => (window as unknown as { standup: { pick: (i: number) => void } }).standup.pick(2));
     expect(await page.locator('#export-target').textContent()).toMatch(/Skeleton 3/);
+    await page.locator('#export-fps').selectOption('60');
     const [glbDownload] = await Promise.all([page.waitForEvent('download'), page.locator('#download-glb').click()]);
-    expect(glbDownload.suggestedFilename()).toBe('standup-seed2-g1-skeleton3.glb');
+    expect(glbDownload.suggestedFilename()).toBe('standup-seed2-g1-skeleton3-60fps.glb');
     const bytes = readFileSync((await glbDownload.path())!);
     const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
     const gltf = await new Promise<GLTF>((resolve, reject) => new GLTFLoader().parse(buffer, '', resolve, reject));
@@ -193,7 +277,7 @@ describe('the live demo', () => {
     expect(stats.bytes).toBeGreaterThan(1000);
     await page.reload();
     // Right after the reload, before any new generation: the saved Table 2 is back.
-    await page.waitForFunction((n) => Number(document.body.dataset.generation) >= n, before.length);
+    await waitForGeneration(page, before.length);
     expect(await page.locator('#messages').textContent()).toContain('Resumed the autosaved run at generation');
     expect((await rows(page)).slice(0, before.length)).toEqual(before);
     await cli;
@@ -219,24 +303,13 @@ describe('the live demo', () => {
     await page.goto(`${served.url}favicon.svg`);
     await page.evaluate((t) => localStorage.setItem('standup-evolution:autosave', t), text);
     await page.goto(`${served.url}?seed=5&population=3&max-generations=2&speed=skip`);
-    await page.waitForFunction((n) => document.querySelectorAll('#table2 tbody tr').length === n, saved.history.length);
+    await waitFor(page, `document.querySelectorAll('#table2 tbody tr').length === ${saved.history.length}`);
     expect(await page.locator('#messages').textContent()).toContain(`Resumed the autosaved run at generation ${saved.history.length}`);
     expect((await rows(page)).map((r) => r.best)).toEqual(saved.history.map((r) => r.best));
     expect((await rows(page)).map((r) => r.replaced)).toEqual(saved.history.map((r) => r.replaced));
     await page.evaluate('window.standup.autosave()');
     expect(await page.evaluate(() => localStorage.getItem('standup-evolution:autosave'))).toBeNull();
-    const storedLength = await page.evaluate(
-      () =>
-        new Promise<number>((resolve, reject) => {
-          const open = indexedDB.open('standup-evolution');
-          open.onerror = () => reject(open.error);
-          open.onsuccess = () => {
-            const get = open.result.transaction('runs').objectStore('runs').get('autosave');
-            get.onsuccess = () => resolve(typeof get.result === 'string' ? get.result.length : 0);
-          };
-        }),
-    );
-    expect(storedLength).toBeGreaterThan(1000);
+    expect(await storedAutosaveLength(page)).toBeGreaterThan(1000);
     expect(errors).toEqual([]);
     await context.close();
   });
@@ -258,28 +331,186 @@ describe('the live demo', () => {
     }
     const { page: fresh } = await openPage(browser, `${served.url}?speed=skip`);
     await fresh.setInputFiles('#load-run', { name: 'run.json', mimeType: 'application/json', buffer: Buffer.from(text) });
-    await fresh.waitForFunction(() => document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro');
+    await waitFor(fresh, "document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro'");
     expect(await rows(fresh)).toEqual(table);
     // Continued from the file, not run again from generation 1 (which would give the same rows).
     expect(await fresh.locator('#messages').textContent()).toContain('Loaded run.json: generation 2, continuing.');
     expect(await fresh.locator('input[name=seed]').inputValue()).toBe('6');
     // Replay generation 1 of the loaded run: re-simulated and played back, then the poses return.
+    // In real time, which the speed setting changes live: a replay then lasts seconds, long
+    // enough for every poll to see it.
+    await fresh.locator('#speed').selectOption('1');
     await fresh.locator('#table2 tbody tr[data-generation="1"]').click();
-    await fresh.waitForFunction(() => document.body.dataset.replay === '1', null, { timeout: 60_000 });
+    await waitFor(fresh, "document.body.dataset.replay === '1'");
     // The re-simulation gives back every skeleton's Ψ of that generation, exactly.
     const lastReplay = () => fresh.evaluate(() => (window as unknown as { standup: { lastReplay: () => unknown } }).standup.lastReplay());
     expect(await lastReplay()).toEqual({ generation: 1, skeleton: null, fitness: { 1: saved.history[0]!.fitness[0], 2: saved.history[0]!.fitness[1], 3: saved.history[0]!.fitness[2] } });
-    await fresh.waitForFunction(() => document.body.dataset.replay === undefined, null, { timeout: 60_000 });
+    await waitFor(fresh, 'document.body.dataset.replay === undefined');
     expect(await rows(fresh)).toEqual(table);
     // Skeleton 3 of that generation alone: the others are hidden while it plays.
     await fresh.evaluate(() => (window as unknown as { standup: { pick: (i: number) => void } }).standup.pick(2));
     await fresh.locator('#replay-skeleton').click();
-    await fresh.waitForFunction(() => document.body.dataset.replay === '1:3', null, { timeout: 60_000 });
+    await waitFor(fresh, "document.body.dataset.replay === '1:3'");
     expect(await fresh.evaluate(() => (window as unknown as { standup: { shown: () => boolean[] } }).standup.shown())).toEqual([false, false, true]);
     expect(await lastReplay()).toEqual({ generation: 1, skeleton: 2, fitness: { 3: saved.history[0]!.fitness[2] } });
-    await fresh.waitForFunction(() => document.body.dataset.replay === undefined, null, { timeout: 60_000 });
+    await waitFor(fresh, 'document.body.dataset.replay === undefined');
     expect(await fresh.evaluate(() => (window as unknown as { standup: { shown: () => boolean[] } }).standup.shown())).toEqual([true, true, true]);
     await page.context().close();
     await fresh.context().close();
+  });
+
+  it('lays the page out for a phone: the scene first, at full width, the panel below it', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=4&max-generations=1&speed=skip`, { viewport: { width: 390, height: 844 }, deviceScaleFactor: 2 });
+    await waitForGeneration(page, 1);
+    const boxes = await page.evaluate(() => {
+      const rect = (selector: string) => document.querySelector(selector)!.getBoundingClientRect().toJSON() as DOMRect;
+      return { scene: rect('#scene canvas'), panel: rect('#panel') };
+    });
+    expect(boxes.scene.width).toBeGreaterThan(380);
+    expect(boxes.scene.height).toBeGreaterThan(200);
+    expect(boxes.panel.top).toBeGreaterThanOrEqual(boxes.scene.bottom);
+    expect(boxes.panel.width).toBeGreaterThan(380);
+    expect(await canvasIsDrawn(page)).toBe(true);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('works from the keyboard: load a run, replay a Table 2 row, pick a skeleton from the list', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'keyboard-'));
+    const out = join(dir, 'run.json');
+    await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', '8', '--population', '3', '--max-generations', '2', '--quiet', '--out', out]);
+    // The browser's own file chooser does not open for keyboard input in headless Chromium, so
+    // the page's call that opens it is recorded instead; the file is then given to the input.
+    const { page, errors } = await openPage(browser, `${served.url}?speed=2&population=2&max-generations=1`, {
+      initScript: `window.pickersOpened = [];
+        const showPicker = HTMLInputElement.prototype.showPicker;
+        HTMLInputElement.prototype.showPicker = function () { window.pickersOpened.push(this.id); return showPicker.call(this); };`,
+    });
+    // Tab from the top of the page reaches the load button.
+    let focused = '';
+    for (let presses = 0; presses < 15 && focused !== 'load-run-button'; presses++) {
+      await page.keyboard.press('Tab');
+      focused = await page.evaluate(() => document.activeElement?.id ?? '');
+    }
+    expect(focused).toBe('load-run-button');
+    await page.keyboard.press('Enter');
+    expect(await page.evaluate('window.pickersOpened')).toEqual(['load-run']);
+    await page.setInputFiles('#load-run', out);
+    await waitFor(page, "document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro'");
+    expect(await page.locator('#messages').textContent()).toContain('Loaded run.json: generation 2, continuing.');
+    // A Table 2 row takes the focus and Enter replays its generation.
+    const row = page.locator('#table2 tbody tr[data-generation="1"]');
+    expect(await row.getAttribute('tabindex')).toBe('0');
+    await row.focus();
+    await page.keyboard.press('Enter');
+    await waitFor(page, "document.body.dataset.replay === '1'");
+    await waitFor(page, 'document.body.dataset.replay === undefined');
+    // The skeleton list picks, as a click in the scene does.
+    await page.locator('#skeleton-picker').selectOption('2');
+    expect(await page.locator('#export-target').textContent()).toMatch(/^Skeleton 2 \(picked/);
+    await page.locator('#replay-skeleton').focus();
+    await page.keyboard.press('Enter');
+    await waitFor(page, "document.body.dataset.replay === '1:2'");
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('applies playback speed live; refuses a bad run setting as typed; asks before a valid change drops the run', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=9&population=3&max-generations=3&speed=skip`);
+    await waitForGeneration(page, 1);
+    const generation = () => page.evaluate(() => Number(document.body.dataset.generation));
+    const autosaved = () => storedAutosaveLength(page);
+    // A restart would show as a second start of the engine in the activity log.
+    const starts = async () => ((await page.evaluate('window.standup.activityLog()')) as string[]).filter((k) => k === 'loading').length;
+    const firstRow = (await rows(page))[0];
+    // Speed: applied at once, in the URL, and the run goes on with its autosave.
+    await page.locator('#speed').selectOption('16');
+    expect(new URL(page.url()).searchParams.get('speed')).toBe('16');
+    expect(await generation()).toBeGreaterThanOrEqual(1);
+    expect((await rows(page))[0]).toEqual(firstRow);
+    expect(await autosaved()).toBeGreaterThan(1000);
+    await page.locator('#speed').selectOption('skip');
+    // The run ends (all stand, or the limit of 3): a restart would now be plain to see.
+    await waitFor(page, "['paused', 'solved'].includes(document.body.dataset.state)");
+    expect(await starts()).toBe(1);
+    const pausedAt = await generation();
+    // A bad value: marked, the typed text stays, no dialog, nothing restarts.
+    await page.locator('#run-section summary').click();
+    await page.locator('input[name=population]').fill('abc');
+    await page.locator('input[name=sigma]').fill('-1');
+    await page.locator('#settings button[type=submit]').click();
+    expect(await page.locator('input[name=population]').getAttribute('aria-invalid')).toBe('true');
+    expect(await page.locator('input[name=sigma]').getAttribute('aria-invalid')).toBe('true');
+    expect(await page.locator('input[name=seed]').getAttribute('aria-invalid')).toBeNull();
+    expect(await page.locator('input[name=population]').inputValue()).toBe('abc');
+    expect(await page.locator('#settings-problems').textContent()).toMatch(/population: expected an integer, got "abc".*sigma: must be between 0 and 1, got -1/);
+    expect(await page.locator('#confirm-dialog').getAttribute('open')).toBeNull();
+    expect(await generation()).toBe(pausedAt);
+    expect(await starts()).toBe(1);
+    expect(new URL(page.url()).searchParams.get('seed')).toBe('9');
+    // A valid change asks first; keeping the current run changes nothing.
+    await page.locator('input[name=population]').fill('3');
+    await page.locator('input[name=sigma]').fill('0.3');
+    await page.locator('input[name=seed]').fill('10');
+    await page.locator('#settings button[type=submit]').click();
+    expect(await page.locator('#confirm-dialog').getAttribute('open')).not.toBeNull();
+    expect(await page.locator('#confirm-text').textContent()).toMatch(/^Changing seed starts a new run from generation 1/);
+    await page.keyboard.press('Escape');
+    expect(await page.locator('#confirm-dialog').getAttribute('open')).toBeNull();
+    expect(await generation()).toBe(pausedAt);
+    expect(await starts()).toBe(1);
+    expect(await autosaved()).toBeGreaterThan(1000);
+    // Confirmed: the new run starts, with the new seed in the URL.
+    await page.locator('#settings button[type=submit]').click();
+    await page.locator('#confirm-yes').click();
+    await waitFor(page, `new URL(location.href).searchParams.get('seed') === '10' && Number(document.body.dataset.generation) >= 1`);
+    expect(await starts()).toBe(2);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('serves the built page with a Content-Security-Policy that it runs under with no violation', async () => {
+    const html = readFileSync('dist/index.html', 'utf8');
+    const meta = /<meta http-equiv="Content-Security-Policy" content="([^"]+)"/.exec(html)?.[1]?.replaceAll('&#39;', "'");
+    expect(meta).toMatch(/script-src 'self' 'wasm-unsafe-eval'/);
+    expect(meta).not.toContain("'unsafe-eval'");
+    expect(meta).not.toContain("'unsafe-inline'");
+    expect(html).not.toMatch(/<script(?![^>]*\bsrc=)[^>]*>/);
+    const { page, errors, cspViolations } = await openPage(browser, `${served.url}?seed=2&population=3&max-generations=1&speed=4`);
+    await waitForGeneration(page, 1);
+    // The chart, the dialogs and an export ran too.
+    await page.locator('#help-open').click();
+    await page.keyboard.press('Escape');
+    await Promise.all([page.waitForEvent('download'), page.locator('#download-bvh').click()]);
+    expect(await cspViolations()).toEqual([]);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('draws the chart crisp at pixel ratio 2, with an accessible name and its values as a table', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=3&max-generations=2&speed=skip`, { viewport: { width: 1280, height: 720 }, deviceScaleFactor: 2 });
+    expect(await page.locator('#chart-empty').isVisible()).toBe(true);
+    expect(await page.locator('#table-empty').isVisible()).toBe(true);
+    await waitForGeneration(page, 2);
+    const chart = page.locator('#chart');
+    expect(await chart.getAttribute('role')).toBe('img');
+    expect(await chart.getAttribute('aria-label')).toMatch(/latest, generation 2: best Ψ/);
+    const history = await rows(page);
+    expect(await page.locator('#chart-table tbody tr').count()).toBe(history.length);
+    expect(await page.locator('#chart-table tbody tr').first().locator('td').first().textContent()).toBe('1');
+    expect(await page.locator('#chart-empty').isVisible()).toBe(false);
+    expect(await page.locator('#table-empty').isVisible()).toBe(false);
+    const canvas = await page.evaluate(() => {
+      const c = document.querySelector('#chart canvas') as HTMLCanvasElement;
+      return { width: c.width, cssWidth: c.getBoundingClientRect().width };
+    });
+    expect(canvas.width).toBe(Math.round(canvas.cssWidth * 2));
+    // The help dialog opens from its button and closes with Escape.
+    await page.locator('#help-open').click();
+    expect(await page.locator('#help-dialog').getAttribute('open')).not.toBeNull();
+    await page.keyboard.press('Escape');
+    expect(await page.locator('#help-dialog').getAttribute('open')).toBeNull();
+    expect(errors).toEqual([]);
+    await page.context().close();
   });
 });
