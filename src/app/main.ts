@@ -22,6 +22,7 @@ import type { StartInfo } from '../worker/protocol';
 import { StandupView } from './view';
 import { StandupUi } from './ui';
 import type { PageSettings } from './pageSettings';
+import type { PackedFrames } from '../core/frames';
 import { changedRunSettings, parsePageSettings, parseSpeed, readPanelRunSettings, settingsToQuery } from './pageSettings';
 import { browserWorkerPort } from './browserWorker';
 import { AutosaveStore } from './autosaveStore';
@@ -60,8 +61,14 @@ class StandupApp {
   private paused = false;
   private stepping = false;
   private resumeWaiters: (() => void)[] = [];
-  /** The generation being played back. */
-  private playback: Playing | null = null;
+  /** The generation being played back, with its motions. */
+  private playback: (Playing & { readonly motions: ReadonlyMap<number, PackedFrames> }) | null = null;
+  /** Resolves when the playback in progress (if any) has ended. */
+  private playbackEnded: Promise<void> = Promise.resolve();
+  /** The generation being simulated, while another may still be playing back. */
+  private simulation: Activity | null = null;
+  /** The generation the next evaluation simulates. */
+  private nextGeneration = 1;
   private intro: Playing | null = null;
   private generation = 0;
   private records: GenerationRecord[] = [];
@@ -368,13 +375,9 @@ class StandupApp {
     return this.paused ? new Promise((resolve) => this.resumeWaiters.push(resolve)) : Promise.resolve();
   }
 
-  /** Plays `duration` simulated seconds through the frame loop; resolves at its end. */
-  private play(duration: number, slot: 'intro' | 'playback'): Promise<void> {
-    return new Promise<void>((done) => {
-      const playing = { timeline: new Timeline(duration), done };
-      if (slot === 'intro') this.intro = playing;
-      else this.playback = playing;
-    });
+  /** Plays the intro through the frame loop; resolves at its end. */
+  private playIntro(): Promise<void> {
+    return new Promise<void>((done) => (this.intro = { timeline: new Timeline(INTRO_SECONDS), done }));
   }
 
   private async restart(resume?: RunResult): Promise<void> {
@@ -385,9 +388,12 @@ class StandupApp {
     this.evaluator.motions.clear();
     this.playback?.done();
     this.playback = null;
+    this.playbackEnded = Promise.resolve();
+    this.simulation = null;
     this.intro?.done();
     this.intro = null;
     this.generation = 0;
+    this.nextGeneration = 1;
     this.records = [];
     this.genomes = [];
     this.current = null;
@@ -414,6 +420,7 @@ class StandupApp {
           this.ui.addGeneration(record);
         }
         this.generation = resume.history.length;
+        this.nextGeneration = this.generation + 1;
         this.genomes = resume.genomes[resume.genomes.length - 1]!;
         this.current = () => resume;
         this.showBalloons(resume.history[resume.history.length - 1]!);
@@ -424,7 +431,7 @@ class StandupApp {
       } else {
         if (this.settings.speed !== 'skip') {
           this.setActivity({ kind: 'intro' });
-          await this.play(INTRO_SECONDS, 'intro');
+          await this.playIntro();
         }
         this.intro = null;
         if (runId !== this.runId) return;
@@ -435,6 +442,8 @@ class StandupApp {
         shouldStop: () => runId !== this.runId,
         onGeneration: (event) => this.onGeneration(event, runId),
       });
+      // The last generation plays to its end and is shown before the run's end is.
+      await this.playbackEnded;
       if (runId !== this.runId) return;
       this.finished = true;
       if (result.solved) {
@@ -454,34 +463,53 @@ class StandupApp {
     }
   }
 
-  /** Wraps the pool: waits while paused, says how far the simulation is, then plays the generation back. */
+  /**
+   * Wraps the pool: waits while paused, simulates a generation and starts playing it back.
+   * Generations overlap: while generation g plays, the loop asks for g + 1 and the pool
+   * simulates it, so the wall time of a generation is the longer of its simulation and its
+   * playback, not their sum. Its playback starts once g's has ended, and what the page shows of
+   * g (Table 2, the chart, the balloons) waits for the end of g's playback (onGeneration).
+   */
   private pacedEvaluator(runId: number): Evaluator {
     return {
       evaluate: async (requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> => {
         await this.whenRunning();
-        const generation = this.generation + 1;
+        const generation = this.nextGeneration++;
         const total = requests.length;
         const unchanged = this.settings.run.populationSize - total;
-        this.setActivity({ kind: 'simulating', generation, done: 0, total, unchanged });
+        const simulating: Activity = { kind: 'simulating', generation, done: 0, total, unchanged };
+        this.simulation = simulating;
+        if (!this.playback) this.setActivity(simulating);
         this.evaluator.onProgress = (done) => {
-          if (runId === this.runId && this.activity.kind === 'simulating') this.setActivity({ kind: 'simulating', generation, done, total, unchanged });
+          if (runId !== this.runId) return;
+          this.simulation = { kind: 'simulating', generation, done, total, unchanged };
+          if (this.activity.kind === 'simulating') this.setActivity(this.simulation);
         };
         // Read per generation: playback speed applies live, "skip" records no frames.
         this.evaluator.frameStride = this.settings.speed === 'skip' ? 0 : FRAME_STRIDE;
         const outcomes = await this.evaluator.evaluate(requests);
+        this.simulation = null;
+        // One playback at a time: the previous generation plays to its end first.
+        await this.playbackEnded;
         if (runId !== this.runId) return outcomes;
         requests.forEach((r, k) => (this.finals[r.index] = outcomes[k]!.bodies));
         let frames = 0;
         for (const m of this.evaluator.motions.values()) frames = Math.max(frames, m.frameCount);
         if (this.settings.speed !== 'skip' && frames > 0) {
-          const playing = this.play(frames * FRAME_SECONDS, 'playback');
+          // A copy: the pool overwrites its motions as the next generation's results arrive.
+          this.playbackEnded = this.playGeneration(frames * FRAME_SECONDS, new Map(this.evaluator.motions));
           this.setActivity({ kind: 'playing', generation, speed: this.settings.speed });
-          await playing;
-          this.playback = null;
         }
         return outcomes;
       },
     };
+  }
+
+  /** Plays recorded motions through the frame loop; resolves at their end. */
+  private playGeneration(duration: number, motions: ReadonlyMap<number, PackedFrames>): Promise<void> {
+    return new Promise<void>((done) => {
+      this.playback = { timeline: new Timeline(duration), motions, done };
+    });
   }
 
   /** Balloons over the best and the worst; no worst once all stand or all score the same. */
@@ -490,15 +518,26 @@ class StandupApp {
     this.view.setBalloons(record.best - 1, record.standing === record.fitness.length || allEqual ? -1 : record.worst - 1);
   }
 
+  /**
+   * A generation is done: it is autosaved at once (no work is lost), and shown (Table 2, the
+   * chart, the balloons, its final poses) once its playback has ended.
+   */
   private onGeneration(event: GenerationEvent, runId: number): void {
+    if (runId !== this.runId) return;
+    const started = performance.now();
+    this.autosave.save(JSON.stringify(event.result()));
+    this.autosaveSerializeMs = performance.now() - started;
+    // Without a playback (skip to result) it is shown at once, before the next generation starts.
+    if (this.playback) void this.playbackEnded.then(() => this.showGeneration(event, runId));
+    else this.showGeneration(event, runId);
+  }
+
+  private showGeneration(event: GenerationEvent, runId: number): void {
     if (runId !== this.runId) return;
     this.generation = event.record.generation;
     this.records.push(event.record);
     this.genomes = event.genomes;
     this.current = event.result;
-    const started = performance.now();
-    this.autosave.save(JSON.stringify(event.result()));
-    this.autosaveSerializeMs = performance.now() - started;
     this.ui.addGeneration(event.record);
     this.showBalloons(event.record);
     event.outcomes.forEach((o, i) => this.view.setPose(i, o.bodies));
@@ -506,7 +545,8 @@ class StandupApp {
       this.stepping = false;
       this.pause();
     }
-    this.setActivity(this.activity);
+    // The next generation may already be simulating in the background.
+    this.setActivity(this.simulation && this.activity.kind === 'playing' ? this.simulation : this.activity);
   }
 
   private speedFactor(): number {
@@ -529,7 +569,7 @@ class StandupApp {
     } else if (this.playback) {
       const timeline = this.playback.timeline;
       if (!this.paused) timeline.advance(wallSeconds, this.speedFactor());
-      drawMotionsAt(this.view, n, timeline.time, this.evaluator.motions, this.finals, FRAME_SECONDS);
+      drawMotionsAt(this.view, n, timeline.time, this.playback.motions, this.finals, FRAME_SECONDS);
       this.showPlaybackTime(timeline);
       if (timeline.finished) {
         const done = this.playback.done;
