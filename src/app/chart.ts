@@ -41,11 +41,16 @@ interface SeriesSpec {
  */
 export const CHART_SERIES: readonly SeriesSpec[] = [
   { label: 'best Ψ', scale: 'psi', colourVariable: '--best', dash: [], marker: 6, value: (r) => r.best, format: (v) => `${v.toFixed(3)} m` },
-  { label: 'mean Ψ (at rest)', scale: 'psi', colourVariable: '--text', dash: [6, 4], marker: 4, value: (r) => r.mean, format: (v) => `${v.toFixed(3)} m` },
-  { label: 'standing', scale: 'count', colourVariable: '--worst', dash: [2, 3], marker: 5, value: (r) => r.standing, format: (v) => String(v) },
+  { label: 'mean Ψ (at rest)', scale: 'psi', colourVariable: '--text', dash: [9, 5], marker: 4, value: (r) => r.mean, format: (v) => `${v.toFixed(3)} m` },
+  { label: 'standing', scale: 'count', colourVariable: '--worst', dash: [2, 5], marker: 5, value: (r) => r.standing, format: (v) => String(v) },
 ];
 
 const CHART_HEIGHT = 180;
+
+/** The last value of a data column, or null for an empty one. */
+function latest(values: ArrayLike<number | null | undefined> | undefined): number | null {
+  return values && values.length ? (values[values.length - 1] ?? null) : null;
+}
 
 export class FitnessChart {
   private rows: ChartRow[] = [];
@@ -81,6 +86,8 @@ export class FitnessChart {
     }
     this.table.appendChild(tr);
     this.plot?.setData(this.data());
+    // Every series at "no point": the legend shows the latest values.
+    this.plot?.setLegend({ idxs: CHART_SERIES.map(() => null).concat(null) });
     this.update();
   }
 
@@ -132,7 +139,8 @@ export class FitnessChart {
         },
       ],
       series: [
-        { label: 'generation', value: (_u, v) => (v === null ? '–' : String(v)) },
+        // Away from the pointer, the legend shows the latest generation's values.
+        { label: 'generation', value: (u, v, _s, idx) => String((idx === null ? latest(u.data[0]) : v) ?? '–') },
         ...CHART_SERIES.map((s): uPlot.Series => {
           const stroke = colour(s.colourVariable);
           return {
@@ -143,7 +151,10 @@ export class FitnessChart {
             dash: s.dash,
             spanGaps: true,
             points: { show: true, size: s.marker, stroke, fill: stroke },
-            value: (_u, v) => (v === null || v === undefined ? '–' : s.format(v)),
+            value: (u, v, sidx, idx) => {
+              const shown = idx === null ? latest(u.data[sidx]) : v;
+              return shown === null || shown === undefined ? '–' : s.format(shown);
+            },
           };
         }),
       ],

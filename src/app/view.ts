@@ -201,8 +201,9 @@ export function reducedMotion(): boolean {
  */
 export function skeletonsPerRow(count: number, aspect: number): number {
   if (count <= 12 && aspect >= 1.3) return count;
-  // A row behind another shows about 1.2 m of it above the one in front, seen from above.
-  const perRow = Math.ceil(Math.sqrt((count * 1.2 * Math.max(aspect, 0.4)) / SPACING));
+  // Seen from the framing camera's height, a row takes about 2.6 m of the view's height for
+  // SPACING of its width per skeleton: this many per row fill the view's aspect.
+  const perRow = Math.ceil(Math.sqrt((count * 2.6 * Math.max(aspect, 0.4)) / SPACING));
   return Math.max(1, Math.min(count, perRow));
 }
 
