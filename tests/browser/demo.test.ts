@@ -89,6 +89,13 @@ async function storedAutosaveLength(page: Page): Promise<number> {
   );
 }
 
+/** A run saved by `npm run evolve -- --out` (its path): what a reader would load. */
+async function savedRun(seed: number, population: number, generations: number): Promise<string> {
+  const out = join(mkdtempSync(join(tmpdir(), 'saved-')), 'run.json');
+  await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', String(seed), '--population', String(population), '--max-generations', String(generations), '--quiet', '--out', out]);
+  return out;
+}
+
 const waitForGeneration = (page: Page, n: number) => waitFor(page, `Number(document.body.dataset.generation) >= ${n}`);
 
 /** Opens a page, saying so. */
@@ -290,10 +297,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('resumes an autosave an earlier version left in localStorage, and moves it to IndexedDB', async () => {
-    const dir = mkdtempSync(join(tmpdir(), 'legacy-'));
-    const out = join(dir, 'run.json');
-    await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', '5', '--population', '3', '--max-generations', '2', '--quiet', '--out', out]);
-    const text = readFileSync(out, 'utf8');
+    const text = readFileSync(await savedRun(5, 3, 2), 'utf8');
     const saved = parseRunFile(text);
     const context = await browser.newContext({ viewport: { width: 1400, height: 820 } });
     const page = await context.newPage();
@@ -376,9 +380,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('works from the keyboard: load a run, replay a Table 2 row, pick a skeleton from the list', async () => {
-    const dir = mkdtempSync(join(tmpdir(), 'keyboard-'));
-    const out = join(dir, 'run.json');
-    await run('npx', ['tsx', 'src/cli/evolve.ts', '--seed', '8', '--population', '3', '--max-generations', '2', '--quiet', '--out', out]);
+    const out = await savedRun(8, 3, 2);
     // The browser's own file chooser does not open for keyboard input in headless Chromium, so
     // the page's call that opens it is recorded instead; the file is then given to the input.
     const { page, errors } = await openPage(browser, `${served.url}?speed=2&population=2&max-generations=1`, {
