@@ -83,15 +83,62 @@ export async function launch(): Promise<Browser> {
   return chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, headless: true });
 }
 
-/** Opens a page and collects console errors and page errors. */
-export async function openPage(browser: Browser, url: string): Promise<{ page: Page; errors: string[] }> {
-  const context = await browser.newContext({ viewport: { width: 1400, height: 820 } });
+/** Records every Content-Security-Policy violation the page reports, in `window.cspViolations`. */
+const CSP_LISTENER = `window.cspViolations = [];
+document.addEventListener('securitypolicyviolation', (e) => window.cspViolations.push(e.violatedDirective + ' ' + e.blockedURI));`;
+
+export interface OpenedPage {
+  readonly page: Page;
+  /** Console errors and uncaught page errors, as they come. */
+  readonly errors: string[];
+  /** The Content-Security-Policy violations the page reported so far. */
+  readonly cspViolations: () => Promise<string[]>;
+}
+
+export interface OpenOptions {
+  readonly viewport?: { width: number; height: number };
+  readonly deviceScaleFactor?: number;
+  /** Script run in the page before its own (an observer a test needs from the start). */
+  readonly initScript?: string;
+}
+
+/** Opens a page (1400x820 unless `viewport` says otherwise) and collects errors and CSP violations. */
+export async function openPage(browser: Browser, url: string, options: OpenOptions = {}): Promise<OpenedPage> {
+  const context = await browser.newContext({ viewport: options.viewport ?? { width: 1400, height: 820 }, deviceScaleFactor: options.deviceScaleFactor ?? 1 });
   const page = await context.newPage();
   const errors: string[] = [];
   page.on('console', (m) => {
     if (m.type() === 'error') errors.push(m.text());
   });
   page.on('pageerror', (e) => errors.push(String(e)));
+  await page.addInitScript(CSP_LISTENER);
+  if (options.initScript) await page.addInitScript(options.initScript);
   await page.goto(url);
-  return { page, errors };
+  return { page, errors, cspViolations: async () => (await page.evaluate('window.cspViolations')) as string[] };
+}
+
+export interface WaitOptions {
+  /** Milliseconds before giving up (default 120 s). */
+  readonly timeout?: number;
+  /** Milliseconds between checks (default 250). */
+  readonly interval?: number;
+  /** Called after every check with the page's state, so that a slow wait shows life. */
+  readonly onCheck?: (state: Readonly<Record<string, string | undefined>>) => void;
+}
+
+/**
+ * Waits until `condition` (an expression, evaluated in the page) is true, polling from Node.
+ * Not `page.waitForFunction`, which evaluates its predicate with `eval` inside the page: the
+ * built page's Content-Security-Policy (no 'unsafe-eval') refuses that. On a timeout the error
+ * names the condition and the page's last `document.body.dataset`.
+ */
+export async function waitForPage(page: Page, condition: string, options: WaitOptions = {}): Promise<void> {
+  const deadline = Date.now() + (options.timeout ?? 120_000);
+  for (;;) {
+    const [met, state] = (await page.evaluate(`[Boolean(${condition}), { ...document.body.dataset }]`)) as [boolean, Record<string, string | undefined>];
+    options.onCheck?.(state);
+    if (met) return;
+    if (Date.now() > deadline) throw new Error(`timed out waiting for ${condition}; the page's state: ${JSON.stringify(state)}`);
+    await new Promise((r) => setTimeout(r, options.interval ?? 250));
+  }
 }

@@ -6,8 +6,7 @@
  * stander, with bootstrap 95 % confidence intervals; optionally writes the ECDF of evaluations to
  * all standing as SVG and everything as one JSON object.
  */
-import { accessSync, constants, existsSync, statSync, writeFileSync } from 'node:fs';
-import { dirname, resolve } from 'node:path';
+import { writeFileSync } from 'node:fs';
 import { burstForSettings, runEvolution } from '../core/run';
 import type { RunResult } from '../core/run';
 import type { RunSettings } from '../core/settings';
@@ -19,23 +18,33 @@ import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../cor
 import { errorMessage } from '../core/errors';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
-import { UsageError, describeOptions, parseArgs, parseWorkers, runMain } from './args';
+import { UsageError, checkOutputPath, describeOptions, parseArgs, parseWorkers, runMain } from './args';
 import { ecdfSvg } from './ecdfPlot';
+import { ProgressLine, formatExperimentProgress } from './progress';
 
 const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   {
     name: 'strategy',
     kind: 'value',
-    description: `comma list of ${STRATEGY_NAMES.join(', ')}, each optionally with its own σ as name:σ, e.g. paper,cmaes:0.1 (default paper); "compare" is paper,random (both now get the same evaluation limit)`,
+    value: 'list',
+    default: 'paper',
+    description: `comma list of ${STRATEGY_NAMES.join(', ')}, each optionally with its own σ as name:σ, e.g. paper,cmaes:0.1; "compare" is paper,random (both get the same evaluation limit)`,
   },
-  { name: 'seeds', kind: 'value', description: 'seed range A..B (inclusive) or a single seed (default 1..20)' },
-  { name: 'max-evaluations', kind: 'value', description: 'evaluation limit of every run, the same for every strategy (default population × max-generations)' },
-  { name: 'replace', kind: 'value', description: 'replacement rule of paper and random: a count, "all" (the default), or "both" (all and 1, reported apart)' },
-  { name: 'plot', kind: 'value', description: 'write the ECDF of evaluations to all standing, one line per strategy, as SVG to this file' },
-  { name: 'plot-x', kind: 'value', description: 'x axis of the plot: "linear" (the default) or "log"' },
+  { name: 'seeds', kind: 'value', value: 'A..B|seed', default: '1..20', description: 'seed range (inclusive) or a single seed' },
+  {
+    name: 'max-evaluations',
+    kind: 'value',
+    value: 'integer',
+    default: 'population × max-generations',
+    description: 'evaluation limit of every run, the same for every strategy',
+  },
+  { name: 'replace', kind: 'value', value: 'integer|all|both', default: 'all', description: 'replacement rule of paper and random: a count, "all", or "both" (all and 1, reported apart)' },
+  { name: 'plot', kind: 'value', value: 'file', description: 'write the ECDF of evaluations to all standing, one line per strategy, as SVG to this file' },
+  { name: 'plot-x', kind: 'value', value: 'linear|log', default: 'linear', description: 'x axis of the plot' },
   { name: 'json', kind: 'switch', description: 'print the runs and the summary as one JSON object (the per-run lines go to stderr)' },
-  { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
+  { name: 'workers', kind: 'value', value: 'integer 1..64', default: 'the number of cores', description: 'physics worker threads (1 = in-process)' },
+  { name: 'quiet', kind: 'switch', description: 'no progress line on stderr (there is none when stderr is not a terminal either)' },
 ];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
@@ -96,18 +105,6 @@ function parseMaxEvaluations(raw: string | undefined, settings: RunSettings): nu
     throw new UsageError(`--max-evaluations: must be from the population (${settings.populationSize}, the first generation evaluates every skeleton) to 1000000000, got ${n}`);
   }
   return n;
-}
-
-/** Fails before anything is simulated if `path` cannot be written (a missing folder, a folder, no permission). */
-function checkWritable(option: string, path: string): void {
-  const folder = dirname(resolve(path));
-  if (!existsSync(folder) || !statSync(folder).isDirectory()) throw new UsageError(`--${option}: the folder ${folder} does not exist`);
-  if (existsSync(path) && statSync(path).isDirectory()) throw new UsageError(`--${option}: ${path} is a folder`);
-  try {
-    accessSync(existsSync(path) ? path : folder, constants.W_OK);
-  } catch {
-    throw new UsageError(`--${option}: cannot write ${path}`);
-  }
 }
 
 /** One line of the report: a strategy, with the replacement rule where it applies. */
@@ -193,9 +190,14 @@ runMain(USAGE, async () => {
   const plotX = args.values.get('plot-x') ?? 'linear';
   if (plotX !== 'linear' && plotX !== 'log') throw new UsageError(`--plot-x: expected linear or log, got "${plotX}"`);
   const plot = args.values.get('plot');
-  if (plot !== undefined) checkWritable('plot', plot);
+  if (plot !== undefined) checkOutputPath('plot', plot);
   const json = args.switches.has('json');
-  const print = (line: string) => (json ? process.stderr.write(`${line}\n`) : console.log(line));
+  const progress = new ProgressLine(process.stderr.isTTY === true && !args.switches.has('quiet'));
+  const print = (line: string) => {
+    progress.clear();
+    if (json) process.stderr.write(`${line}\n`);
+    else console.log(line);
+  };
   const { evaluator, close } = await createCliEvaluator(parseWorkers(args.values.get('workers'), defaultWorkerCount()), {
     burst: burstForSettings(base),
     propagation: base.propagation,
@@ -203,12 +205,25 @@ runMain(USAGE, async () => {
   print(`${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run`);
   print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
   const rows: { arm: Arm; outcomes: RunOutcome[]; summary: ExperimentSummary }[] = [];
+  const began = performance.now();
+  const runs = arms.length * seeds.length;
+  let runsDone = 0;
+  // The progress line counts a run's generations against the generations its evaluation limit allows.
+  const generationsAllowed = Math.ceil(maxEvaluations / base.populationSize);
+  const showProgress = (seed: number, generation: number) =>
+    progress.show(
+      formatExperimentProgress({ runsDone, runs, seed, generation, maxGenerations: generationsAllowed, elapsedSeconds: (performance.now() - began) / 1000 }),
+    );
   for (const arm of arms) {
     const outcomes: RunOutcome[] = [];
     for (const seed of seeds) {
       const started = performance.now();
       const settings: RunSettings = { ...base, seed, strategy: arm.strategy, replace: arm.replace, sigma: arm.sigma, maxGenerations: NO_GENERATION_LIMIT };
-      const outcome = outcomeOf(await runEvolution(settings, evaluator, { maxEvaluations }));
+      showProgress(seed, 0);
+      const outcome = outcomeOf(
+        await runEvolution(settings, evaluator, { maxEvaluations, onGeneration: ({ record }) => showProgress(seed, Math.min(record.generation, generationsAllowed)) }),
+      );
+      runsDone++;
       outcomes.push(outcome);
       print(formatRun(arm, outcome, base.populationSize, (performance.now() - started) / 1000));
     }
