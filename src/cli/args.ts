@@ -114,3 +114,23 @@ export function parseWorkers(raw: string | undefined, fallback: number): number 
   }
   return Number(raw);
 }
+
+/** Parses --seeds: a range A..B (inclusive) or a single seed. */
+export function parseSeeds(raw: string): number[] {
+  const m = /^(\d+)(?:\.\.(\d+))?$/.exec(raw.trim());
+  if (!m) throw new UsageError(`--seeds: expected A..B or a single seed, got "${raw}"`);
+  const a = Number(m[1]);
+  const b = m[2] === undefined ? a : Number(m[2]);
+  if (b < a) throw new UsageError(`--seeds: the range ${raw} is empty`);
+  if (b - a >= 10000) throw new UsageError(`--seeds: at most 10000 seeds, got ${b - a + 1}`);
+  return Array.from({ length: b - a + 1 }, (_, i) => a + i);
+}
+
+/** Parses an integer option from `min` to `max`, or the default when absent. */
+export function parseCount(raw: string | undefined, name: string, fallback: number, min: number, max: number): number {
+  if (raw === undefined) return fallback;
+  if (!/^\d+$/.test(raw) || Number(raw) < min || Number(raw) > max) {
+    throw new UsageError(`--${name}: expected an integer from ${min} to ${max}, got "${raw}"`);
+  }
+  return Number(raw);
+}

@@ -10,7 +10,7 @@ import type { RunSettings } from '../core/settings';
 import { SETTING_SPECS } from '../core/settings';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
-import { UsageError, describeOptions, parseArgs, parseWorkers, runMain } from './args';
+import { UsageError, describeOptions, parseArgs, parseSeeds, parseWorkers, runMain } from './args';
 
 const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
@@ -25,16 +25,6 @@ const EXTRA: OptionSpec[] = [
   { name: 'workers', kind: 'value', description: 'physics worker threads (default: the number of cores; 1 = in-process)' },
 ];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
-
-function parseSeeds(raw: string): number[] {
-  const m = /^(\d+)(?:\.\.(\d+))?$/.exec(raw.trim());
-  if (!m) throw new UsageError(`--seeds: expected A..B or a single seed, got "${raw}"`);
-  const a = Number(m[1]);
-  const b = m[2] === undefined ? a : Number(m[2]);
-  if (b < a) throw new UsageError(`--seeds: the range ${raw} is empty`);
-  if (b - a >= 10000) throw new UsageError(`--seeds: at most 10000 seeds, got ${b - a + 1}`);
-  return Array.from({ length: b - a + 1 }, (_, i) => a + i);
-}
 
 function median(values: number[]): number {
   const v = [...values].sort((x, y) => x - y);

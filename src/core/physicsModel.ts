@@ -6,62 +6,79 @@ export const PHYSICS = {
   /** Fixed timestep (s). */
   dt: 1 / 60,
   /**
-   * Solver iterations. Holding a 70 kg body on 1 kg feet needs about 16 × 4 to 16 × 8 PGS
-   * iterations per 1/60 s (design notes); Rapier's default 4 × 1 holds nothing.
+   * Solver precision, chosen every step from what the body is doing (README "Solver"): in flight
+   * (every collision shape more than airborneClearance m above the ground) a few iterations
+   * keep the joints together; on the ground the feet need many internal PGS iterations, or the
+   * body creeps (a 70 kg body on 1.1 kg feet converges slowly).
    */
-  solverIterations: 16,
-  internalPgsIterations: 4,
+  solver: {
+    airborneClearance: 0.05,
+    airborne: { iterations: 8, pgsIterations: 2 },
+    contact: { iterations: 16, pgsIterations: 16 },
+  },
+  /**
+   * Rapier's normalised contact prediction distance (its default is 0.02): contacts are created
+   * this far ahead, so that a foot landing at several m/s is caught before the legs are pressed
+   * into the ground and the joints snap back with energy to spare (README "Solver").
+   */
+  predictionDistance: 0.2,
   /** m/s² */
   gravity: -9.81,
   /** Coulomb friction coefficients of the ground and of the bones. */
   groundFriction: 1.0,
   boneFriction: 0.9,
   /**
-   * Joint friction ("stiction spring"): a force-based position motor towards an anchor angle,
-   * stiffness = frictionStiffnessPerNm × T (N m/rad), damping = frictionDampingRatio × stiffness
-   * (N m s/rad), torque cap T (the joint's friction torque, N m). The anchor is dragged along
-   * once the joint is more than T / stiffness (0.02 rad) away from it, so a joint holds any pose
-   * against torques below T and slides, resisting with T, above it.
+   * The stiction spring of the brace and of relaxed joints: a force-based position motor towards
+   * an anchor angle, stiffness holdStiffnessPerNm × T (N m/rad) for a hold of T N m, damping
+   * holdDampingRatio × stiffness (N m s/rad). The anchor is dragged along once the joint is more
+   * than T / stiffness (0.02 rad) from it, so a joint holds any pose against torques below T and
+   * gives way, resisting with T, above it.
    */
-  frictionStiffnessPerNm: 50,
-  frictionDampingRatio: 0.05,
+  holdStiffnessPerNm: 50,
+  holdDampingRatio: 0.05,
+  /** The brace holds the current pose with this fraction of the joints' strength. */
+  braceFraction: 0.5,
   /**
-   * The get-up reflex starts (tuck phase) at the first step at which the body's weight is over
-   * its feet: the centre of the two hip bones above reflexHipHeight (m) and the centre of mass
-   * within reflexSupportRadius (m), horizontally, of the middle of the two feet. Seated, the hip
-   * centre is 0.06 m high and the centre of mass 0.4 m behind the feet: without a lift that
-   * carries the body over its feet the reflex never starts.
+   * The get-up reflex starts (tuck phase) at the first step at which the body's weight is over a
+   * foot on the ground: a sole within footContactHeight of the ground, the centre of the two hip
+   * bones above reflexHipHeight (m) and the centre of mass within reflexSupportRadius (m),
+   * horizontally, of the middle of the soles. Seated, the hip centre is 0.06 m high and the centre
+   * of mass 0.4 m behind the feet: without a lift that carries the body over its feet the reflex
+   * never starts.
    */
   reflexHipHeight: 0.2,
   reflexSupportRadius: 0.25,
-  /** The tuck lasts at least this long (s); the rise starts once both feet are down. */
+  /** The tuck lasts at least this long (s); the rise starts once both feet are flat. */
   tuckMinSeconds: 0.3,
-  /** Every sole corner within this height (m) of the ground counts as a foot on the ground. */
+  /** A sole corner within this height (m) of the ground is on it. */
   footContactHeight: 0.03,
   /** The rise needs the hip centre above this height (m): a body lying curled up does not rise. */
   riseMinHipHeight: 0.3,
   /** The tone targets blend from the squat to the standing pose over this time (s, smoothstep). */
   riseSeconds: 2,
   /**
-   * Balance feedback while rising and standing (ankle strategy): the ankle targets move by
-   * balanceAnkleGain (rad per m) times the horizontal offset of the centre of mass from the
-   * middle of the feet, led by balanceVelocityLead (s) times its horizontal velocity.
+   * Balance while rising and standing: the error is the centre of mass led by velocityLead (s)
+   * times its velocity, minus the middle of the soles, in the pelvis's heading frame (m). Gains
+   * (rad per m of error) move the targets of the ankles (ankle strategy, sagittal and lateral),
+   * of the hips sideways (the legs tilt as a parallelogram under a level pelvis) and of the hips
+   * forward (hip strategy).
    */
-  balanceAnkleGain: 4,
-  balanceVelocityLead: 0.4,
+  balance: { velocityLead: 0.4, ankleSagittal: 4, ankleLateral: 4, hipLateral: 4, hipSagittal: 0 },
   /** Once the reflex has started, a hip centre below this height (m) means fallen: it ends. */
   fallenHipHeight: 0.25,
   /** Tone damping as a fraction of its stiffness (s). */
   toneDampingRatio: 0.1,
-  /** Rest rule: every body moves less than restLinear (m) and restAngular (rad) per restWindow (s). */
-  restWindow: 0.25,
-  restLinear: 0.003,
-  restAngular: 0.01,
-  /** Simulated time at rest that ends an evaluation (s), section 3: "fully static for 5 seconds". */
+  /**
+   * Rest rule (section 3, "fully static for 5 seconds"): a window opens with the pose of every
+   * body; if any body moves more than restLinear (m) or turns more than restAngular (rad) from
+   * where it was when the window opened, the window opens again from there. Resting restDuration
+   * (s) in one window ends the evaluation.
+   */
+  restLinear: 0.01,
+  restAngular: 0.02,
   restDuration: 5,
   /** Hard cap on simulated time of one evaluation (s); a skeleton still moving then is scored worst. */
   maxSimulatedSeconds: 24,
-  /** Time the seated pose settles, with friction only, before the first evaluation (s). */
+  /** Time the seated pose settles, braced, before the first evaluation (s). */
   settleSeconds: 4,
 } as const;
-

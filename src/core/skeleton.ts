@@ -88,12 +88,21 @@ export interface BoneDef {
    * (design notes), so they are extra colliders on the Spine3 and Spine1 bodies instead.
    */
   readonly body: BoneName;
+  /**
+   * Extra rotational inertia (kg m², on each principal axis) of the body, as physics engines'
+   * "armature": a light body pressed between the ground and a heavy one (a foot under the whole
+   * body) converges poorly in an iterative solver and lets the feet creep (README "Solver").
+   */
+  readonly armature?: number;
 }
 
 export type JointKind = 'free' | 'ball' | 'hinge';
 
 /** [min, max] in radians, one pair per joint axis x, y, z. */
 export type AxisLimits = readonly [readonly [number, number], readonly [number, number], readonly [number, number]];
+
+/** Maximal voluntary torques (N m) of one joint axis: [towards negative angles, towards positive angles]. */
+export type AxisStrength = readonly [number, number];
 
 export interface JointDef {
   readonly name: JointName;
@@ -106,11 +115,48 @@ export interface JointDef {
   readonly anchor: Vec3;
   /** Anatomical range of motion per axis (rad); a hinge uses the x entry only. */
   readonly limits: AxisLimits;
-  /** Static friction torque of the joint (N m), see the physics host's stiction spring. */
-  readonly friction: number;
-  /** Postural muscle tone towards the standing pose: stiffness (N m/rad) and torque cap (N m). */
-  readonly tone: { readonly stiffness: number; readonly maxTorque: number };
+  /**
+   * Maximal voluntary torque per axis x, y, z and direction (N m), from {@link JOINT_STRENGTH}:
+   * the muscles' torque caps, different for flexion and extension (and so on) as in people.
+   */
+  readonly strength: readonly [AxisStrength, AxisStrength, AxisStrength];
+  /** Passive resistance of the relaxed joint (N m): what is left when the muscles let go. */
+  readonly passiveFriction: number;
+  /** Stiffness of the muscle tone that drives the joint towards a target pose (N m/rad). */
+  readonly toneStiffness: number;
 }
+
+/**
+ * Maximal voluntary joint torques of an adult man of about 72 kg (N m), rounded: isometric peak
+ * values near mid-range. Knee: Šarabon, Kozinc & Perman (2021), "Establishing reference values
+ * for isometric knee extension and flexion strength", Front. Physiol. 12:767941 (adult men,
+ * mid-range: extension 2.92-3.45, flexion 1.15-1.62 N m/kg). Hip, ankle: Anderson, Madigan &
+ * Nussbaum (2007), "Maximum voluntary joint torque as a function of joint angle and angular
+ * velocity", J. Biomech. 40:3105-3113. Hip abduction and adduction: Cahalan et al. (1989),
+ * Clin. Orthop. 246:136-145. Shoulder (extension 5:4 over flexion, adduction 2:1 over abduction,
+ * internal 3:2 over external rotation): Ivey et al. (1985), Arch. Phys. Med. Rehabil. 66:384-386.
+ * Elbow, trunk: Chaffin, Andersson & Martin, Occupational Biomechanics (4th ed., 2006), static
+ * strength tables. Neck: Vasavada, Li & Delp (2001), Spine 26:1904-1909. Wrist and ankle
+ * inversion/eversion: small values of the same sources' order. Two joints carry the trunk
+ * (Spine2 at the waist, Spine3 at the chest); each gets the whole trunk's strength.
+ */
+export const JOINT_STRENGTH = {
+  trunk: { flexion: 180, extension: 250, lateralBending: 160, twist: 60 },
+  neck: { flexion: 30, extension: 45, lateralBending: 35, twist: 20 },
+  shoulder: { flexion: 90, extension: 110, abduction: 65, adduction: 130, internalRotation: 50, externalRotation: 35 },
+  elbow: { flexion: 75, extension: 50 },
+  wrist: { flexion: 12, extension: 8, deviation: 10, twist: 8 },
+  hip: { flexion: 150, extension: 250, abduction: 130, adduction: 140, internalRotation: 60, externalRotation: 70 },
+  knee: { flexion: 100, extension: 230 },
+  ankle: { dorsiflexion: 45, plantarflexion: 150, inversion: 40, eversion: 30, twist: 20 },
+} as const;
+
+/**
+ * Passive resistance of relaxed joints (N m): a few N m in mid-range (Riener & Edrich (1999),
+ * "Identification of passive elastic joint moments in the lower extremities", J. Biomech.
+ * 32:539-544); the end of the range is the joint limit's job.
+ */
+export const PASSIVE_FRICTION = { trunk: 8, neck: 2, shoulder: 2, elbow: 1, wrist: 0.5, hip: 4, knee: 3, ankle: 2 } as const;
 
 const SIDE_X = { L: 1, R: -1 } as const;
 type Side = keyof typeof SIDE_X;
@@ -248,6 +294,7 @@ function limbBones(side: Side): BoneDef[] {
       tail: p(LANDMARK.toe),
       center: foot,
       mass: 1.1,
+      armature: 0.05,
       shape: {
         kind: 'box',
         center: foot,
@@ -352,8 +399,10 @@ export const ACTIVE_BONES: readonly BoneName[] = BONES.filter(
 function limbJoints(side: Side): JointDef[] {
   const n = (s: string) => `${side}-${s}`;
   const p = (v: Vec3) => mirror(v, side);
-  // z and y ranges are written for the left side; the right side mirrors them.
+  // z and y ranges (and strengths) are written for the left side; the right side mirrors them.
   const zr = (min: number, max: number): readonly [number, number] => (side === 'L' ? [min, max] : [-max, -min]);
+  const zs = (negative: number, positive: number): AxisStrength => (side === 'L' ? [negative, positive] : [positive, negative]);
+  const { shoulder, elbow, wrist, hip, knee, ankle } = JOINT_STRENGTH;
   return [
     {
       name: n('Shoulder') as JointName,
@@ -362,8 +411,10 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: 'Spine3',
       anchor: p(LANDMARK.shoulder),
       limits: [[-2.8, 0.9], zr(-1.2, 1.2), zr(-0.3, 2.6)],
-      friction: 20,
-      tone: { stiffness: 300, maxTorque: 40 },
+      // x < 0 flexes; on the left, y > 0 turns the arm outwards and z > 0 abducts.
+      strength: [[shoulder.flexion, shoulder.extension], zs(shoulder.internalRotation, shoulder.externalRotation), zs(shoulder.adduction, shoulder.abduction)],
+      passiveFriction: PASSIVE_FRICTION.shoulder,
+      toneStiffness: 300,
     },
     {
       name: n('Elbow') as JointName,
@@ -372,8 +423,9 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: n('UpperArm') as BoneName,
       anchor: p(LANDMARK.elbow),
       limits: [[-2.5, 0], [0, 0], [0, 0]],
-      friction: 10,
-      tone: { stiffness: 150, maxTorque: 20 },
+      strength: [[elbow.flexion, elbow.extension], [0, 0], [0, 0]],
+      passiveFriction: PASSIVE_FRICTION.elbow,
+      toneStiffness: 150,
     },
     {
       name: n('Wrist') as JointName,
@@ -382,8 +434,10 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: n('LowerArm') as BoneName,
       anchor: p(LANDMARK.wrist),
       limits: [[-1.2, 1.2], zr(-0.15, 0.15), zr(-0.3, 0.5)],
-      friction: 4,
-      tone: { stiffness: 50, maxTorque: 8 },
+      // The palm faces the thigh: x deviates the hand, z flexes (towards the palm) or extends it.
+      strength: [[wrist.deviation, wrist.deviation], [wrist.twist, wrist.twist], zs(wrist.flexion, wrist.extension)],
+      passiveFriction: PASSIVE_FRICTION.wrist,
+      toneStiffness: 50,
     },
     {
       name: n('Hip') as JointName,
@@ -392,8 +446,10 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: 'Spine1',
       anchor: p(LANDMARK.hipJoint),
       limits: [[-2.45, 0.35], zr(-0.6, 0.6), zr(-0.4, 0.8)],
-      friction: 80,
-      tone: { stiffness: 2500, maxTorque: 250 },
+      // x < 0 flexes; on the left, y > 0 turns the leg outwards and z > 0 abducts.
+      strength: [[hip.flexion, hip.extension], zs(hip.internalRotation, hip.externalRotation), zs(hip.adduction, hip.abduction)],
+      passiveFriction: PASSIVE_FRICTION.hip,
+      toneStiffness: 2500,
     },
     {
       name: n('Knee') as JointName,
@@ -402,8 +458,9 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: n('UpperLeg') as BoneName,
       anchor: p(LANDMARK.knee),
       limits: [[0, 2.4], [0, 0], [0, 0]],
-      friction: 100,
-      tone: { stiffness: 2500, maxTorque: 250 },
+      strength: [[knee.extension, knee.flexion], [0, 0], [0, 0]],
+      passiveFriction: PASSIVE_FRICTION.knee,
+      toneStiffness: 2500,
     },
     {
       name: n('Ankle') as JointName,
@@ -412,9 +469,20 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: n('LowerLeg') as BoneName,
       anchor: p(LANDMARK.ankle),
       limits: [[-0.55, 0.9], zr(-0.2, 0.2), zr(-0.35, 0.35)],
-      friction: 40,
-      tone: { stiffness: 1500, maxTorque: 150 },
+      // x > 0 plantar flexes; on the left, z > 0 turns the sole outwards (eversion).
+      strength: [[ankle.dorsiflexion, ankle.plantarflexion], [ankle.twist, ankle.twist], zs(ankle.inversion, ankle.eversion)],
+      passiveFriction: PASSIVE_FRICTION.ankle,
+      toneStiffness: 1500,
     },
+  ];
+}
+
+/** Strength of a trunk or neck joint: x > 0 flexes forward, y twists, z bends sideways. */
+function spineStrength(s: { flexion: number; extension: number; lateralBending: number; twist: number }): JointDef['strength'] {
+  return [
+    [s.extension, s.flexion],
+    [s.twist, s.twist],
+    [s.lateralBending, s.lateralBending],
   ];
 }
 
@@ -430,8 +498,13 @@ const TRUNK_JOINTS: JointDef[] = [
       [-Math.PI, Math.PI],
       [-Math.PI, Math.PI],
     ],
-    friction: 0,
-    tone: { stiffness: 0, maxTorque: 0 },
+    strength: [
+      [0, 0],
+      [0, 0],
+      [0, 0],
+    ],
+    passiveFriction: 0,
+    toneStiffness: 0,
   },
   {
     name: 'Spine2',
@@ -444,8 +517,9 @@ const TRUNK_JOINTS: JointDef[] = [
       [-0.35, 0.35],
       [-0.35, 0.35],
     ],
-    friction: 200,
-    tone: { stiffness: 3000, maxTorque: 300 },
+    strength: spineStrength(JOINT_STRENGTH.trunk),
+    passiveFriction: PASSIVE_FRICTION.trunk,
+    toneStiffness: 3000,
   },
   {
     name: 'Spine3',
@@ -458,8 +532,9 @@ const TRUNK_JOINTS: JointDef[] = [
       [-0.5, 0.5],
       [-0.3, 0.3],
     ],
-    friction: 200,
-    tone: { stiffness: 3000, maxTorque: 300 },
+    strength: spineStrength(JOINT_STRENGTH.trunk),
+    passiveFriction: PASSIVE_FRICTION.trunk,
+    toneStiffness: 3000,
   },
   {
     name: 'Neck',
@@ -472,8 +547,9 @@ const TRUNK_JOINTS: JointDef[] = [
       [-1.2, 1.2],
       [-0.6, 0.6],
     ],
-    friction: 20,
-    tone: { stiffness: 500, maxTorque: 50 },
+    strength: spineStrength(JOINT_STRENGTH.neck),
+    passiveFriction: PASSIVE_FRICTION.neck,
+    toneStiffness: 500,
   },
 ];
 

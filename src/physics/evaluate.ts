@@ -14,7 +14,7 @@ import type { Propagation } from '../core/settings';
 import { burstSchedule } from '../core/genome';
 import type { FitnessBoxes, FitnessTerms } from '../core/fitness';
 import { WORST_FITNESS, boxesForSeat, fitness, fitnessPoints } from '../core/fitness';
-import { quatAngleBetween } from '../core/math';
+import { POSE_FLOATS } from './bodyState';
 import type { EvaluationOutcome } from '../core/run';
 
 export type { Propagation };
@@ -112,13 +112,11 @@ function runEvaluation(sw: SkeletonWorld, start: StartState, genome: Genome, opt
     impulse: s.impulse,
   }));
   const lastImpulseStep = schedule.length ? schedule[schedule.length - 1]!.step : 0;
-  const windowSteps = Math.round(PHYSICS.restWindow / dt);
-  const restWindowsNeeded = Math.round(PHYSICS.restDuration / PHYSICS.restWindow);
+  const restSteps = Math.round(PHYSICS.restDuration / dt);
   const maxSteps = Math.round(PHYSICS.maxSimulatedSeconds / dt);
+  const rest = new RestWindow(sw.state.pose);
 
   let next = 0;
-  let previous = sw.readPose();
-  let stillWindows = 0;
   let status: EvaluationStatus = 'timeout';
   let step = 0;
   while (step < maxSteps) {
@@ -129,16 +127,13 @@ function runEvaluation(sw: SkeletonWorld, start: StartState, genome: Genome, opt
     sw.step();
     step++;
     options.observer?.(step, sw);
-    if (step % windowSteps !== 0) continue;
-    const current = sw.readPose();
-    if (!posesFinite(current)) {
+    if (!rest.finite(sw.state.pose)) {
       status = 'non-finite';
       break;
     }
-    const still = step > lastImpulseStep && posesStill(previous, current);
-    stillWindows = still ? stillWindows + 1 : 0;
-    previous = current;
-    if (stillWindows >= restWindowsNeeded) {
+    // The window opens after the last impulse at the earliest.
+    if (step <= lastImpulseStep || !rest.holds(sw.state.pose)) rest.open(sw.state.pose, step);
+    else if (step - rest.openedAt >= restSteps) {
       status = 'rest';
       break;
     }
@@ -155,23 +150,43 @@ function bodyList(bodies: ReadonlyMap<BoneName, BodyPose>): BodyPose[] {
   return BODY_BONES.map((n) => bodies.get(n)!);
 }
 
-function posesFinite(poses: ReadonlyMap<BoneName, BodyPose>): boolean {
-  for (const p of poses.values()) {
-    for (const v of p.position) if (!Number.isFinite(v)) return false;
-    for (const v of p.rotation) if (!Number.isFinite(v)) return false;
-  }
-  return true;
-}
+/**
+ * The rest rule (section 3, "fully static for 5 seconds"): the pose of every body when the
+ * window opened, against which each step's pose is compared. Movement is measured from the
+ * window's start, not step by step, so slow creep cannot add up unseen.
+ */
+export class RestWindow {
+  private readonly anchor: Float64Array;
+  openedAt = 0;
+  /** cos(restAngular / 2): |q_a · q_b| below it means the body turned more than restAngular. */
+  private static readonly cosHalfAngle = Math.cos(PHYSICS.restAngular / 2);
 
-/** The rest rule: every body moved less than restLinear and turned less than restAngular. */
-function posesStill(a: ReadonlyMap<BoneName, BodyPose>, b: ReadonlyMap<BoneName, BodyPose>): boolean {
-  for (const [name, pa] of a) {
-    const pb = b.get(name)!;
-    const dx = pa.position[0] - pb.position[0];
-    const dy = pa.position[1] - pb.position[1];
-    const dz = pa.position[2] - pb.position[2];
-    if (dx * dx + dy * dy + dz * dz > PHYSICS.restLinear * PHYSICS.restLinear) return false;
-    if (quatAngleBetween(pa.rotation, pb.rotation) > PHYSICS.restAngular) return false;
+  constructor(pose: Float64Array) {
+    this.anchor = Float64Array.from(pose);
   }
-  return true;
+
+  open(pose: Float64Array, step: number): void {
+    this.anchor.set(pose);
+    this.openedAt = step;
+  }
+
+  /** Every body within restLinear (m) and restAngular (rad) of where it was when the window opened. */
+  holds(pose: Float64Array): boolean {
+    const a = this.anchor;
+    const limit = PHYSICS.restLinear * PHYSICS.restLinear;
+    for (let o = 0; o < pose.length; o += POSE_FLOATS) {
+      const dx = pose[o]! - a[o]!;
+      const dy = pose[o + 1]! - a[o + 1]!;
+      const dz = pose[o + 2]! - a[o + 2]!;
+      if (dx * dx + dy * dy + dz * dz > limit) return false;
+      const dot = pose[o + 3]! * a[o + 3]! + pose[o + 4]! * a[o + 4]! + pose[o + 5]! * a[o + 5]! + pose[o + 6]! * a[o + 6]!;
+      if (Math.abs(dot) < RestWindow.cosHalfAngle) return false;
+    }
+    return true;
+  }
+
+  finite(pose: Float64Array): boolean {
+    for (let i = 0; i < pose.length; i++) if (!Number.isFinite(pose[i]!)) return false;
+    return true;
+  }
 }

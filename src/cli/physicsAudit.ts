@@ -1,0 +1,171 @@
+/**
+ * `npm run physics-audit -- [--genomes N] [--seeds A..B] [--json] [--workers N]`
+ * Measures the physical credibility of the model through the real engine: uniform random
+ * genomes and the final skeletons of the seeds' default runs, their invariants at every step,
+ * standers simulated on for a minute, chest pushes, and the seated start at rest.
+ */
+import { randomGenome } from '../core/genome';
+import type { Genome } from '../core/genome';
+import { Rng } from '../core/rng';
+import { DEFAULT_SETTINGS } from '../core/settings';
+import { burstForSettings, runEvolution } from '../core/run';
+import type { EvaluationInvariants, HoldResult, PushDirection } from '../physics/audit';
+import { PUSH_DIRECTIONS } from '../physics/audit';
+import { createCliEvaluator, defaultWorkerCount } from './nodePool';
+import type { OptionSpec } from './args';
+import { describeOptions, parseArgs, parseCount, parseSeeds, parseWorkers, runMain } from './args';
+import type { AuditTask } from './auditTasks';
+import { runAuditTasks } from './auditTasks';
+
+const EXTRA: OptionSpec[] = [
+  { name: 'genomes', kind: 'value', description: 'uniform random genomes simulated (default 200)' },
+  { name: 'seeds', kind: 'value', description: 'seeds A..B whose default runs give the final skeletons audited (default 1..5)' },
+  { name: 'genome-seed', kind: 'value', description: 'seed of the random genomes (default 1)' },
+  { name: 'hold', kind: 'value', description: 'seconds a stander is simulated on with no new impulse (default 60)' },
+  { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
+  { name: 'workers', kind: 'value', description: 'worker threads (default: the number of cores)' },
+];
+const USAGE = `usage: npm run physics-audit -- [options]\n${describeOptions([], EXTRA)}`;
+
+/** A stander 3 s after its evaluation ended is pushed on the chest; it must still stand 10 s later. */
+const PUSH_IMPULSES = [20, 40] as const;
+const PUSH_SETTLE_SECONDS = 3;
+const PUSH_AFTER_SECONDS = 10;
+/** A stander held for the hold time counts as held when Ψ is still 0 and its feet moved less than this (m). */
+const HELD_FOOT_DRIFT = 0.01;
+
+function quantile(values: readonly number[], q: number): number {
+  if (!values.length) return NaN;
+  const v = [...values].sort((a, b) => a - b);
+  const pos = (v.length - 1) * q;
+  const lo = Math.floor(pos);
+  const hi = Math.ceil(pos);
+  return v[lo]! + (v[hi]! - v[lo]!) * (pos - lo);
+}
+
+const round = (x: number, digits: number) => Number(x.toFixed(digits));
+
+runMain(USAGE, async () => {
+  const args = parseArgs(process.argv.slice(2), [], EXTRA);
+  const genomeCount = parseCount(args.values.get('genomes'), 'genomes', 200, 0, 100000);
+  const seeds = parseSeeds(args.values.get('seeds') ?? '1..5');
+  const genomeSeed = parseCount(args.values.get('genome-seed'), 'genome-seed', 1, 0, 0xffffffff);
+  const holdSeconds = parseCount(args.values.get('hold'), 'hold', 60, 1, 3600);
+  const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
+  const json = args.switches.has('json');
+  const log = (line: string) => {
+    if (!json) console.log(line);
+  };
+  const progress = (what: string, total: number) => (done: number) => {
+    if (!json && process.stderr.isTTY) process.stderr.write(`\r${what}: ${done}/${total}${done === total ? '\n' : ''}`);
+  };
+  const settings = DEFAULT_SETTINGS;
+  const burst = burstForSettings(settings);
+  const common = { burst, propagation: settings.propagation };
+
+  // The seeds' default runs: their last generation's standers.
+  const finalStanders: { seed: number; genome: Genome; best: boolean }[] = [];
+  const finalGenomes: Genome[] = [];
+  if (seeds.length) {
+    const { evaluator, close } = await createCliEvaluator(workers, common);
+    for (const seed of seeds) {
+      const result = await runEvolution({ ...settings, seed }, evaluator);
+      const last = result.genomes[result.genomes.length - 1]!;
+      const record = result.history[result.history.length - 1]!;
+      last.forEach((genome, i) => {
+        finalGenomes.push(genome);
+        if (record.fitness[i] === 0) finalStanders.push({ seed, genome, best: i === record.best - 1 });
+      });
+      log(`seed ${seed}: ${result.solved ? 'solved' : 'not solved'} in ${result.generations} generations, ${record.standing}/${settings.populationSize} standing`);
+    }
+    await close();
+  }
+
+  const rng = new Rng(genomeSeed);
+  const randomGenomes = Array.from({ length: genomeCount }, () => randomGenome(rng, burst));
+  const evaluations = (await runAuditTasks(
+    [...randomGenomes, ...finalGenomes].map((genome): AuditTask => ({ kind: 'evaluate', genome, ...common })),
+    workers,
+    progress('evaluations', randomGenomes.length + finalGenomes.length),
+  )) as EvaluationInvariants[];
+  const random = evaluations.slice(0, randomGenomes.length);
+  const randomStanders = randomGenomes.filter((_, i) => random[i]!.fitness === 0);
+  const standers = [...randomStanders, ...finalStanders.map((s) => s.genome)];
+
+  const holds = (await runAuditTasks(
+    standers.map((genome): AuditTask => ({ kind: 'hold', genome, seconds: holdSeconds, ...common })),
+    workers,
+    progress(`standers held ${holdSeconds} s`, standers.length),
+  )) as HoldResult[];
+  const held = holds.filter((h) => h.standing && h.footDriftM < HELD_FOOT_DRIFT).length;
+
+  // Pushes: the best stander of each seed's last generation (else every random stander).
+  const pushed = finalStanders.filter((s) => s.best).map((s) => s.genome);
+  const pushSet = pushed.length ? pushed : randomStanders;
+  const directions = Object.keys(PUSH_DIRECTIONS) as PushDirection[];
+  const pushTasks: AuditTask[] = [];
+  for (const impulse of PUSH_IMPULSES) {
+    for (const direction of directions) {
+      for (const genome of pushSet) pushTasks.push({ kind: 'push', genome, impulse, direction, settle: PUSH_SETTLE_SECONDS, after: PUSH_AFTER_SECONDS, ...common });
+    }
+  }
+  const pushResults = (await runAuditTasks(pushTasks, workers, progress('pushes', pushTasks.length))) as boolean[];
+  const pushCounts: Record<string, Record<string, number>> = {};
+  let k = 0;
+  for (const impulse of PUSH_IMPULSES) {
+    pushCounts[impulse] = {};
+    for (const direction of directions) {
+      let survived = 0;
+      for (let s = 0; s < pushSet.length; s++) if (pushResults[k++]) survived++;
+      pushCounts[impulse]![direction] = survived;
+    }
+  }
+
+  const [seated] = (await runAuditTasks([{ kind: 'seated', seconds: 60 }], 1)) as { driftM: number; energyGainJ: number }[];
+  const separations = evaluations.map((e) => e.maxJointSeparationM);
+  const hips = random.map((e) => e.peakHipHeightM);
+  const reflexStarted = random.filter((e) => e.reflexStartedAirborne !== null);
+  const figures = {
+    genomes: genomeCount,
+    seeds: seeds.length ? `${seeds[0]}..${seeds[seeds.length - 1]}` : null,
+    standersHeld: held,
+    standers: standers.length,
+    holdSeconds,
+    maxFootDriftM: round(Math.max(0, ...holds.map((h) => h.footDriftM)), 4),
+    maxStandingSoleDepthM: round(Math.max(0, ...holds.filter((h) => h.standing).map((h) => h.soleDepthM)), 4),
+    pushes: Object.fromEntries(
+      PUSH_IMPULSES.map((impulse) => [String(impulse), Object.fromEntries(directions.map((d) => [d, pushSet.length > 0 && pushCounts[impulse]![d] === pushSet.length]))]),
+    ),
+    pushCounts,
+    pushedStanders: pushSet.length,
+    maxEnergyGainJ: round(Math.max(0, ...evaluations.map((e) => e.maxEnergyGainJ)), 1),
+    maxJointSeparationM: round(Math.max(0, ...separations), 4),
+    p90JointSeparationM: round(quantile(separations, 0.9), 4),
+    maxLimitOvershootDeg: round((Math.max(0, ...evaluations.map((e) => e.maxLimitOvershootRad)) * 180) / Math.PI, 2),
+    maxPenetrationM: round(Math.max(0, ...evaluations.map((e) => e.maxPenetrationM)), 4),
+    peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },
+    reflexAirborne: reflexStarted.filter((e) => e.reflexStartedAirborne).length,
+    reflexStarted: reflexStarted.length,
+    randomStanders: randomStanders.length,
+    timeouts: evaluations.filter((e) => e.status !== 'rest').length,
+    seatedDriftM: round(seated!.driftM, 4),
+    seatedEnergyGainJ: round(seated!.energyGainJ, 4),
+  };
+  if (json) {
+    console.log(JSON.stringify(figures));
+    return;
+  }
+  const mm = (m: number) => `${(m * 1000).toFixed(1)} mm`;
+  console.log(`\nphysics audit: ${genomeCount} uniform random genomes (genome seed ${genomeSeed}) and the last generation of seeds ${figures.seeds ?? 'none'}`);
+  console.log(`standers held for ${holdSeconds} s (Ψ = 0 at the end, feet moved < ${mm(HELD_FOOT_DRIFT)}): ${held}/${standers.length}; largest foot drift ${mm(figures.maxFootDriftM)}; deepest standing sole ${mm(figures.maxStandingSoleDepthM)}`);
+  console.log(`chest pushes ${PUSH_SETTLE_SECONDS} s after the evaluation, still standing ${PUSH_AFTER_SECONDS} s later (of ${pushSet.length} standers):`);
+  for (const impulse of PUSH_IMPULSES) console.log(`  ${impulse} N s: ${directions.map((d) => `${d} ${pushCounts[impulse]![d]}/${pushSet.length}`).join(', ')}`);
+  console.log(`largest one-step energy gain after the last impulse: ${figures.maxEnergyGainJ} J`);
+  console.log(`joint separation (each evaluation's largest): largest ${mm(figures.maxJointSeparationM)}, 90th percentile ${mm(figures.p90JointSeparationM)}`);
+  console.log(`largest joint-limit overshoot: ${figures.maxLimitOvershootDeg}°`);
+  console.log(`deepest ground penetration: ${mm(figures.maxPenetrationM)}`);
+  console.log(`peak hip height of random genomes: median ${figures.peakHipHeightM.median} m, 95th percentile ${figures.peakHipHeightM.p95} m, max ${figures.peakHipHeightM.max} m`);
+  console.log(`reflex started with no foot on the ground: ${figures.reflexAirborne} of ${figures.reflexStarted} random genomes whose reflex started`);
+  console.log(`random genomes standing: ${figures.randomStanders}/${genomeCount}; evaluations that never came to rest: ${figures.timeouts}`);
+  console.log(`seated start, 60 s of zero impulses: largest body drift ${mm(figures.seatedDriftM)}, potential energy rise ${figures.seatedEnergyGainJ} J`);
+});

@@ -1,0 +1,209 @@
+/**
+ * The state of a skeleton's bodies, read from the engine once per step into reused buffers (no
+ * objects built per step), and the quantities the muscle model and the rest rule derive from it:
+ * points carried by a body, joint angles, the centre of mass and its velocity.
+ */
+import type RAPIER_NS from '@dimforge/rapier3d-compat';
+import { BODY_BONES, BONES, bodyOrigin, boxCorners } from '../core/skeleton';
+import type { BodyPose, BoneName } from '../core/skeleton';
+
+type RigidBody = RAPIER_NS.RigidBody;
+
+/** Floats per body in {@link BodyState.pose}: position x, y, z, rotation qx, qy, qz, qw. */
+export const POSE_FLOATS = 7;
+/** Floats per body in {@link BodyState.velocity}: linear vx, vy, vz (of the centre of mass), angular wx, wy, wz. */
+export const VELOCITY_FLOATS = 6;
+
+/** Index of a body in BODY_BONES order. */
+export function bodyIndex(name: BoneName): number {
+  const i = BODY_BONES.indexOf(name);
+  if (i < 0) throw new Error(`${name} carries no body`);
+  return i;
+}
+
+export class BodyState {
+  /** BODY_BONES order, POSE_FLOATS per body (m, unit quaternion). */
+  readonly pose = new Float64Array(BODY_BONES.length * POSE_FLOATS);
+  /** BODY_BONES order, VELOCITY_FLOATS per body (m/s, rad/s). */
+  readonly velocity = new Float64Array(BODY_BONES.length * VELOCITY_FLOATS);
+  /** kg, BODY_BONES order. */
+  readonly mass: Float64Array;
+  /** Each body's centre of mass in its own frame (m), 3 per body. */
+  private readonly localCom: Float64Array;
+  readonly totalMass: number;
+  private readonly bodies: readonly RigidBody[];
+  private readonly vector = { x: 0, y: 0, z: 0 };
+  private readonly rotation = { x: 0, y: 0, z: 0, w: 1 };
+
+  /**
+   * The collision shapes' extreme points per body, in the body's frame, as (body, x, y, z, radius)
+   * rows: a capsule's two end centres and a sphere's centre with their radius, a box's corners.
+   */
+  private readonly shapePoints: Float64Array;
+
+  constructor(bodies: readonly RigidBody[]) {
+    this.bodies = bodies;
+    this.mass = Float64Array.from(bodies, (b) => b.mass());
+    this.localCom = new Float64Array(bodies.length * 3);
+    bodies.forEach((b, i) => {
+      const c = b.localCom();
+      this.localCom.set([c.x, c.y, c.z], i * 3);
+    });
+    this.totalMass = this.mass.reduce((a, b) => a + b, 0);
+    const rows: number[] = [];
+    for (const b of BONES) {
+      const i = BODY_BONES.indexOf(b.body);
+      const o = bodyOrigin(b.body);
+      const s = b.shape;
+      const push = (p: readonly number[], radius: number) => rows.push(i, p[0]! - o[0], p[1]! - o[1], p[2]! - o[2], radius);
+      if (s.kind === 'capsule') {
+        push(s.from, s.radius);
+        push(s.to, s.radius);
+      } else if (s.kind === 'sphere') push(s.center, s.radius);
+      else for (const c of boxCorners(s.center, s.halfExtents)) push(c, 0);
+    }
+    this.shapePoints = Float64Array.from(rows);
+    this.read();
+  }
+
+  /** Reads every body's pose and velocity from the engine. */
+  read(): void {
+    const v = this.vector;
+    const r = this.rotation;
+    for (let i = 0; i < this.bodies.length; i++) {
+      const body = this.bodies[i]!;
+      const p = i * POSE_FLOATS;
+      body.translation(v as RAPIER_NS.Vector);
+      this.pose[p] = v.x;
+      this.pose[p + 1] = v.y;
+      this.pose[p + 2] = v.z;
+      body.rotation(r as RAPIER_NS.Rotation);
+      this.pose[p + 3] = r.x;
+      this.pose[p + 4] = r.y;
+      this.pose[p + 5] = r.z;
+      this.pose[p + 6] = r.w;
+      const q = i * VELOCITY_FLOATS;
+      body.linvel(v as RAPIER_NS.Vector);
+      this.velocity[q] = v.x;
+      this.velocity[q + 1] = v.y;
+      this.velocity[q + 2] = v.z;
+      body.angvel(v as RAPIER_NS.Vector);
+      this.velocity[q + 3] = v.x;
+      this.velocity[q + 4] = v.y;
+      this.velocity[q + 5] = v.z;
+    }
+  }
+
+  /** Writes into `out` (from `offset`) the world position of the point (vx, vy, vz) of body i's frame (m). */
+  pointOf(i: number, vx: number, vy: number, vz: number, out: Float64Array, offset = 0): void {
+    const p = this.pose;
+    const o = i * POSE_FLOATS;
+    const qx = p[o + 3]!;
+    const qy = p[o + 4]!;
+    const qz = p[o + 5]!;
+    const qw = p[o + 6]!;
+    // v' = v + w t + q.xyz × t, t = 2 (q.xyz × v)
+    const tx = 2 * (qy * vz - qz * vy);
+    const ty = 2 * (qz * vx - qx * vz);
+    const tz = 2 * (qx * vy - qy * vx);
+    out[offset] = p[o]! + vx + qw * tx + (qy * tz - qz * ty);
+    out[offset + 1] = p[o + 1]! + vy + qw * ty + (qz * tx - qx * tz);
+    out[offset + 2] = p[o + 2]! + vz + qw * tz + (qx * ty - qy * tx);
+  }
+
+  /** Height (m) of the point (vx, vy, vz) of body i's frame. */
+  heightOf(i: number, vx: number, vy: number, vz: number): number {
+    const p = this.pose;
+    const o = i * POSE_FLOATS;
+    const qx = p[o + 3]!;
+    const qy = p[o + 4]!;
+    const qz = p[o + 5]!;
+    const qw = p[o + 6]!;
+    const tx = 2 * (qy * vz - qz * vy);
+    const tz = 2 * (qx * vy - qy * vx);
+    return p[o + 1]! + vy + qw * (2 * (qz * vx - qx * vz)) + (qz * tx - qx * tz);
+  }
+
+  /** Height (m) of the lowest point of every collision shape: below 0 means inside the ground. */
+  lowestPoint(): number {
+    const s = this.shapePoints;
+    let lowest = Infinity;
+    for (let r = 0; r < s.length; r += 5) {
+      const y = this.heightOf(s[r]!, s[r + 1]!, s[r + 2]!, s[r + 3]!) - s[r + 4]!;
+      if (y < lowest) lowest = y;
+    }
+    return lowest;
+  }
+
+  /**
+   * Centre of mass and its velocity: writes x, y, z, vx, vy, vz into `out` (m, m/s).
+   */
+  centreOfMass(out: Float64Array): void {
+    let x = 0;
+    let y = 0;
+    let z = 0;
+    let vx = 0;
+    let vy = 0;
+    let vz = 0;
+    const com = this.scratch;
+    for (let i = 0; i < this.bodies.length; i++) {
+      const m = this.mass[i]!;
+      this.pointOf(i, this.localCom[i * 3]!, this.localCom[i * 3 + 1]!, this.localCom[i * 3 + 2]!, com);
+      x += m * com[0]!;
+      y += m * com[1]!;
+      z += m * com[2]!;
+      const q = i * VELOCITY_FLOATS;
+      vx += m * this.velocity[q]!;
+      vy += m * this.velocity[q + 1]!;
+      vz += m * this.velocity[q + 2]!;
+    }
+    const M = this.totalMass;
+    out[0] = x / M;
+    out[1] = y / M;
+    out[2] = z / M;
+    out[3] = vx / M;
+    out[4] = vy / M;
+    out[5] = vz / M;
+  }
+
+  private readonly scratch = new Float64Array(3);
+
+  /**
+   * Per-axis angles (rad) of the rotation of body `child` relative to body `parent`, as the
+   * engine's joint limits and motors measure them (see jointAxisAngles in src/core/math.ts),
+   * written into `out` from `offset`.
+   */
+  jointAngles(parent: number, child: number, out: Float64Array, offset: number): void {
+    const p = this.pose;
+    const a = parent * POSE_FLOATS + 3;
+    const b = child * POSE_FLOATS + 3;
+    // r = conj(qa) * qb
+    const ax = -p[a]!;
+    const ay = -p[a + 1]!;
+    const az = -p[a + 2]!;
+    const aw = p[a + 3]!;
+    const bx = p[b]!;
+    const by = p[b + 1]!;
+    const bz = p[b + 2]!;
+    const bw = p[b + 3]!;
+    const rx = aw * bx + ax * bw + ay * bz - az * by;
+    const ry = aw * by - ax * bz + ay * bw + az * bx;
+    const rz = aw * bz + ax * by - ay * bx + az * bw;
+    const rw = aw * bw - ax * bx - ay * by - az * bz;
+    const sign = rw < 0 ? -1 : 1;
+    out[offset] = 2 * Math.asin(clampUnit(sign * rx));
+    out[offset + 1] = 2 * Math.asin(clampUnit(sign * ry));
+    out[offset + 2] = 2 * Math.asin(clampUnit(sign * rz));
+  }
+
+  /** Body i's transform as core data (for exports, fitness and the rest of the core). */
+  bodyPose(i: number): BodyPose {
+    const p = this.pose;
+    const o = i * POSE_FLOATS;
+    return { position: [p[o]!, p[o + 1]!, p[o + 2]!], rotation: [p[o + 3]!, p[o + 4]!, p[o + 5]!, p[o + 6]!] };
+  }
+}
+
+function clampUnit(v: number): number {
+  return v < -1 ? -1 : v > 1 ? 1 : v;
+}
