@@ -8,6 +8,7 @@ import { burstForSettings, runEvolution } from '../core/run';
 import type { RunResult } from '../core/run';
 import type { RunSettings } from '../core/settings';
 import { SETTING_SPECS } from '../core/settings';
+import { errorMessage } from '../core/errors';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, parseSeeds, parseWorkers, runMain } from './args';
@@ -59,7 +60,7 @@ runMain(USAGE, async () => {
           try {
             return replaceSpec.parse(replaceRaw) as RunSettings['replace'];
           } catch (e) {
-            throw new UsageError(`--${(e as Error).message}`);
+            throw new UsageError(`--${errorMessage(e)}`);
           }
         })()];
   const strategy = args.values.get('strategy') ?? 'paper';
@@ -98,6 +99,6 @@ runMain(USAGE, async () => {
     }
     console.log(`${strategy === 'compare' ? 'paper: ' : ''}${summarize(results)}`);
     if (strategy === 'compare') console.log(`random search, same evaluations: ${summarize(randomResults)}`);
-    await close();
+    close();
   }
 });

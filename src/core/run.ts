@@ -3,29 +3,26 @@
  * has an evaluator simulate the ones that changed, and tells the fitness back (sections 3-4).
  * The command line runs it with an in-process evaluator, the page with its physics worker.
  */
-import type { GenerationRecord, StrategyState } from './evolution';
-import { EvolutionStrategy } from './evolution';
+import type { EvolutionSettings, GenerationRecord, StrategyState } from './evolution';
+import { EvolutionStrategy, SIGMA_SCHEDULE } from './evolution';
 import type { BurstSettings, Genome } from './genome';
 import { DEFAULT_BURST } from './genome';
 import type { BodyPose } from './skeleton';
 import { BODY_BONES, BONES, boneWorldPoint } from './skeleton';
 import type { RunSettings } from './settings';
-import { Rng } from './rng';
 import type { Vec3 } from './math';
 
 /**
- * Once any skeleton stands, σ is multiplied by this: the search narrows around a found solution,
- * which is fragile (design notes: 1 % noise keeps most perturbed copies standing, 10 % few).
+ * How an evaluation ended: at rest (scored), at the simulated-time cap still moving, or with a
+ * non-finite state (both scored worst).
  */
-export const STANDING_SIGMA_FACTOR = 0.15;
-/** Per generation without a new standing skeleton, σ narrows by this factor, down to the floor. */
-export const STALL_SIGMA_FACTOR = 0.7;
-export const STALL_SIGMA_FLOOR = 0.01;
+export const EVALUATION_STATUSES = ['rest', 'timeout', 'non-finite'] as const;
+export type EvaluationStatus = (typeof EVALUATION_STATUSES)[number];
 
 /** What physics reports for one skeleton. */
 export interface EvaluationOutcome {
   readonly fitness: number;
-  readonly status: 'rest' | 'timeout' | 'non-finite';
+  readonly status: EvaluationStatus;
   /** Simulated seconds until rest. */
   readonly seconds: number;
   /** Final body transforms in BODY_BONES order. */
@@ -50,7 +47,7 @@ export function burstForSettings(settings: RunSettings, base: BurstSettings = DE
 
 export interface FinalSkeleton {
   readonly fitness: number;
-  readonly status: EvaluationOutcome['status'];
+  readonly status: EvaluationStatus;
   /** Every bone's reported point (its centre), world frame, metres, y up. */
   readonly bones: Record<string, Vec3>;
 }
@@ -122,20 +119,15 @@ function sameGenome(a: Genome, b: Genome): boolean {
 export async function runEvolution(settings: RunSettings, evaluator: Evaluator, options: RunOptions = {}): Promise<RunResult> {
   const burst = burstForSettings(settings, options.burst);
   const saved = options.resume;
-  const strategy = new EvolutionStrategy(
-    {
-      populationSize: settings.populationSize,
-      sigma: settings.sigma,
-      standingSigmaFactor: STANDING_SIGMA_FACTOR,
-      stallSigmaFactor: STALL_SIGMA_FACTOR,
-      stallSigmaFloor: STALL_SIGMA_FLOOR,
-      replace: settings.replace,
-      strategy: settings.strategy,
-      burst,
-    },
-    new Rng(settings.seed),
-    saved?.checkpoint.strategy,
-  );
+  const evolution: EvolutionSettings = {
+    populationSize: settings.populationSize,
+    sigma: settings.sigma,
+    schedule: SIGMA_SCHEDULE,
+    replace: settings.replace,
+    strategy: settings.strategy,
+    burst,
+  };
+  const strategy = saved ? EvolutionStrategy.fromState(evolution, saved.checkpoint.strategy) : EvolutionStrategy.create(evolution, settings.seed);
   const history: GenerationRecord[] = saved ? [...saved.history] : [];
   const genomesLog: Genome[][] = saved ? [...saved.genomes] : [];
   let outcomes: (EvaluationOutcome | null)[] = saved ? [...saved.checkpoint.outcomes] : new Array(settings.populationSize).fill(null);
