@@ -19,7 +19,7 @@ import { runAuditTasks } from './auditTasks';
 
 const EXTRA: OptionSpec[] = [
   { name: 'genomes', kind: 'value', description: 'uniform random genomes simulated (default 200)' },
-  { name: 'seeds', kind: 'value', description: 'seeds A..B whose default runs give the final skeletons audited (default 1..5)' },
+  { name: 'seeds', kind: 'value', description: 'seeds A..B whose default runs give the final skeletons audited, or "none" (default 1..5)' },
   { name: 'genome-seed', kind: 'value', description: 'seed of the random genomes (default 1)' },
   { name: 'hold', kind: 'value', description: 'seconds a stander is simulated on with no new impulse (default 60)' },
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
@@ -48,7 +48,8 @@ const round = (x: number, digits: number) => Number(x.toFixed(digits));
 runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), [], EXTRA);
   const genomeCount = parseCount(args.values.get('genomes'), 'genomes', 200, 0, 100000);
-  const seeds = parseSeeds(args.values.get('seeds') ?? '1..5');
+  const seedsRaw = args.values.get('seeds') ?? '1..5';
+  const seeds = seedsRaw === 'none' ? [] : parseSeeds(seedsRaw);
   const genomeSeed = parseCount(args.values.get('genome-seed'), 'genome-seed', 1, 0, 0xffffffff);
   const holdSeconds = parseCount(args.values.get('hold'), 'hold', 60, 1, 3600);
   const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());

@@ -14,7 +14,8 @@ export const PHYSICS = {
   solver: {
     airborneClearance: 0.05,
     airborne: { iterations: 8, pgsIterations: 2 },
-    contact: { iterations: 16, pgsIterations: 16 },
+    contact: { iterations: 16, pgsIterations: 8 },
+    balancing: { iterations: 16, pgsIterations: 16 },
   },
   /**
    * Rapier's normalised contact prediction distance (its default is 0.02): contacts are created
@@ -63,7 +64,7 @@ export const PHYSICS = {
    * of the hips sideways (the legs tilt as a parallelogram under a level pelvis) and of the hips
    * forward (hip strategy).
    */
-  balance: { velocityLead: 0.4, ankleSagittal: 4, ankleLateral: 4, hipLateral: 4, hipSagittal: 0 },
+  balance: { velocityLead: 0.4, ankleSagittal: 5, ankleLateral: 4, hipLateral: 4, hipSagittal: -2 },
   /** Once the reflex has started, a hip centre below this height (m) means fallen: it ends. */
   fallenHipHeight: 0.25,
   /** Tone damping as a fraction of its stiffness (s). */

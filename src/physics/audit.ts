@@ -13,7 +13,7 @@ import { burstSchedule } from '../core/genome';
 import type { Propagation } from '../core/settings';
 import { PHYSICS } from '../core/physicsModel';
 import type { BodyPose, BoneName } from '../core/skeleton';
-import { ARTICULATED_JOINTS, BODY_BONES, bodyOrigin, boneWorldPoint, lowestPoint, transformPoint } from '../core/skeleton';
+import { ARTICULATED_JOINTS, BODY_BONES, bodyOrigin, boneWorldPoint, transformPoint } from '../core/skeleton';
 import { fitness, fitnessPoints } from '../core/fitness';
 import { distance, jointAxisAngles, quatConjugate, quatMultiply } from '../core/math';
 
@@ -113,6 +113,8 @@ export function auditEvaluation(
   let maxPenetrationM = 0;
   let peakHipHeightM = 0;
   let reflexStartedAirborne: boolean | null = null;
+  // The muscle model decides a step from the state after the one before: so does this check.
+  let footNearBefore = feetNearGround(start.bodies);
   const result = evaluateGenome(rapier, start, genome, {
     ...options,
     observer: (step, sw) => {
@@ -123,9 +125,10 @@ export function auditEvaluation(
       previousEnergy = energy;
       maxJointSeparationM = Math.max(maxJointSeparationM, largestJointSeparation(bodies));
       maxLimitOvershootRad = Math.max(maxLimitOvershootRad, largestLimitOvershoot(bodies));
-      maxPenetrationM = Math.max(maxPenetrationM, -lowestPoint(bodies));
+      maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
       peakHipHeightM = Math.max(peakHipHeightM, fitnessPoints(bodies).hipCenter[1]);
-      if (reflexStartedAirborne === null && sw.musclePhase !== 'brace') reflexStartedAirborne = !feetNearGround(bodies);
+      if (reflexStartedAirborne === null && sw.musclePhase !== 'brace') reflexStartedAirborne = !footNearBefore;
+      footNearBefore = feetNearGround(bodies);
     },
     atEnd,
   });

@@ -186,10 +186,21 @@ export class SkeletonWorld {
   /** Advances one fixed step: the muscle model, the solver's precision, the engine, the new state. */
   step(): void {
     this.muscles.update();
-    this.setPrecision(this.state.lowestPoint() > PHYSICS.solver.airborneClearance ? PHYSICS.solver.airborne : PHYSICS.solver.contact);
+    this.setPrecision(this.solverPrecision());
     this.world.step();
     this.state.read();
     this.stepCount++;
+  }
+
+  /**
+   * In flight the joints need few iterations; on the ground the contacts need more; balancing
+   * on the feet needs the most, or the feet creep (README "Solver").
+   */
+  private solverPrecision(): SolverPrecision {
+    const solver = PHYSICS.solver;
+    if (this.state.lowestPoint() > solver.airborneClearance) return solver.airborne;
+    const phase = this.muscles.phase;
+    return phase === 'rise' || phase === 'stand' ? solver.balancing : solver.contact;
   }
 
   private setPrecision(p: SolverPrecision): void {
