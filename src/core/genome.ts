@@ -42,17 +42,17 @@ export function genomeLength(burst: BurstSettings): number {
  * to 1100 N for a second, about 1.6 times the body's weight.
  */
 export const IMPULSE_INTERVALS: Readonly<Partial<Record<BoneName, readonly [number, number]>>> = {
-  'Spine1': [6.25, 11.75],
-  'Spine2': [27.5, 51.7],
-  'Spine3': [11.25, 21.15],
-  'L-Clavicle': [0.375, 0.705],
-  'R-Clavicle': [0.375, 0.705],
-  'L-UpperArm': [0.25, 0.47],
-  'R-UpperArm': [0.25, 0.47],
-  'L-LowerArm': [0.175, 0.329],
-  'R-LowerArm': [0.175, 0.329],
-  'L-Hand': [0.075, 0.141],
-  'R-Hand': [0.075, 0.141],
+  'Spine1': [6, 11.5],
+  'Spine2': [26.5, 50.5],
+  'Spine3': [11, 20.5],
+  'L-Clavicle': [0.35, 0.7],
+  'R-Clavicle': [0.35, 0.7],
+  'L-UpperArm': [0.25, 0.45],
+  'R-UpperArm': [0.25, 0.45],
+  'L-LowerArm': [0.17, 0.32],
+  'R-LowerArm': [0.17, 0.32],
+  'L-Hand': [0.07, 0.14],
+  'R-Hand': [0.07, 0.14],
 };
 
 /** [α_j, β_j] (N s) for one impulse of a bone's burst, scaled by burst.impulseScale. */

@@ -14,7 +14,7 @@ export const PHYSICS = {
   solver: {
     airborneClearance: 0.05,
     airborne: { iterations: 8, pgsIterations: 2 },
-    contact: { iterations: 16, pgsIterations: 8 },
+    contact: { iterations: 16, pgsIterations: 16 },
     balancing: { iterations: 16, pgsIterations: 16 },
   },
   /**

@@ -12,10 +12,11 @@
  * - rise: with both feet flat, the tone targets blend from the squat to the standing pose, with
  *   the balance reflex (ankle and hip strategies, sagittal and lateral) on top.
  * - stand: the rise is complete; tone holds the standing pose and balance goes on.
- * - relaxed: the body fell after the reflex started; the muscles let go and only the joints'
- *   passive resistance is left.
+ * - fallen: the body fell after the reflex started; it gives up rising and braces the pose it
+ *   lies in, as in the brace.
  * Every torque is capped by the joint's strength in the direction it acts (flexion, extension,
- * ...; JOINT_STRENGTH in src/core/skeleton.ts).
+ * ...; JOINT_STRENGTH in src/core/skeleton.ts) plus its passive friction (PASSIVE_FRICTION): a
+ * joint's own resistance is a few N m, as in people, and what holds a pose is the muscles.
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { PHYSICS } from '../core/physicsModel';
@@ -26,7 +27,7 @@ import { sub } from '../core/math';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
 
-export type MusclePhase = 'brace' | 'tuck' | 'rise' | 'stand' | 'relaxed';
+export type MusclePhase = 'brace' | 'tuck' | 'rise' | 'stand' | 'fallen';
 
 /** RawJointAxis.AngX, AngY, AngZ. */
 const ANG_AXES = [3, 4, 5] as const;
@@ -160,8 +161,8 @@ export class MuscleModel {
       case 'rise':
       case 'stand':
         if (hip < PHYSICS.fallenHipHeight) {
-          // A fallen body gives up: the muscles let go and the joints' passive resistance is left.
-          this.enter('relaxed');
+          // A fallen body gives up rising and braces the pose it fell in.
+          this.enter('fallen');
           this.resetAnchors();
           break;
         }
@@ -178,10 +179,10 @@ export class MuscleModel {
           if (this.riseProgress === 1) this.enter('stand');
         }
         break;
-      case 'relaxed':
+      case 'fallen':
         break;
     }
-    if (this.mode === 'brace' || this.mode === 'relaxed') this.hold();
+    if (this.mode === 'brace' || this.mode === 'fallen') this.hold();
     else this.drive();
     this.step++;
   }
@@ -200,12 +201,15 @@ export class MuscleModel {
     for (let a = 0; a < this.anchor.length; a++) this.anchor[a] = this.angles[this.angleIndex[a]!]!;
   }
 
-  /** Brace or relaxed: the stiction spring of every axis, capped by the hold or by passive friction. */
+  /**
+   * Brace (and fallen): the stiction spring of every axis, capped by braceFraction of the joint's
+   * strength plus its passive friction.
+   */
   private hold(): void {
-    const fraction = this.mode === 'brace' ? PHYSICS.braceFraction : 0;
+    const fraction = PHYSICS.braceFraction;
     for (let a = 0; a < this.anchor.length; a++) {
-      const negative = fraction > 0 ? fraction * this.capNegative[a]! : this.passive[a]!;
-      const positive = fraction > 0 ? fraction * this.capPositive[a]! : this.passive[a]!;
+      const negative = fraction * this.capNegative[a]! + this.passive[a]!;
+      const positive = fraction * this.capPositive[a]! + this.passive[a]!;
       const k = (PHYSICS.holdStiffnessPerNm * (negative + positive)) / 2;
       const angle = this.angles[this.angleIndex[a]!]!;
       // The anchor follows once the joint has slipped further than the hold can pull it back.
@@ -245,7 +249,7 @@ export class MuscleModel {
           break;
       }
       const k = this.stiffness[a]!;
-      this.motor(a, target, k, k * PHYSICS.toneDampingRatio, this.capNegative[a]!, this.capPositive[a]!);
+      this.motor(a, target, k, k * PHYSICS.toneDampingRatio, this.capNegative[a]! + this.passive[a]!, this.capPositive[a]! + this.passive[a]!);
     }
   }
 
