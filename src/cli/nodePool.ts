@@ -67,11 +67,14 @@ export function createNodePool(size: number, setup: PoolSetup): EvaluatorPool {
   return pool;
 }
 
+/** What the command line simulates with: evaluations, physics-audit probes and a step count. */
+export type CliEvaluator = Evaluator & Pick<EvaluatorPool, 'probe' | 'steps'>;
+
 /** The evaluator the CLI uses: in-process for one worker, a pool otherwise. */
 export async function createCliEvaluator(
   workers: number,
   setup: PoolSetup,
-): Promise<{ evaluator: Evaluator & { steps: number }; close: () => void }> {
+): Promise<{ evaluator: CliEvaluator; close: () => void }> {
   if (workers <= 1) {
     const evaluator = await InProcessEvaluator.create(setup.burst, setup.propagation);
     return { evaluator, close: () => {} };

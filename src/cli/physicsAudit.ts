@@ -4,18 +4,16 @@
  * genomes and the final skeletons of the seeds' default runs, their invariants at every step,
  * standers simulated on for a minute, chest pushes, and the seated start at rest.
  */
-import { randomGenome } from '../core/genome';
+import { geneBounds, genesPerBone, randomGenome, zeroGenome } from '../core/genome';
 import type { Genome } from '../core/genome';
 import { Rng } from '../core/rng';
 import { DEFAULT_SETTINGS } from '../core/settings';
 import { burstForSettings, runEvolution } from '../core/run';
-import type { EvaluationInvariants, HoldResult, PushDirection } from '../physics/audit';
+import type { HoldReport, InvariantsReport, Probe, PushDirection, PushReport, SeatedReport } from '../physics/audit';
 import { PUSH_DIRECTIONS } from '../physics/audit';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
 import { describeOptions, parseArgs, parseCount, parseSeeds, parseWorkers, runMain } from './args';
-import type { AuditTask } from './auditTasks';
-import { runAuditTasks } from './auditTasks';
 
 const EXTRA: OptionSpec[] = [
   { name: 'genomes', kind: 'value', description: 'uniform random genomes simulated (default 200)' },
@@ -33,6 +31,8 @@ const PUSH_SETTLE_SECONDS = 3;
 const PUSH_AFTER_SECONDS = 10;
 /** A stander held for the hold time counts as held when Ψ is still 0 and its feet moved less than this (m). */
 const HELD_FOOT_DRIFT = 0.01;
+/** The seated start with no impulse is watched this long (s). */
+const SEATED_SECONDS = 60;
 
 function quantile(values: readonly number[], q: number): number {
   if (!values.length) return NaN;
@@ -64,65 +64,68 @@ runMain(USAGE, async () => {
   const burst = burstForSettings(settings);
   const common = { burst, propagation: settings.propagation };
 
+  const { evaluator, close } = await createCliEvaluator(workers, common);
+  const probe = async <R>(what: string, genomes: readonly Genome[], make: (genome: Genome) => Probe): Promise<R[]> => {
+    const reports: R[] = [];
+    // In chunks, to show progress on a terminal.
+    const chunk = Math.max(1, workers * 8);
+    for (let k = 0; k < genomes.length; k += chunk) {
+      const part = genomes.slice(k, k + chunk);
+      reports.push(...((await evaluator.probe(part.map((genome) => ({ genome, probe: make(genome) })))) as R[]));
+      progress(what, genomes.length)(reports.length);
+    }
+    return reports;
+  };
+
   // The seeds' default runs: their last generation's standers.
   const finalStanders: { seed: number; genome: Genome; best: boolean }[] = [];
   const finalGenomes: Genome[] = [];
-  if (seeds.length) {
-    const { evaluator, close } = await createCliEvaluator(workers, common);
-    for (const seed of seeds) {
-      const result = await runEvolution({ ...settings, seed }, evaluator);
-      const last = result.genomes[result.genomes.length - 1]!;
-      const record = result.history[result.history.length - 1]!;
-      last.forEach((genome, i) => {
-        finalGenomes.push(genome);
-        if (record.fitness[i] === 0) finalStanders.push({ seed, genome, best: i === record.best - 1 });
-      });
-      log(`seed ${seed}: ${result.solved ? 'solved' : 'not solved'} in ${result.generations} generations, ${record.standing}/${settings.populationSize} standing`);
-    }
-    await close();
+  for (const seed of seeds) {
+    const result = await runEvolution({ ...settings, seed }, evaluator);
+    const last = result.genomes[result.genomes.length - 1]!;
+    const record = result.history[result.history.length - 1]!;
+    last.forEach((genome, i) => {
+      finalGenomes.push(genome);
+      if (record.fitness[i] === 0) finalStanders.push({ seed, genome, best: i === record.best - 1 });
+    });
+    log(`seed ${seed}: ${result.solved ? 'solved' : 'not solved'} in ${result.generations} generations, ${record.standing}/${settings.populationSize} standing`);
   }
 
   const rng = new Rng(genomeSeed);
   const randomGenomes = Array.from({ length: genomeCount }, () => randomGenome(rng, burst));
-  const evaluations = (await runAuditTasks(
-    [...randomGenomes, ...finalGenomes].map((genome): AuditTask => ({ kind: 'evaluate', genome, ...common })),
-    workers,
-    progress('evaluations', randomGenomes.length + finalGenomes.length),
-  )) as EvaluationInvariants[];
+  // The strongest burst the intervals allow: every impulse at β_j, every burst at τ = 0.
+  const { max } = geneBounds(burst);
+  const strongest = max.map((v, i) => (i % genesPerBone(burst) === 0 ? 0 : v));
+  const evaluations = await probe<InvariantsReport>('evaluations', [...randomGenomes, ...finalGenomes, strongest], () => ({ kind: 'invariants' }));
+  const strongestReport = evaluations.pop()!;
   const random = evaluations.slice(0, randomGenomes.length);
   const randomStanders = randomGenomes.filter((_, i) => random[i]!.fitness === 0);
   const standers = [...randomStanders, ...finalStanders.map((s) => s.genome)];
 
-  const holds = (await runAuditTasks(
-    standers.map((genome): AuditTask => ({ kind: 'hold', genome, seconds: holdSeconds, ...common })),
-    workers,
-    progress(`standers held ${holdSeconds} s`, standers.length),
-  )) as HoldResult[];
-  const held = holds.filter((h) => h.standing && h.footDriftM < HELD_FOOT_DRIFT).length;
+  const holds = await probe<HoldReport>(`standers held ${holdSeconds} s`, standers, () => ({ kind: 'hold', seconds: holdSeconds }));
+  const held = holds.filter((h) => h.fitness === 0 && h.footDriftM < HELD_FOOT_DRIFT).length;
 
   // Pushes: the best stander of each seed's last generation (else every random stander).
   const pushed = finalStanders.filter((s) => s.best).map((s) => s.genome);
   const pushSet = pushed.length ? pushed : randomStanders;
   const directions = Object.keys(PUSH_DIRECTIONS) as PushDirection[];
-  const pushTasks: AuditTask[] = [];
-  for (const impulse of PUSH_IMPULSES) {
-    for (const direction of directions) {
-      for (const genome of pushSet) pushTasks.push({ kind: 'push', genome, impulse, direction, settle: PUSH_SETTLE_SECONDS, after: PUSH_AFTER_SECONDS, ...common });
-    }
-  }
-  const pushResults = (await runAuditTasks(pushTasks, workers, progress('pushes', pushTasks.length))) as boolean[];
   const pushCounts: Record<string, Record<string, number>> = {};
-  let k = 0;
   for (const impulse of PUSH_IMPULSES) {
     pushCounts[impulse] = {};
     for (const direction of directions) {
-      let survived = 0;
-      for (let s = 0; s < pushSet.length; s++) if (pushResults[k++]) survived++;
-      pushCounts[impulse]![direction] = survived;
+      const reports = await probe<PushReport>(`pushes of ${impulse} N s ${direction}`, pushSet, () => ({
+        kind: 'push',
+        impulse,
+        direction,
+        settle: PUSH_SETTLE_SECONDS,
+        after: PUSH_AFTER_SECONDS,
+      }));
+      pushCounts[impulse]![direction] = reports.filter((r) => r.fitness === 0).length;
     }
   }
 
-  const [seated] = (await runAuditTasks([{ kind: 'seated', seconds: 60 }], 1)) as { driftM: number; energyGainJ: number }[];
+  const [seated] = await probe<SeatedReport>('seated start', [zeroGenome(burst)], () => ({ kind: 'seated', seconds: SEATED_SECONDS }));
+  close();
   const separations = evaluations.map((e) => e.maxJointSeparationM);
   const hips = random.map((e) => e.peakHipHeightM);
   const reflexStarted = random.filter((e) => e.reflexStartedAirborne !== null);
@@ -133,7 +136,7 @@ runMain(USAGE, async () => {
     standers: standers.length,
     holdSeconds,
     maxFootDriftM: round(Math.max(0, ...holds.map((h) => h.footDriftM)), 4),
-    maxStandingSoleDepthM: round(Math.max(0, ...holds.filter((h) => h.standing).map((h) => h.soleDepthM)), 4),
+    maxStandingSoleDepthM: round(Math.max(0, ...holds.filter((h) => h.fitness === 0).map((h) => h.soleDepthM)), 4),
     pushes: Object.fromEntries(
       PUSH_IMPULSES.map((impulse) => [String(impulse), Object.fromEntries(directions.map((d) => [d, pushSet.length > 0 && pushCounts[impulse]![d] === pushSet.length]))]),
     ),
@@ -145,6 +148,7 @@ runMain(USAGE, async () => {
     maxLimitOvershootDeg: round((Math.max(0, ...evaluations.map((e) => e.maxLimitOvershootRad)) * 180) / Math.PI, 2),
     maxPenetrationM: round(Math.max(0, ...evaluations.map((e) => e.maxPenetrationM)), 4),
     peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },
+    strongestBurstHipHeightM: round(strongestReport.peakHipHeightM, 3),
     reflexAirborne: reflexStarted.filter((e) => e.reflexStartedAirborne).length,
     reflexStarted: reflexStarted.length,
     randomStanders: randomStanders.length,
@@ -165,7 +169,7 @@ runMain(USAGE, async () => {
   console.log(`joint separation (each evaluation's largest): largest ${mm(figures.maxJointSeparationM)}, 90th percentile ${mm(figures.p90JointSeparationM)}`);
   console.log(`largest joint-limit overshoot: ${figures.maxLimitOvershootDeg}°`);
   console.log(`deepest ground penetration: ${mm(figures.maxPenetrationM)}`);
-  console.log(`peak hip height of random genomes: median ${figures.peakHipHeightM.median} m, 95th percentile ${figures.peakHipHeightM.p95} m, max ${figures.peakHipHeightM.max} m`);
+  console.log(`peak hip height of random genomes: median ${figures.peakHipHeightM.median} m, 95th percentile ${figures.peakHipHeightM.p95} m, max ${figures.peakHipHeightM.max} m; every impulse at its upper bound: ${figures.strongestBurstHipHeightM} m`);
   console.log(`reflex started with no foot on the ground: ${figures.reflexAirborne} of ${figures.reflexStarted} random genomes whose reflex started`);
   console.log(`random genomes standing: ${figures.randomStanders}/${genomeCount}; evaluations that never came to rest: ${figures.timeouts}`);
   console.log(`seated start, 60 s of zero impulses: largest body drift ${mm(figures.seatedDriftM)}, potential energy rise ${figures.seatedEnergyGainJ} J`);

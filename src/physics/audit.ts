@@ -1,19 +1,21 @@
 /**
  * Physical invariants of an evaluation, measured through the real engine (`npm run
  * physics-audit`): mechanical energy per step, joint separation, joint-limit overshoot, ground
- * penetration and hip height; and the long-horizon checks a stander must survive (a minute of
- * simulation with no new impulse, chest pushes) and the seated start at rest.
+ * penetration and hip height; and the long-horizon checks a stander must survive (simulated on
+ * with no new impulse, chest pushes) and the seated start at rest. Each check is a probe: an
+ * evaluation of a genome, exactly as the evolution runs it, with something measured during it or
+ * done after it; probes run in the evaluator pool like any evaluation.
  */
 import type { Rapier } from './rapier';
-import type { StartState } from './evaluate';
+import type { EvaluationResult, StartState } from './evaluate';
 import { evaluateGenome } from './evaluate';
 import { SkeletonWorld } from './skeletonWorld';
 import type { BurstSettings, Genome } from '../core/genome';
-import { burstSchedule } from '../core/genome';
+import { burstSchedule, zeroGenome } from '../core/genome';
 import type { Propagation } from '../core/settings';
 import { PHYSICS } from '../core/physicsModel';
 import type { BodyPose, BoneName } from '../core/skeleton';
-import { ARTICULATED_JOINTS, BODY_BONES, bodyOrigin, boneWorldPoint, transformPoint } from '../core/skeleton';
+import { ARTICULATED_JOINTS, BODY_BONES, bodyOrigin, transformPoint } from '../core/skeleton';
 import { fitness, fitnessPoints } from '../core/fitness';
 import { distance, jointAxisAngles, quatConjugate, quatMultiply } from '../core/math';
 
@@ -33,13 +35,6 @@ export function mechanicalEnergy(sw: SkeletonWorld): number {
     const com = body.worldCom();
     energy += 0.5 * m * (v.x * v.x + v.y * v.y + v.z * v.z) + 0.5 * (w.x * iw[0]! + w.y * iw[1]! + w.z * iw[2]!) - m * PHYSICS.gravity * com.y;
   }
-  return energy;
-}
-
-/** Potential energy (J) of the bodies, from y = 0. */
-export function potentialEnergy(sw: SkeletonWorld): number {
-  let energy = 0;
-  for (const body of sw.bodies.values()) energy -= body.mass() * PHYSICS.gravity * body.worldCom().y;
   return energy;
 }
 
@@ -70,11 +65,30 @@ export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>): 
   return worst;
 }
 
+export const PUSH_DIRECTIONS = {
+  forward: [0, 0, 1],
+  backward: [0, 0, -1],
+  left: [1, 0, 0],
+  right: [-1, 0, 0],
+} as const;
+export type PushDirection = keyof typeof PUSH_DIRECTIONS;
+
+/** What a probe measures or does around an evaluation. */
+export type Probe =
+  /** The invariants at every step of the evaluation. */
+  | { readonly kind: 'invariants' }
+  /** After the evaluation, simulate on for `seconds` with no new impulse. */
+  | { readonly kind: 'hold'; readonly seconds: number }
+  /** After the evaluation, wait `settle` s, push the chest with `impulse` N s, look `after` s later. */
+  | { readonly kind: 'push'; readonly impulse: number; readonly direction: PushDirection; readonly settle: number; readonly after: number }
+  /** The seated start itself, no impulse at all, for `seconds` (the genome is not used). */
+  | { readonly kind: 'seated'; readonly seconds: number };
+
 /** What one evaluation did to the physical invariants. */
-export interface EvaluationInvariants {
+export interface InvariantsReport {
+  readonly kind: 'invariants';
   readonly fitness: number;
   readonly status: string;
-  readonly seconds: number;
   /** Largest one-step gain of mechanical energy after the last impulse (J). */
   readonly maxEnergyGainJ: number;
   readonly maxJointSeparationM: number;
@@ -83,11 +97,40 @@ export interface EvaluationInvariants {
   readonly maxPenetrationM: number;
   /** Highest centre of the two hip bones (m). */
   readonly peakHipHeightM: number;
-  /** Whether the get-up reflex started while no sole corner was near the ground (null: it never started). */
+  /** Whether the get-up reflex started with no sole near the ground (null: it never started). */
   readonly reflexStartedAirborne: boolean | null;
 }
 
-export interface AuditOptions {
+/** A stander simulated on with no new impulse. */
+export interface HoldReport {
+  readonly kind: 'hold';
+  /** Ψ at the end of the evaluation and at the end of the hold. */
+  readonly fitnessBefore: number;
+  readonly fitness: number;
+  /** Largest displacement of either foot over the hold (m). */
+  readonly footDriftM: number;
+  /** Deepest sole corner below the ground at the end of the hold (m, positive = inside). */
+  readonly soleDepthM: number;
+}
+
+export interface PushReport {
+  readonly kind: 'push';
+  readonly fitnessBefore: number;
+  /** Ψ `after` s after the push. */
+  readonly fitness: number;
+}
+
+export interface SeatedReport {
+  readonly kind: 'seated';
+  /** Largest displacement of any body from the settled seated start (m). */
+  readonly driftM: number;
+  /** Largest rise of the potential energy above the start's (J). */
+  readonly energyGainJ: number;
+}
+
+export type ProbeReport = InvariantsReport | HoldReport | PushReport | SeatedReport;
+
+export interface ProbeOptions {
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
 }
@@ -96,14 +139,68 @@ function feetNearGround(bodies: ReadonlyMap<BoneName, BodyPose>): boolean {
   return fitnessPoints(bodies).feet.some((p) => p[1] < PHYSICS.footContactHeight);
 }
 
-/** Evaluates a genome as the evolution does, measuring the invariants at every step. */
-export function auditEvaluation(
+function stepFor(sw: SkeletonWorld, seconds: number, each?: () => void): void {
+  const steps = Math.round(seconds / PHYSICS.dt);
+  for (let i = 0; i < steps; i++) {
+    sw.step();
+    each?.();
+  }
+}
+
+/** Evaluates a genome as the evolution does and runs the probe on it. */
+export function runProbe(
   rapier: Rapier,
   start: StartState,
   genome: Genome,
-  options: AuditOptions,
-  atEnd?: (sw: SkeletonWorld) => void,
-): EvaluationInvariants {
+  options: ProbeOptions,
+  probe: Probe,
+): { readonly result: EvaluationResult; readonly report: ProbeReport } {
+  switch (probe.kind) {
+    case 'invariants':
+      return invariants(rapier, start, genome, options);
+    case 'hold': {
+      let report: HoldReport | null = null;
+      const result = evaluateGenome(rapier, start, genome, {
+        ...options,
+        atEnd: (sw) => {
+          const fitnessBefore = fitness(sw.readPose(), start.boxes).total;
+          const feet = (['L-Foot', 'R-Foot'] as const).map((n) => sw.bodyPose(n).position);
+          let footDriftM = 0;
+          stepFor(sw, probe.seconds, () => {
+            feet.forEach((p, k) => (footDriftM = Math.max(footDriftM, distance(p, sw.bodyPose(k ? 'R-Foot' : 'L-Foot').position))));
+          });
+          const pose = sw.readPose();
+          const soleDepthM = -Math.min(...fitnessPoints(pose).feet.map((p) => p[1]));
+          report = { kind: 'hold', fitnessBefore, fitness: fitness(pose, start.boxes).total, footDriftM, soleDepthM };
+        },
+      });
+      return { result, report: report! };
+    }
+    case 'push': {
+      let report: PushReport | null = null;
+      const result = evaluateGenome(rapier, start, genome, {
+        ...options,
+        atEnd: (sw) => {
+          const fitnessBefore = fitness(sw.readPose(), start.boxes).total;
+          stepFor(sw, probe.settle);
+          const d = PUSH_DIRECTIONS[probe.direction];
+          sw.applyImpulse('Spine3', d[0] * probe.impulse, d[1] * probe.impulse, d[2] * probe.impulse);
+          stepFor(sw, probe.after);
+          report = { kind: 'push', fitnessBefore, fitness: fitness(sw.readPose(), start.boxes).total };
+        },
+      });
+      return { result, report: report! };
+    }
+    case 'seated':
+      return seated(rapier, start, options, probe.seconds);
+    default: {
+      const never: never = probe;
+      throw new Error(`unknown probe ${JSON.stringify(never)}`);
+    }
+  }
+}
+
+function invariants(rapier: Rapier, start: StartState, genome: Genome, options: ProbeOptions) {
   const schedule = burstSchedule(genome, options.burst);
   const lastImpulseStep = schedule.length ? Math.round(schedule[schedule.length - 1]!.time / PHYSICS.dt) : 0;
   let previousEnergy: number | null = null;
@@ -126,16 +223,15 @@ export function auditEvaluation(
       maxJointSeparationM = Math.max(maxJointSeparationM, largestJointSeparation(bodies));
       maxLimitOvershootRad = Math.max(maxLimitOvershootRad, largestLimitOvershoot(bodies));
       maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
-      peakHipHeightM = Math.max(peakHipHeightM, fitnessPoints(bodies).hipCenter[1]);
+      peakHipHeightM = Math.max(peakHipHeightM, sw.hipCenterHeight());
       if (reflexStartedAirborne === null && sw.musclePhase !== 'brace') reflexStartedAirborne = !footNearBefore;
       footNearBefore = feetNearGround(bodies);
     },
-    atEnd,
   });
-  return {
+  const report: InvariantsReport = {
+    kind: 'invariants',
     fitness: result.fitness,
     status: result.status,
-    seconds: result.seconds,
     maxEnergyGainJ,
     maxJointSeparationM,
     maxLimitOvershootRad,
@@ -143,105 +239,29 @@ export function auditEvaluation(
     peakHipHeightM,
     reflexStartedAirborne,
   };
+  return { result, report };
 }
-
-function feetPositions(sw: SkeletonWorld): [number, number, number][] {
-  return (['L-Foot', 'R-Foot'] as const).map((n) => sw.bodyPose(n).position as [number, number, number]);
-}
-
-/** A stander simulated on with no new impulse. */
-export interface HoldResult {
-  readonly fitness: number;
-  /** Ψ = 0 at the end of the hold. */
-  readonly standing: boolean;
-  /** Largest displacement of either foot over the hold (m). */
-  readonly footDriftM: number;
-  /** Deepest point of the soles below the ground at the end of the hold (m, positive = inside). */
-  readonly soleDepthM: number;
-}
-
-function stepFor(sw: SkeletonWorld, seconds: number, each?: () => void): void {
-  const steps = Math.round(seconds / PHYSICS.dt);
-  for (let i = 0; i < steps; i++) {
-    sw.step();
-    each?.();
-  }
-}
-
-/** Evaluates a genome, then simulates on for `seconds` with no new impulse. */
-export function holdAfterEvaluation(rapier: Rapier, start: StartState, genome: Genome, options: AuditOptions, seconds: number): HoldResult {
-  let held: HoldResult | null = null;
-  evaluateGenome(rapier, start, genome, {
-    ...options,
-    atEnd: (sw) => {
-      const feet = feetPositions(sw);
-      let footDriftM = 0;
-      stepFor(sw, seconds, () => {
-        const now = feetPositions(sw);
-        for (let k = 0; k < 2; k++) footDriftM = Math.max(footDriftM, distance(feet[k]!, now[k]!));
-      });
-      const pose = sw.readPose();
-      const psi = fitness(pose, start.boxes).total;
-      const soleDepthM = -Math.min(...fitnessPoints(pose).feet.map((p) => p[1]));
-      held = { fitness: psi, standing: psi === 0, footDriftM, soleDepthM };
-    },
-  });
-  return held!;
-}
-
-export const PUSH_DIRECTIONS = {
-  forward: [0, 0, 1],
-  backward: [0, 0, -1],
-  left: [1, 0, 0],
-  right: [-1, 0, 0],
-} as const;
-export type PushDirection = keyof typeof PUSH_DIRECTIONS;
 
 /**
- * Evaluates a genome, waits `settle` seconds, pushes the chest (Spine3's centre) horizontally with
- * `impulse` N s and reports whether it still stands (Ψ = 0) `after` seconds later.
+ * The seated start with no impulse at all: the zero genome's evaluation (it rests seated), then
+ * simulated on to `seconds` in all, measuring every step from the settled start.
  */
-export function pushAfterEvaluation(
-  rapier: Rapier,
-  start: StartState,
-  genome: Genome,
-  options: AuditOptions,
-  push: { readonly impulse: number; readonly direction: PushDirection; readonly settle: number; readonly after: number },
-): boolean {
-  let standing = false;
-  evaluateGenome(rapier, start, genome, {
+function seated(rapier: Rapier, start: StartState, options: ProbeOptions, seconds: number) {
+  let driftM = 0;
+  let energyGainJ = 0;
+  const initial = SkeletonWorld.restore(rapier, start.snapshot);
+  const energyAtStart = initial.state.potentialEnergy();
+  initial.free();
+  const measure = (sw: SkeletonWorld) => {
+    const now = sw.readPose();
+    for (const name of BODY_BONES) driftM = Math.max(driftM, distance(start.bodies.get(name)!.position, now.get(name)!.position));
+    energyGainJ = Math.max(energyGainJ, sw.state.potentialEnergy() - energyAtStart);
+  };
+  const result = evaluateGenome(rapier, start, zeroGenome(options.burst), {
     ...options,
-    atEnd: (sw) => {
-      stepFor(sw, push.settle);
-      const chest = sw.bodies.get('Spine3')!;
-      const centre = boneWorldPoint('Spine3', new Map([['Spine3', sw.bodyPose('Spine3')]]));
-      const d = PUSH_DIRECTIONS[push.direction];
-      chest.applyImpulseAtPoint(
-        { x: d[0] * push.impulse, y: d[1] * push.impulse, z: d[2] * push.impulse },
-        { x: centre[0], y: centre[1], z: centre[2] },
-        true,
-      );
-      stepFor(sw, push.after);
-      standing = fitness(sw.readPose(), start.boxes).total === 0;
-    },
+    observer: (_step, sw) => measure(sw),
+    atEnd: (sw) => stepFor(sw, Math.max(0, seconds - sw.stepCount * PHYSICS.dt), () => measure(sw)),
   });
-  return standing;
-}
-
-/** The seated start with zero impulses for `seconds`: largest body displacement and potential-energy rise. */
-export function seatedRest(rapier: Rapier, start: StartState, seconds: number): { driftM: number; energyGainJ: number } {
-  const sw = SkeletonWorld.restore(rapier, start.snapshot);
-  try {
-    const e0 = potentialEnergy(sw);
-    let driftM = 0;
-    let energyGainJ = 0;
-    stepFor(sw, seconds, () => {
-      const now = sw.readPose();
-      for (const name of BODY_BONES) driftM = Math.max(driftM, distance(start.bodies.get(name)!.position, now.get(name)!.position));
-      energyGainJ = Math.max(energyGainJ, potentialEnergy(sw) - e0);
-    });
-    return { driftM, energyGainJ };
-  } finally {
-    sw.free();
-  }
+  const report: SeatedReport = { kind: 'seated', driftM, energyGainJ };
+  return { result, report };
 }

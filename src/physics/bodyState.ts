@@ -6,6 +6,7 @@
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { BODY_BONES, BONES, bodyOrigin, boxCorners } from '../core/skeleton';
 import type { BodyPose, BoneName } from '../core/skeleton';
+import { PHYSICS } from '../core/physicsModel';
 
 type RigidBody = RAPIER_NS.RigidBody;
 
@@ -167,6 +168,13 @@ export class BodyState {
   }
 
   private readonly scratch = new Float64Array(3);
+  private readonly comScratch = new Float64Array(6);
+
+  /** Potential energy of the bodies (J), from y = 0. */
+  potentialEnergy(): number {
+    this.centreOfMass(this.comScratch);
+    return -this.totalMass * PHYSICS.gravity * this.comScratch[1]!;
+  }
 
   /**
    * Per-axis angles (rad) of the rotation of body `child` relative to body `parent`, as the

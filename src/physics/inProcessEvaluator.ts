@@ -1,6 +1,8 @@
 /** Evaluator that simulates every skeleton in this thread, one Rapier world at a time. */
 import type { EvaluationOutcome, EvaluationRequest, Evaluator } from '../core/run';
-import type { BurstSettings } from '../core/genome';
+import type { BurstSettings, Genome } from '../core/genome';
+import type { Probe, ProbeReport } from './audit';
+import { runProbe } from './audit';
 import type { Propagation } from '../core/settings';
 import type { Rapier } from './rapier';
 import { loadRapier } from './rapier';
@@ -32,6 +34,15 @@ export class InProcessEvaluator implements Evaluator {
       throw new EngineStartError(`the physics engine could not start: ${errorMessage(e)}`);
     }
     return new InProcessEvaluator(rapier, settleSeatedStart(rapier), burst, propagation);
+  }
+
+  /** Runs physics-audit probes in this thread (as the pool's `probe` does in its workers). */
+  async probe(jobs: readonly { readonly genome: Genome; readonly probe: Probe }[]): Promise<ProbeReport[]> {
+    return jobs.map((j) => {
+      const { result, report } = runProbe(this.rapier, this.start, j.genome, { burst: this.burst, propagation: this.propagation }, j.probe);
+      this.steps += result.steps;
+      return report;
+    });
   }
 
   async evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {

@@ -92,6 +92,8 @@ export class MuscleModel {
   private readonly previousAngles: Float64Array;
   private readonly com = new Float64Array(6);
   private readonly point = new Float64Array(3);
+  /** Balance error [forward, left] (m), see balanceError. */
+  private readonly error = new Float64Array(2);
 
   constructor(raw: RAPIER_NS.ImpulseJointSet['raw'], jointHandles: readonly number[], state: BodyState) {
     this.raw = raw;
@@ -223,9 +225,10 @@ export class MuscleModel {
   private drive(): void {
     const x = this.mode === 'tuck' ? 0 : this.riseProgress;
     const blend = x * x * (3 - 2 * x);
-    let sagittal = 0;
-    let lateral = 0;
-    if (this.mode !== 'tuck') [sagittal, lateral] = this.balanceError();
+    if (this.mode === 'tuck') this.error.fill(0);
+    else this.balanceError();
+    const sagittal = this.error[0]!;
+    const lateral = this.error[1]!;
     const b = PHYSICS.balance;
     for (let a = 0; a < this.anchor.length; a++) {
       let target = this.squat[a]! * (1 - blend);
@@ -319,11 +322,10 @@ export class MuscleModel {
   }
 
   /**
-   * Balance error (m): the capture point (the centre of mass led by its velocity over the
-   * pendulum frequency, where the body would come to rest) minus the middle of the soles, in the
-   * pelvis's heading frame: [forward, left].
+   * Balance error (m) into this.error: the centre of mass led by its velocity minus the middle
+   * of the soles, in the pelvis's heading frame: [forward, left].
    */
-  private balanceError(): [number, number] {
+  private balanceError(): void {
     this.supportCentre();
     const com = this.com;
     const lead = PHYSICS.balance.velocityLead;
@@ -338,6 +340,7 @@ export class MuscleModel {
     fx /= len;
     fz /= len;
     // left = up × forward
-    return [ex * fx + ez * fz, ex * fz - ez * fx];
+    this.error[0] = ex * fx + ez * fz;
+    this.error[1] = ex * fz - ez * fx;
   }
 }

@@ -18,6 +18,13 @@ import type { BurstSettings, Genome } from '../core/genome';
 import type { EvaluationOutcome, EvaluationRequest, Evaluator } from '../core/run';
 import type { Propagation } from '../core/settings';
 import type { FromWorker, MemoryReply, StartInfo, ToWorker } from './protocol';
+import type { Probe, ProbeReport } from '../physics/audit';
+
+/** A physics-audit probe: a genome and what to measure around its evaluation. */
+export interface ProbeJob {
+  readonly genome: Genome;
+  readonly probe: Probe;
+}
 
 /** A worker as the pool sees it; the page wraps a `Worker`, the command line a `worker_threads` Worker. */
 export interface WorkerPort {
@@ -56,6 +63,7 @@ export type WorkerMemory = Omit<MemoryReply, 'type'>;
 interface Job {
   readonly index: number;
   readonly genome: Genome;
+  readonly probe?: Probe;
   /** Workers that died while simulating this job. */
   deaths: number;
 }
@@ -63,6 +71,7 @@ interface Job {
 interface Batch {
   readonly queue: Job[];
   readonly results: Map<number, EvaluationOutcome>;
+  readonly reports: Map<number, ProbeReport>;
   readonly expected: number;
   readonly resolve: () => void;
   readonly reject: (e: Error) => void;
@@ -173,6 +182,20 @@ export class EvaluatorPool implements Evaluator {
     });
   }
 
+  /**
+   * Runs physics-audit probes (src/physics/audit.ts), each an evaluation of its genome with
+   * something measured or done around it, queued like a batch; reports in job order.
+   */
+  probe(jobs: readonly ProbeJob[]): Promise<ProbeReport[]> {
+    return this.enqueue(async () => {
+      // Negative indices are private: they never collide with a skeleton's frames (-1 is the recordings').
+      const requests = jobs.map((j, k) => ({ index: -2 - k, genome: j.genome, probe: j.probe }));
+      const { reports } = await this.run(requests);
+      for (const r of requests) this.motions.delete(r.index);
+      return requests.map((r) => reports.get(r.index)!);
+    });
+  }
+
   /** Every worker's memory figures, in worker order (call between generations). */
   memory(): Promise<WorkerMemory[]> {
     return Promise.all(
@@ -224,20 +247,28 @@ export class EvaluatorPool implements Evaluator {
   }
 
   private async evaluateNow(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
-    if (!requests.length) return [];
-    await this.start();
+    const { results } = await this.run(requests);
+    return requests.map((r) => results.get(r.index)!);
+  }
+
+  /** Runs one batch of jobs to completion: every outcome (and probe report) by index. */
+  private async run(jobs: readonly (EvaluationRequest & { readonly probe?: Probe })[]): Promise<Pick<Batch, 'results' | 'reports'>> {
     const results = new Map<number, EvaluationOutcome>();
+    const reports = new Map<number, ProbeReport>();
+    if (!jobs.length) return { results, reports };
+    await this.start();
     await new Promise<void>((resolve, reject) => {
       this.batch = {
-        queue: requests.map((r) => ({ index: r.index, genome: r.genome, deaths: 0 })),
+        queue: jobs.map((r) => ({ index: r.index, genome: r.genome, ...(r.probe ? { probe: r.probe } : {}), deaths: 0 })),
         results,
-        expected: requests.length,
+        reports,
+        expected: jobs.length,
         resolve,
         reject,
       };
       this.dispatch();
     });
-    return requests.map((r) => results.get(r.index)!);
+    return { results, reports };
   }
 
   private spawn(): Slot {
@@ -268,6 +299,7 @@ export class EvaluatorPool implements Evaluator {
         if (message.token !== this.token || !batch || slot.job?.request !== message.request) return; // stale
         this.motions.set(message.index, { frames: message.frames, frameCount: message.frameCount });
         batch.results.set(message.index, message.outcome);
+        if (message.report) batch.reports.set(message.index, message.report);
         this.steps += message.steps;
         return;
       }
@@ -313,7 +345,7 @@ export class EvaluatorPool implements Evaluator {
         request,
         burst: this.burst,
         propagation: this.propagation,
-        jobs: [{ index: job.index, genome: [...job.genome] }],
+        jobs: [{ index: job.index, genome: [...job.genome], ...(job.probe ? { probe: job.probe } : {}) }],
         frameStride: this.frameStride,
       });
     }

@@ -14,6 +14,7 @@ import type { EvaluationOutcome } from '../core/run';
 import type { Propagation } from '../core/settings';
 import type { BodyPose } from '../core/skeleton';
 import type { FitnessBoxes } from '../core/fitness';
+import type { Probe, ProbeReport } from '../physics/audit';
 
 // Pool → worker ---------------------------------------------------------------------------------
 
@@ -27,10 +28,14 @@ export interface StartRequest {
   readonly simulateEngineFailure: boolean;
 }
 
-/** One skeleton to simulate: its index (0-based, or -1 for a private recording) and genome. */
+/**
+ * One skeleton to simulate: its index (0-based; negative for a private recording or probe), its
+ * genome and, for the physics audit, a probe to run around the evaluation.
+ */
 export interface EvaluationJob {
   readonly index: number;
   readonly genome: readonly number[];
+  readonly probe?: Probe;
 }
 
 export interface EvaluateRequest {
@@ -85,6 +90,8 @@ export interface ResultReply {
   readonly outcome: EvaluationOutcome;
   /** Physics steps the evaluation took. */
   readonly steps: number;
+  /** What the job's probe measured (probe jobs only). */
+  readonly report?: ProbeReport;
   /** Recorded frames, packed (src/core/frames.ts); transferred, not copied. */
   readonly frames: Float32Array<ArrayBuffer>;
   readonly frameCount: number;

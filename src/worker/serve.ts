@@ -8,6 +8,7 @@ import { engineHeapBytes, loadRapier } from '../physics/rapier';
 import type { Rapier } from '../physics/rapier';
 import type { StartState } from '../physics/evaluate';
 import { evaluateGenome, settleSeatedStart, toOutcome } from '../physics/evaluate';
+import { runProbe } from '../physics/audit';
 import { errorMessage } from '../core/errors';
 import { encodeFrames } from '../core/frames';
 import type { BodyPose, BoneName } from '../core/skeleton';
@@ -78,16 +79,19 @@ export function serveEvaluations(endpoint: WorkerEndpoint): void {
 function evaluate(endpoint: WorkerEndpoint, request: EvaluateRequest, engine: Engine): void {
   for (const job of request.jobs) {
     const poses: ReadonlyMap<BoneName, BodyPose>[] = [];
-    const result = evaluateGenome(engine.rapier, engine.start, job.genome, {
-      burst: request.burst,
-      propagation: request.propagation,
-      observer:
-        request.frameStride > 0
-          ? (step, sw) => {
-              if (step % request.frameStride === 0) poses.push(sw.readPose());
-            }
-          : undefined,
-    });
+    const options = { burst: request.burst, propagation: request.propagation };
+    const probed = job.probe ? runProbe(engine.rapier, engine.start, job.genome, options, job.probe) : null;
+    const result =
+      probed?.result ??
+      evaluateGenome(engine.rapier, engine.start, job.genome, {
+        ...options,
+        observer:
+          request.frameStride > 0
+            ? (step, sw) => {
+                if (step % request.frameStride === 0) poses.push(sw.readPose());
+              }
+            : undefined,
+      });
     const { frames, frameCount } = encodeFrames(poses);
     endpoint.post(
       {
@@ -97,6 +101,7 @@ function evaluate(endpoint: WorkerEndpoint, request: EvaluateRequest, engine: En
         index: job.index,
         outcome: toOutcome(result),
         steps: result.steps,
+        ...(probed ? { report: probed.report } : {}),
         frames,
         frameCount,
       },
