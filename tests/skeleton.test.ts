@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
+  JOINT_STRENGTH,
   ACTIVE_BONES,
   ARTICULATED_JOINTS,
   BODY_BONES,
@@ -72,8 +73,9 @@ describe('skeleton data (Table 1, Fig. 2)', () => {
         expect(min).toBeLessThan(max);
         expect(max - min).toBeLessThan(Math.PI * 1.2);
       }
-      expect(j.friction).toBeGreaterThan(0);
-      expect(j.tone.maxTorque).toBeGreaterThan(0);
+      expect(j.passiveFriction).toBeGreaterThan(0);
+      expect(j.toneStiffness).toBeGreaterThan(0);
+      for (let a = 0; a < axes.length; a++) for (const cap of j.strength[a]!) expect(cap).toBeGreaterThan(0);
     }
     expect(JOINTS.find((j) => j.name === 'L-Knee')!.kind).toBe('hinge');
     expect(JOINTS.find((j) => j.name === 'L-Knee')!.limits[0]).toEqual([0, 2.4]);
@@ -84,6 +86,31 @@ describe('skeleton data (Table 1, Fig. 2)', () => {
     const r = JOINTS.find((j) => j.name === 'R-Hip')!;
     expect(r.anchor[0]).toBeCloseTo(-l.anchor[0]);
     expect(r.limits[2]).toEqual([-l.limits[2][1], -l.limits[2][0]]);
+    // Sideways and twisting strengths swap directions with the side; flexion and extension do not.
+    expect(r.strength[2]).toEqual([l.strength[2][1], l.strength[2][0]]);
+    expect(r.strength[1]).toEqual([l.strength[1][1], l.strength[1][0]]);
+    expect(r.strength[0]).toEqual(l.strength[0]);
+  });
+
+  it('caps each direction of an axis with its own human strength (the sign conventions of the file header)', () => {
+    const joint = (name: string) => JOINTS.find((j) => j.name === name)!;
+    const s = JOINT_STRENGTH;
+    // Knee: x > 0 flexes. Hip and shoulder: x < 0 flexes. Ankle: x > 0 plantar flexes. Trunk: x > 0 flexes.
+    expect(joint('L-Knee').strength[0]).toEqual([s.knee.extension, s.knee.flexion]);
+    expect(joint('L-Hip').strength[0]).toEqual([s.hip.flexion, s.hip.extension]);
+    expect(joint('L-Shoulder').strength[0]).toEqual([s.shoulder.flexion, s.shoulder.extension]);
+    expect(joint('L-Elbow').strength[0]).toEqual([s.elbow.flexion, s.elbow.extension]);
+    expect(joint('L-Ankle').strength[0]).toEqual([s.ankle.dorsiflexion, s.ankle.plantarflexion]);
+    expect(joint('Spine2').strength[0]).toEqual([s.trunk.extension, s.trunk.flexion]);
+    // On the left, z > 0 abducts the hip and everts the ankle.
+    expect(joint('L-Hip').strength[2]).toEqual([s.hip.adduction, s.hip.abduction]);
+    expect(joint('L-Ankle').strength[2]).toEqual([s.ankle.inversion, s.ankle.eversion]);
+    // People are several times stronger one way than the other at these joints.
+    expect(s.knee.extension / s.knee.flexion).toBeGreaterThan(2);
+    expect(s.ankle.plantarflexion / s.ankle.dorsiflexion).toBeGreaterThan(3);
+    expect(s.elbow.flexion).toBeGreaterThan(s.elbow.extension);
+    // Passive resistance is a few N m, far below any muscle's strength.
+    for (const j of ARTICULATED_JOINTS) expect(j.passiveFriction).toBeLessThanOrEqual(10);
   });
 
   it('has the active bones A_B = [1..7] ∪ [12..15]', () => {

@@ -9,7 +9,7 @@ import { errorMessage } from '../core/errors';
 import type { RunResult } from '../core/run';
 import { burstForSettings, runEvolution } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
-import { parseWorkers } from './args';
+import { parseCount, parseWorkers } from './args';
 import { formatGenerationRow } from './format';
 import type { OptionSpec } from './args';
 import { UsageError, describeOptions, parseArgs, runMain } from './args';
@@ -30,6 +30,11 @@ const EXTRA: OptionSpec[] = [
   { name: 'export-skeleton', kind: 'value', description: 'skeleton (1-based) whose motion --bvh/--glb write (default: the best of the last generation)' },
   { name: 'fps', kind: 'value', description: 'frames per second of the exported motion: 30 or 60 (default 30)' },
   { name: 'with-intro', kind: 'switch', description: 'start the exported motion with the lying-to-seated intro' },
+  {
+    name: 'hold',
+    kind: 'value',
+    description: 'seconds the exported motion goes on past the end of the evaluation, simulated on with no new impulse (default 0)',
+  },
 ];
 const USAGE = `usage: npm run evolve -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
@@ -61,6 +66,7 @@ runMain(USAGE, async () => {
   if (exportRaw !== undefined && (!/^\d+$/.test(exportRaw) || Number(exportRaw) < 1 || Number(exportRaw) > s.populationSize)) {
     throw new UsageError(`--export-skeleton: expected a skeleton from 1 to ${s.populationSize}, got "${exportRaw}"`);
   }
+  const holdSeconds = parseCount(args.values.get('hold'), 'hold', 0, 0, 3600);
   const { evaluator, close } = await createCliEvaluator(workers, { burst: burstForSettings(s), propagation: s.propagation });
   const quiet = args.switches.has('quiet');
   const started = performance.now();
@@ -99,8 +105,9 @@ runMain(USAGE, async () => {
       propagation: s.propagation,
       fps: Number(fpsRaw) as 30 | 60,
       withIntro: args.switches.has('with-intro'),
+      holdSeconds,
     });
-    const what = `skeleton ${which}, ${motion.frames.length} frames at ${fpsRaw} fps`;
+    const what = `skeleton ${which}, ${motion.frames.length} frames at ${fpsRaw} fps${holdSeconds ? `, held ${holdSeconds} s past the evaluation` : ''}`;
     if (bvh) {
       writeFileSync(bvh, writeBvh(motion));
       console.log(`wrote ${bvh}: ${what} (offsets in centimetres)`);

@@ -97,7 +97,7 @@ runMain(USAGE, async () => {
   const { max } = geneBounds(burst);
   const strongest = max.map((v, i) => (i % genesPerBone(burst) === 0 ? 0 : v));
   const evaluations = await probe<InvariantsReport>('evaluations', [...randomGenomes, ...finalGenomes, strongest], () => ({ kind: 'invariants' }));
-  const strongestReport = evaluations.pop()!;
+  const strongestReport = evaluations[evaluations.length - 1]!;
   const random = evaluations.slice(0, randomGenomes.length);
   const randomStanders = randomGenomes.filter((_, i) => random[i]!.fitness === 0);
   const standers = [...randomStanders, ...finalStanders.map((s) => s.genome)];

@@ -251,6 +251,7 @@ function limbBones(side: Side): BoneDef[] {
       tail: p(LANDMARK.fingertip),
       center: midpoint(p(LANDMARK.wrist), p(LANDMARK.fingertip)),
       mass: 0.45,
+      armature: 0.01,
       shape: { kind: 'box', center: p([0.2, 0.77, 0]), halfExtents: [0.015, 0.09, 0.045] },
       body: n('Hand'),
     },

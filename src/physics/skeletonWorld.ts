@@ -198,9 +198,10 @@ export class SkeletonWorld {
    */
   private solverPrecision(): SolverPrecision {
     const solver = PHYSICS.solver;
-    if (this.state.lowestPoint() > solver.airborneClearance) return solver.airborne;
     const phase = this.muscles.phase;
-    return phase === 'rise' || phase === 'stand' ? solver.balancing : solver.contact;
+    // The reflex's tone drives every joint hard: even a body that hops keeps the full precision.
+    if (phase === 'tuck' || phase === 'rise' || phase === 'stand') return solver.balancing;
+    return this.state.lowestPoint() > solver.airborneClearance ? solver.airborne : solver.contact;
   }
 
   private setPrecision(p: SolverPrecision): void {

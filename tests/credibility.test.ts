@@ -1,0 +1,209 @@
+/**
+ * Physical credibility of the model through the real Rapier engine (issue 9): standing that lasts
+ * a minute, pushes, the seated start at rest, impacts that keep energy, joints, limits and the
+ * ground honest, bursts that lift rather than throw, a reflex that needs the ground, strength by
+ * direction, and the rest rule and solver precision that the rest relies on. `npm run
+ * physics-audit` measures the same over many genomes; these are the checks that must never fail.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import type { Rapier } from '../src/physics/rapier';
+import { loadRapier } from '../src/physics/rapier';
+import type { StartState } from '../src/physics/evaluate';
+import { RestWindow, evaluateGenome, settleSeatedStart } from '../src/physics/evaluate';
+import type { HoldReport, InvariantsReport, PushDirection, PushReport, SeatedReport } from '../src/physics/audit';
+import { PUSH_DIRECTIONS, largestJointSeparation, runProbe } from '../src/physics/audit';
+import { SkeletonWorld } from '../src/physics/skeletonWorld';
+import { POSE_FLOATS } from '../src/physics/bodyState';
+import type { Genome } from '../src/core/genome';
+import { DEFAULT_BURST, geneBounds, genesPerBone, randomGenome, zeroGenome } from '../src/core/genome';
+import { Rng } from '../src/core/rng';
+import { PHYSICS } from '../src/core/physicsModel';
+import { fitnessPoints } from '../src/core/fitness';
+import type { BodyPose, BoneName } from '../src/core/skeleton';
+import { ARTICULATED_JOINTS, BODY_BONES, SQUAT_POSE, STANDING_POSE, lowestPoint, poseOnGround } from '../src/core/skeleton';
+import { jointAxisAngles, quatConjugate, quatMultiply } from '../src/core/math';
+
+let rapier: Rapier;
+let start: StartState;
+/** The first of the random genomes of seed 1 that stands. */
+let stander: Genome;
+const options = { burst: DEFAULT_BURST, propagation: 'subtree' as const };
+
+beforeAll(async () => {
+  rapier = await loadRapier();
+  start = settleSeatedStart(rapier);
+  const rng = new Rng(1);
+  for (let k = 0; k < 20; k++) {
+    const genome = randomGenome(rng, DEFAULT_BURST);
+    if (evaluateGenome(rapier, start, genome, options).fitness === 0) {
+      stander = genome;
+      break;
+    }
+  }
+  if (!stander) throw new Error('none of the first 20 random genomes of seed 1 stands');
+});
+
+describe('standing lasts', () => {
+  it('a stander simulated on for 60 s with no new impulse still stands, its feet within 1 cm, resting on the ground', () => {
+    const { result, report } = runProbe(rapier, start, stander, options, { kind: 'hold', seconds: 60 });
+    const hold = report as HoldReport;
+    expect(result.fitness).toBe(0);
+    expect(hold.fitness).toBe(0);
+    expect(hold.footDriftM).toBeLessThan(0.01);
+    // On the ground, not in it: the soles are within 3 mm of y = 0.
+    expect(Math.abs(hold.soleDepthM)).toBeLessThan(0.003);
+  });
+
+  it.each(Object.keys(PUSH_DIRECTIONS) as PushDirection[])('a stander survives a 20 N s push on the chest, %s, 3 s after its evaluation', (direction) => {
+    const { report } = runProbe(rapier, start, stander, options, { kind: 'push', impulse: 20, direction, settle: 3, after: 10 });
+    expect((report as PushReport).fitnessBefore).toBe(0);
+    expect((report as PushReport).fitness).toBe(0);
+  });
+});
+
+describe('the seated start rests', () => {
+  it('with no impulse for 60 s no body moves more than 5 mm and the potential energy does not rise by 0.05 J', () => {
+    const { report } = runProbe(rapier, start, zeroGenome(DEFAULT_BURST), options, { kind: 'seated', seconds: 60 });
+    const seated = report as SeatedReport;
+    expect(seated.driftM).toBeLessThan(0.005);
+    expect(seated.energyGainJ).toBeLessThan(0.05);
+  });
+});
+
+describe('impacts behave and bursts lift rather than throw', () => {
+  it('over random genomes and the strongest burst: no energy gain over 100 J in a step after the last impulse, joints within 5 cm, limits within 5°, no bone 2 cm in the ground, hips below 2.5 m', () => {
+    const rng = new Rng(2026);
+    const genomes = Array.from({ length: 6 }, () => randomGenome(rng, DEFAULT_BURST));
+    const { max } = geneBounds(DEFAULT_BURST);
+    genomes.push(max.map((v, i) => (i % genesPerBone(DEFAULT_BURST) === 0 ? 0 : v)));
+    for (const genome of genomes) {
+      const r = runProbe(rapier, start, genome, options, { kind: 'invariants' }).report as InvariantsReport;
+      expect(r.status).toBe('rest');
+      expect(r.maxEnergyGainJ).toBeLessThan(100);
+      expect(r.maxJointSeparationM).toBeLessThan(0.05);
+      expect((r.maxLimitOvershootRad * 180) / Math.PI).toBeLessThan(5);
+      expect(r.maxPenetrationM).toBeLessThan(0.02);
+      expect(r.peakHipHeightM).toBeLessThan(2.5);
+      if (r.reflexStartedAirborne !== null) expect(r.reflexStartedAirborne).toBe(false);
+    }
+  });
+
+  it('the joint-separation measure sees a joint pulled apart (it can fail)', () => {
+    const pose = new Map(start.bodies);
+    const head = pose.get('Head')!;
+    pose.set('Head', { position: [head.position[0], head.position[1] + 0.03, head.position[2]], rotation: head.rotation });
+    expect(largestJointSeparation(start.bodies)).toBeLessThan(1e-6);
+    expect(largestJointSeparation(pose)).toBeCloseTo(0.03, 6);
+  });
+});
+
+describe('the get-up reflex needs the ground', () => {
+  it('a body dropped upright from 0.3 m, its weight over its feet, starts the reflex only once a foot is down', () => {
+    const placed = new Map<BoneName, BodyPose>(
+      [...poseOnGround(STANDING_POSE)].map(([n, p]) => [n, { position: [p.position[0], p.position[1] + 0.3, p.position[2]], rotation: p.rotation }]),
+    );
+    const sw = SkeletonWorld.create(rapier, placed);
+    let startedWithSoleAt: number | null = null;
+    for (let i = 0; i < 120 && startedWithSoleAt === null; i++) {
+      const lowestSole = Math.min(...fitnessPoints(sw.readPose()).feet.map((p) => p[1]));
+      sw.step();
+      if (sw.musclePhase !== 'brace') startedWithSoleAt = lowestSole;
+    }
+    sw.free();
+    expect(startedWithSoleAt).not.toBeNull();
+    expect(startedWithSoleAt!).toBeLessThan(PHYSICS.footContactHeight);
+  });
+});
+
+describe('muscles', () => {
+  it('cap a torque by the strength of the direction it acts in', () => {
+    // From a squat (knees bent 1.6 rad, hips flexed 1.5 rad) towards standing: the knees
+    // extend (x < 0), the hips extend (x > 0).
+    const sw = SkeletonWorld.create(rapier, SQUAT_POSE);
+    const raw = sw.world.impulseJoints.raw as unknown as { jointSetMotorMaxForce: (h: number, axis: number, f: number) => void };
+    const handles = (sw as unknown as { jointHandles: number[] }).jointHandles;
+    const sent = new Map<number, number>();
+    const original = raw.jointSetMotorMaxForce.bind(raw);
+    raw.jointSetMotorMaxForce = (h, axis, f) => {
+      if (axis === 3) sent.set(h, f);
+      original(h, axis, f);
+    };
+    sw.holdStanding();
+    sw.free();
+    const capOf = (name: string) => sent.get(handles[ARTICULATED_JOINTS.findIndex((j) => j.name === name)]!);
+    const knee = ARTICULATED_JOINTS.find((j) => j.name === 'L-Knee')!;
+    const hip = ARTICULATED_JOINTS.find((j) => j.name === 'L-Hip')!;
+    expect(capOf('L-Knee')).toBe(knee.strength[0][0] + knee.passiveFriction);
+    expect(capOf('L-Hip')).toBe(hip.strength[0][1] + hip.passiveFriction);
+  });
+
+  it('read the bodies once per step into buffers equal to what the engine reports', () => {
+    const sw = SkeletonWorld.restore(rapier, start.snapshot);
+    for (let i = 0; i < 30; i++) sw.step();
+    BODY_BONES.forEach((name, i) => {
+      const body = sw.bodies.get(name)!;
+      const t = body.translation();
+      const r = body.rotation();
+      const o = i * POSE_FLOATS;
+      expect([...sw.state.pose.subarray(o, o + POSE_FLOATS)]).toEqual([t.x, t.y, t.z, r.x, r.y, r.z, r.w]);
+    });
+    const angles = new Float64Array(3);
+    const pose = sw.readPose();
+    for (const j of ARTICULATED_JOINTS) {
+      sw.state.jointAngles(BODY_BONES.indexOf(j.parentBody!), BODY_BONES.indexOf(j.child), angles, 0);
+      const expected = jointAxisAngles(quatMultiply(quatConjugate(pose.get(j.parentBody!)!.rotation), pose.get(j.child)!.rotation));
+      for (let a = 0; a < 3; a++) expect(angles[a]).toBeCloseTo(expected[a]!, 12);
+    }
+    expect(sw.state.lowestPoint()).toBeCloseTo(lowestPoint(pose), 12);
+    sw.free();
+  });
+});
+
+describe('the solver spends precision where it is needed', () => {
+  it('few iterations in flight, many on the ground', () => {
+    const lifted = new Map<BoneName, BodyPose>(
+      [...poseOnGround(STANDING_POSE)].map(([n, p]) => [n, { position: [p.position[0], p.position[1] + 1, p.position[2]], rotation: p.rotation }]),
+    );
+    const sw = SkeletonWorld.create(rapier, lifted);
+    sw.step();
+    expect(sw.world.numInternalPgsIterations).toBe(PHYSICS.solver.airborne.pgsIterations);
+    sw.free();
+    const grounded = SkeletonWorld.restore(rapier, start.snapshot);
+    grounded.step();
+    expect(grounded.world.numInternalPgsIterations).toBe(PHYSICS.solver.contact.pgsIterations);
+    grounded.free();
+  });
+});
+
+describe('the rest rule (section 3: fully static for 5 s) measures from the window\'s start', () => {
+  const pose = (x: number) => {
+    const p = new Float64Array(BODY_BONES.length * POSE_FLOATS);
+    for (let o = 0; o < p.length; o += POSE_FLOATS) {
+      p[o] = x;
+      p[o + 6] = 1;
+    }
+    return p;
+  };
+
+  it('slow creep that no single step shows breaks the window once it adds up to the limit', () => {
+    const window = new RestWindow(pose(0));
+    // 1 mm per step: far below the limit step by step, 1 cm after 10 steps.
+    let broke = -1;
+    for (let step = 1; step <= 30 && broke < 0; step++) if (!window.holds(pose(step * 0.001))) broke = step;
+    expect(broke).toBe(Math.floor(PHYSICS.restLinear / 0.001) + 1);
+  });
+
+  it('a turn beyond the angle limit breaks it, a smaller one does not', () => {
+    const window = new RestWindow(pose(0));
+    const turned = (angle: number) => {
+      const p = pose(0);
+      for (let o = 0; o < p.length; o += POSE_FLOATS) {
+        p[o + 4] = Math.sin(angle / 2);
+        p[o + 6] = Math.cos(angle / 2);
+      }
+      return p;
+    };
+    expect(window.holds(turned(PHYSICS.restAngular * 0.9))).toBe(true);
+    expect(window.holds(turned(PHYSICS.restAngular * 1.1))).toBe(false);
+  });
+});
