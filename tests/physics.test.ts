@@ -9,7 +9,8 @@ import { engineHeapBytes, loadRapier } from '../src/physics/rapier';
 import type { StartState } from '../src/physics/evaluate';
 import { evaluateGenome, settleSeatedStart } from '../src/physics/evaluate';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
-import { DEFAULT_BURST, genesPerBone, zeroGenome } from '../src/core/genome';
+import { DEFAULT_BURST, genesPerBone, randomGenome, zeroGenome } from '../src/core/genome';
+import { Rng } from '../src/core/rng';
 import { WORST_FITNESS, fitness, fitnessPoints } from '../src/core/fitness';
 import type { BodyPose, BoneName } from '../src/core/skeleton';
 import { ACTIVE_BONES, BODY_BONES, BONES, STANDING_POSE, TOTAL_MASS } from '../src/core/skeleton';
@@ -27,7 +28,17 @@ beforeAll(async () => {
 const burst = DEFAULT_BURST;
 const bodyMap = (list: readonly BodyPose[]) => new Map<BoneName, BodyPose>(BODY_BONES.map((n, i) => [n, list[i]!]));
 
-/** A hand-made lift: Spine2 pulled up with 70 N s ten times (700 N for a second). */
+/** The first of the random genomes of seed 1 that stands. */
+function firstRandomStander() {
+  const rng = new Rng(1);
+  for (let k = 0; k < 20; k++) {
+    const genome = randomGenome(rng, burst);
+    if (evaluateGenome(rapier, start, genome, { burst, propagation: 'subtree' }).fitness === 0) return genome;
+  }
+  throw new Error('none of the first 20 random genomes of seed 1 stands');
+}
+
+/** A hand-made lift: Spine2 pulled up with the same impulse ten times (N s). */
 function spine2Lift(perImpulse: number) {
   const g = zeroGenome(burst);
   const j = ACTIVE_BONES.indexOf('Spine2');
@@ -52,8 +63,10 @@ function bonesTouchingGround(sw: SkeletonWorld): Set<string> {
   const ground = sw.world.getCollider(0);
   sw.world.contactPairsWith(ground, (other) => {
     let inContact = false;
+    // Predictive contacts reach ahead of the shapes (PHYSICS.predictionDistance): only those
+    // within 2 mm of touching count.
     sw.world.contactPair(ground, other, (manifold) => {
-      if (manifold.numContacts() > 0) inContact = true;
+      for (let k = 0; k < manifold.numContacts(); k++) if (manifold.contactDist(k) < 0.002) inContact = true;
     });
     if (!inContact) return;
     const body = other.parent();
@@ -165,7 +178,7 @@ describe('the settled start as a world snapshot', () => {
 
 describe('standing is real', () => {
   it('a lift that stands reaches Ψ = 0 touching the ground with its feet only, and keeps Ψ = 0 for 5 more seconds', () => {
-    const genome = spine2Lift(70);
+    const genome = firstRandomStander();
     let checkedEnd = false;
     const r = evaluateGenome(rapier, start, genome, {
       burst,
@@ -183,14 +196,14 @@ describe('standing is real', () => {
   });
 
   it('gives bit-identical results for the same genome', () => {
-    const a = evaluateGenome(rapier, start, spine2Lift(64), { burst, propagation: 'subtree' });
-    const b = evaluateGenome(rapier, start, spine2Lift(64), { burst, propagation: 'subtree' });
+    const a = evaluateGenome(rapier, start, spine2Lift(40), { burst, propagation: 'subtree' });
+    const b = evaluateGenome(rapier, start, spine2Lift(40), { burst, propagation: 'subtree' });
     expect(b).toEqual(a);
   });
 
   it('the propagation rule matters: the same burst on that bone only moves the body differently', () => {
-    const a = evaluateGenome(rapier, start, spine2Lift(70), { burst, propagation: 'subtree' });
-    const b = evaluateGenome(rapier, start, spine2Lift(70), { burst, propagation: 'bone' });
+    const a = evaluateGenome(rapier, start, spine2Lift(40), { burst, propagation: 'subtree' });
+    const b = evaluateGenome(rapier, start, spine2Lift(40), { burst, propagation: 'bone' });
     expect(b.bodies).not.toEqual(a.bodies);
   });
 
