@@ -77,4 +77,14 @@ describe('npm run evolve', () => {
     expect(Object.keys(json.final[0].bones).sort()).toEqual([...BONE_NAMES].sort());
     for (const p of Object.values(json.final[0].bones) as number[][]) expect(p).toHaveLength(3);
   });
+
+  it('--hold S goes on S seconds past the end of the evaluation in the exported motion', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'hold-'));
+    const args = ['tsx', 'src/cli/evolve.ts', '--seed', '2', '--population', '2', '--max-generations', '1', '--quiet', '--workers', '1'];
+    await run('npx', [...args, '--bvh', join(dir, 'plain.bvh')]);
+    await run('npx', [...args, '--bvh', join(dir, 'held.bvh'), '--hold', '2']);
+    const frames = (file: string) => Number(/Frames: (\d+)/.exec(readFileSync(join(dir, file), 'utf8'))![1]);
+    // 30 frames per second by default: 2 s more is 60 frames more.
+    expect(frames('held.bvh') - frames('plain.bvh')).toBe(60);
+  });
 });

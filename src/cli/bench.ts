@@ -7,6 +7,7 @@
 import { loadRapier } from '../physics/rapier';
 import { evaluateGenome, settleSeatedStart } from '../physics/evaluate';
 import { SkeletonWorld } from '../physics/skeletonWorld';
+import type { SolverPrecision } from '../physics/skeletonWorld';
 import { DEFAULT_BURST, randomGenome } from '../core/genome';
 import { Rng } from '../core/rng';
 import { DEFAULT_SETTINGS } from '../core/settings';
@@ -51,23 +52,34 @@ runMain(USAGE, async () => {
   const rng = new Rng(12345);
   const genomes = Array.from({ length: evaluations }, () => randomGenome(rng, DEFAULT_BURST));
 
-  // Evaluator: the full evaluation (world build, bursts, muscle model, rest rule, scoring).
+  // Evaluator: the full evaluation (world restore, bursts, muscle model, solver precision, rest
+  // rule, scoring). It also counts the steps it took at each solver precision.
   let steps = 0;
+  const stepsAt = new Map<SolverPrecision, number>();
+  const countSteps = (sw: SkeletonWorld) => sw.stepsAt.forEach((n, p) => stepsAt.set(p, (stepsAt.get(p) ?? 0) + n));
   let t0 = performance.now();
-  for (const g of genomes) steps += evaluateGenome(rapier, start, g, { burst: DEFAULT_BURST, propagation: 'subtree' }).steps;
+  for (const g of genomes) steps += evaluateGenome(rapier, start, g, { burst: DEFAULT_BURST, propagation: 'subtree', atEnd: countSteps }).steps;
   const evaluatorSeconds = (performance.now() - t0) / 1000;
   const evaluatorStepsPerSecond = steps / evaluatorSeconds;
 
-  // Bare loop: the same skeleton world, built the same way, stepped the same number of times.
-  const perWorld = Math.ceil(steps / evaluations);
+  // Bare loop: the same skeleton world, restored the same way, stepped as many times at each
+  // solver precision as the evaluator did, with nothing else (no muscles, no rest rule).
+  const perEvaluation = Math.ceil(steps / evaluations);
   t0 = performance.now();
-  for (let i = 0; i < evaluations; i++) {
-    const sw = SkeletonWorld.restore(rapier, start.snapshot);
-    for (let s = 0; s < perWorld; s++) sw.world.step();
-    sw.free();
+  let bareSteps = 0;
+  for (const [precision, count] of stepsAt) {
+    // A fresh seated start for every evaluation's worth of steps, as the evaluator restores one.
+    for (let done = 0; done < count; done += perEvaluation) {
+      const sw = SkeletonWorld.restore(rapier, start.snapshot);
+      sw.world.numSolverIterations = precision.iterations;
+      sw.world.numInternalPgsIterations = precision.pgsIterations;
+      for (let s = done; s < Math.min(count, done + perEvaluation); s++) sw.world.step();
+      bareSteps += Math.min(count, done + perEvaluation) - done;
+      sw.free();
+    }
   }
   const bareSeconds = (performance.now() - t0) / 1000;
-  const bareStepsPerSecond = (perWorld * evaluations) / bareSeconds;
+  const bareStepsPerSecond = bareSteps / bareSeconds;
 
   const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
   const setup = { burst: burstForSettings(DEFAULT_SETTINGS), propagation: DEFAULT_SETTINGS.propagation };

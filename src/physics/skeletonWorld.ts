@@ -59,6 +59,8 @@ export class SkeletonWorld {
   /** Steps taken since creation. */
   stepCount = 0;
   private precision: SolverPrecision | null = null;
+  /** Steps taken at each solver precision (for the benchmark's like-for-like bare loop). */
+  readonly stepsAt = new Map<SolverPrecision, number>();
   private readonly impulseVector = { x: 0, y: 0, z: 0 };
   private readonly impulsePoint = { x: 0, y: 0, z: 0 };
   private readonly scratch = new Float64Array(3);
@@ -205,6 +207,7 @@ export class SkeletonWorld {
   }
 
   private setPrecision(p: SolverPrecision): void {
+    this.stepsAt.set(p, (this.stepsAt.get(p) ?? 0) + 1);
     if (p === this.precision) return;
     this.world.numSolverIterations = p.iterations;
     this.world.numInternalPgsIterations = p.pgsIterations;
