@@ -22,7 +22,7 @@ export const PHYSICS = {
    * this far ahead, so that a foot landing at several m/s is caught before the legs are pressed
    * into the ground and the joints snap back with energy to spare (README "Solver").
    */
-  predictionDistance: 0.2,
+  predictionDistance: 0.1,
   /** m/s² */
   gravity: -9.81,
   /** Coulomb friction coefficients of the ground and of the bones. */
