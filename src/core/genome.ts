@@ -38,21 +38,24 @@ export function genomeLength(burst: BurstSettings): number {
 /**
  * Feasible interval [α_j, β_j] of one impulse ξ^κ_j per active bone (N s), section 4. The trunk
  * carries the lift; the arms' intervals are small because an arm weighs 4 kg and a few N s
- * already fling it. With χ = 10 impulses, Spine2's upper bound lifts its 45 kg subtree with up
- * to 1100 N for a second, about 1.6 times the body's weight.
+ * already fling it. Bursts lift, they do not throw: with every impulse at β_j at once (about
+ * 830 N s in a second against the body's weight of 700 N) the hips rise to about 2.1 m, and a
+ * random burst lifts them at most to standing height. The lower bounds make every burst lift
+ * the seated body: a burst too weak to lift at all leaves the body seated, which scores better
+ * than a lift that fails (Ψ about 1.5 against 2 to 3), a trap the search would climb into.
  */
 export const IMPULSE_INTERVALS: Readonly<Partial<Record<BoneName, readonly [number, number]>>> = {
-  'Spine1': [6, 11.5],
-  'Spine2': [26.5, 50.5],
-  'Spine3': [11, 20.5],
-  'L-Clavicle': [0.35, 0.7],
-  'R-Clavicle': [0.35, 0.7],
-  'L-UpperArm': [0.25, 0.45],
-  'R-UpperArm': [0.25, 0.45],
-  'L-LowerArm': [0.17, 0.32],
-  'R-LowerArm': [0.17, 0.32],
-  'L-Hand': [0.07, 0.14],
-  'R-Hand': [0.07, 0.14],
+  'Spine1': [7, 11.5],
+  'Spine2': [31, 50.5],
+  'Spine3': [12.5, 20.5],
+  'L-Clavicle': [0.42, 0.7],
+  'R-Clavicle': [0.42, 0.7],
+  'L-UpperArm': [0.28, 0.46],
+  'R-UpperArm': [0.28, 0.46],
+  'L-LowerArm': [0.2, 0.32],
+  'R-LowerArm': [0.2, 0.32],
+  'L-Hand': [0.08, 0.14],
+  'R-Hand': [0.08, 0.14],
 };
 
 /** [α_j, β_j] (N s) for one impulse of a bone's burst, scaled by burst.impulseScale. */
