@@ -9,7 +9,7 @@ import { errorMessage } from '../core/errors';
 import type { RunResult } from '../core/run';
 import { burstForSettings, runEvolution } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
-import { parseWorkers } from './args';
+import { parseCount, parseWorkers } from './args';
 import { formatGenerationRow, formatSummary } from './format';
 import type { OptionSpec } from './args';
 import { UsageError, checkOutputPath, describeOptions, parseArgs, runMain } from './args';
@@ -30,6 +30,13 @@ const EXTRA: OptionSpec[] = [
   { name: 'export-skeleton', kind: 'value', value: 'integer 1..population', default: 'the best of the last generation', description: 'skeleton whose motion --bvh/--glb write' },
   { name: 'fps', kind: 'value', value: '30|60', default: '30', description: 'frames per second of the exported motion' },
   { name: 'with-intro', kind: 'switch', description: 'start the exported motion with the lying-to-seated intro' },
+  {
+    name: 'hold',
+    kind: 'value',
+    value: 'seconds',
+    default: '0',
+    description: 'the exported motion goes on this long past the end of the evaluation, simulated on with no new impulse',
+  },
 ];
 /** Options that name a file the command writes: checked before anything is simulated. */
 const OUTPUTS = ['out', 'bvh', 'glb'];
@@ -67,6 +74,7 @@ runMain(USAGE, async () => {
     const path = args.values.get(option);
     if (path !== undefined) checkOutputPath(option, path);
   }
+  const holdSeconds = parseCount(args.values.get('hold'), 'hold', 0, 0, 3600);
   const { evaluator, close } = await createCliEvaluator(workers, { burst: burstForSettings(s), propagation: s.propagation });
   const quiet = args.switches.has('quiet');
   const started = performance.now();
@@ -100,8 +108,9 @@ runMain(USAGE, async () => {
       propagation: s.propagation,
       fps: Number(fpsRaw) as 30 | 60,
       withIntro: args.switches.has('with-intro'),
+      holdSeconds,
     });
-    const what = `skeleton ${which}, ${motion.frames.length} frames at ${fpsRaw} fps`;
+    const what = `skeleton ${which}, ${motion.frames.length} frames at ${fpsRaw} fps${holdSeconds ? `, held ${holdSeconds} s past the evaluation` : ''}`;
     if (bvh) {
       writeFileSync(bvh, writeBvh(motion));
       console.log(`wrote ${bvh}: ${what} (offsets in centimetres)`);

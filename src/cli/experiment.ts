@@ -18,7 +18,7 @@ import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../cor
 import { errorMessage } from '../core/errors';
 import { createCliEvaluator, defaultWorkerCount } from './nodePool';
 import type { OptionSpec } from './args';
-import { UsageError, checkOutputPath, describeOptions, parseArgs, parseWorkers, runMain } from './args';
+import { UsageError, checkOutputPath, describeOptions, parseArgs, parseSeeds, parseWorkers, runMain } from './args';
 import { ecdfSvg } from './ecdfPlot';
 import { ProgressLine, formatExperimentProgress } from './progress';
 
@@ -50,16 +50,6 @@ const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTING
 
 /** Generation limit of the experiment's runs: the evaluation limit is what ends them. */
 const NO_GENERATION_LIMIT = 100000;
-
-function parseSeeds(raw: string): number[] {
-  const m = /^(\d+)(?:\.\.(\d+))?$/.exec(raw.trim());
-  if (!m) throw new UsageError(`--seeds: expected A..B or a single seed, got "${raw}"`);
-  const a = Number(m[1]);
-  const b = m[2] === undefined ? a : Number(m[2]);
-  if (b < a) throw new UsageError(`--seeds: the range ${raw} is empty`);
-  if (b - a >= 10000) throw new UsageError(`--seeds: at most 10000 seeds, got ${b - a + 1}`);
-  return Array.from({ length: b - a + 1 }, (_, i) => a + i);
-}
 
 /** A strategy of --strategy, with its own σ when given as `name:σ`. */
 interface StrategyChoice {
