@@ -15,17 +15,21 @@ export interface ChartRow {
   readonly best: number | null;
   readonly mean: number | null;
   readonly standing: number;
+  /** The optimiser's step size after the generation, as a fraction of each gene's range (none for random search). */
+  readonly sigma: number | null;
 }
 
 export function chartRow(record: GenerationRecord): ChartRow {
   const f = summarizeFitness(record.fitness);
-  return { generation: record.generation, best: f.best, mean: f.mean, standing: record.standing };
+  return { generation: record.generation, best: f.best, mean: f.mean, standing: record.standing, sigma: record.sigma ?? null };
 }
 
 interface SeriesSpec {
   readonly label: string;
-  /** The axis it is drawn against: Ψ in metres (left) or a count of skeletons (right). */
-  readonly scale: 'psi' | 'count';
+  /** The axis it is drawn against: Ψ in metres (left), a count of skeletons or the step size (right). */
+  readonly scale: 'psi' | 'count' | 'sigma';
+  /** Drawn from the start (else only once the reader asks for it). */
+  readonly shown: boolean;
   /** A CSS variable of style.css, so that the dark scheme can change it. */
   readonly colourVariable: string;
   /** Canvas dash pattern (px): the series differ by line style, not by colour alone. */
@@ -40,10 +44,13 @@ interface SeriesSpec {
  * line style and marker size; every one is at least 3:1 against the chart's background.
  */
 export const CHART_SERIES: readonly SeriesSpec[] = [
-  { label: 'best Ψ', scale: 'psi', colourVariable: '--best', dash: [], marker: 6, value: (r) => r.best, format: (v) => `${v.toFixed(3)} m` },
-  { label: 'mean Ψ (at rest)', scale: 'psi', colourVariable: '--text', dash: [9, 5], marker: 4, value: (r) => r.mean, format: (v) => `${v.toFixed(3)} m` },
-  { label: 'standing', scale: 'count', colourVariable: '--worst', dash: [2, 5], marker: 5, value: (r) => r.standing, format: (v) => String(v) },
+  { label: 'best Ψ', scale: 'psi', shown: true, colourVariable: '--best', dash: [], marker: 6, value: (r) => r.best, format: (v) => `${v.toFixed(3)} m` },
+  { label: 'mean Ψ (at rest)', scale: 'psi', shown: true, colourVariable: '--text', dash: [9, 5], marker: 4, value: (r) => r.mean, format: (v) => `${v.toFixed(3)} m` },
+  { label: 'standing', scale: 'count', shown: true, colourVariable: '--worst', dash: [2, 5], marker: 5, value: (r) => r.standing, format: (v) => String(v) },
+  { label: 'step size σ', scale: 'sigma', shown: false, colourVariable: '--sigma', dash: [12, 3, 2, 3], marker: 4, value: (r) => r.sigma, format: (v) => v.toPrecision(2) },
 ];
+/** uPlot's index of the σ series (0 is the x axis). */
+const SIGMA_SERIES = 1 + CHART_SERIES.findIndex((s) => s.scale === 'sigma');
 
 const CHART_HEIGHT = 180;
 
@@ -61,8 +68,10 @@ export class FitnessChart {
     private readonly container: HTMLElement,
     private readonly figure: HTMLElement,
     private readonly table: HTMLTableSectionElement,
+    private readonly showSigma: HTMLInputElement,
   ) {
     new ResizeObserver(() => this.plot?.setSize({ width: this.width(), height: CHART_HEIGHT })).observe(container);
+    showSigma.addEventListener('change', () => this.plot?.setSeries(SIGMA_SERIES, { show: showSigma.checked }));
   }
 
   /** Empties the chart for a run of `populationSize` skeletons. */
@@ -97,7 +106,7 @@ export class FitnessChart {
     const latest = last
       ? `; latest, generation ${last.generation}: ${CHART_SERIES.map((s) => `${s.label} ${s.value(last) === null ? 'none' : s.format(s.value(last)!)}`).join(', ')} of ${this.populationSize}`
       : '; no generation yet';
-    this.container.setAttribute('aria-label', `Chart of best Ψ, mean Ψ and skeletons standing per generation${latest}. The values are in the table below it.`);
+    this.container.setAttribute('aria-label', `Chart of best Ψ, mean Ψ, skeletons standing and the step size σ per generation${latest}. The values are in the table below it.`);
   }
 
   private width(): number {
@@ -122,6 +131,7 @@ export class FitnessChart {
         x: { time: false, range: (_u, _min, max) => [1, Math.max(2, max ?? 2)] },
         psi: { range: (_u, _min, max) => [0, Math.max(0.5, (max ?? 0) * 1.05)] },
         count: { range: [0, population] },
+        sigma: { range: (_u, _min, max) => [0, Math.max(0.01, (max ?? 0) * 1.05)] },
       },
       axes: [
         { stroke: text, grid, ticks: grid, label: 'generation', incrs: integerTicks, values: (_u, ticks) => ticks.map((t) => String(t)) },
@@ -137,6 +147,7 @@ export class FitnessChart {
           incrs: integerTicks,
           values: (_u, ticks) => ticks.map((t) => String(t)),
         },
+        { scale: 'sigma', side: 1, stroke: text, grid: { show: false }, ticks: grid, label: 'σ', size: 44, values: (_u, ticks) => ticks.map((t) => t.toPrecision(2)) },
       ],
       series: [
         // Away from the pointer, the legend shows the latest generation's values.
@@ -146,6 +157,7 @@ export class FitnessChart {
           return {
             label: s.label,
             scale: s.scale,
+            show: s.scale === 'sigma' ? this.showSigma.checked : s.shown,
             stroke,
             width: 2,
             dash: s.dash,

@@ -402,7 +402,7 @@ class StandupApp {
     this.paused = false;
     this.stepping = false;
     this.ui.pauseButton.textContent = 'Pause';
-    this.ui.reset(this.settings.run.populationSize);
+    this.ui.reset(this.settings.run.populationSize, this.settings.run.strategy);
     this.setPicked(null);
     this.view.setBalloons(-1, -1);
     this.finished = false;

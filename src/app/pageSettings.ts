@@ -31,7 +31,7 @@ export const DEFAULT_PAGE_SETTINGS: PageSettings = { run: DEFAULT_SETTINGS, spee
  * core's setting specs). A new run setting is one more name here and one more field in the
  * panel's run settings (index.html).
  */
-export const RUN_SETTING_NAMES = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation'] as const;
+export const RUN_SETTING_NAMES = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'strategy', 'propagation'] as const;
 
 /** A rejected value: the setting's name and what is wrong with it. */
 export interface SettingProblem {

@@ -8,6 +8,8 @@ import { FitnessChart } from './chart';
 import type { SettingProblem } from './pageSettings';
 import { RUN_SETTING_NAMES } from './pageSettings';
 import { SETTING_SPECS } from '../core/settings';
+import type { StrategyName } from '../core/strategy';
+import { STRATEGY_DESCRIPTIONS } from '../core/strategy';
 
 const $ = <T extends HTMLElement>(selector: string) => document.querySelector(selector) as T;
 
@@ -23,7 +25,8 @@ export class StandupUi {
   readonly picker = $<HTMLSelectElement>('#skeleton-picker');
   readonly tbody = $<HTMLTableSectionElement>('#table2 tbody');
   private readonly problems = $<HTMLParagraphElement>('#settings-problems');
-  private readonly chart = new FitnessChart($('#chart'), $('#chart-figure'), $<HTMLTableSectionElement>('#chart-table tbody'));
+  private readonly table2Meaning = $<HTMLParagraphElement>('#table2-meaning');
+  private readonly chart = new FitnessChart($('#chart'), $('#chart-figure'), $<HTMLTableSectionElement>('#chart-table tbody'), $<HTMLInputElement>('#show-sigma'));
 
   showMessage(text: string, kind: 'warning' | 'error' = 'warning'): void {
     const p = document.createElement('p');
@@ -67,8 +70,9 @@ export class StandupUi {
     return this.form.elements.namedItem(name) as HTMLInputElement | HTMLSelectElement;
   }
 
-  /** Empties Table 2, the chart and the picker for a new run. */
-  reset(populationSize: number): void {
+  /** Empties Table 2, the chart and the picker for a new run; says how Table 2 reads for its optimiser. */
+  reset(populationSize: number, strategy: StrategyName): void {
+    this.table2Meaning.textContent = STRATEGY_DESCRIPTIONS[strategy].table2;
     this.tbody.replaceChildren();
     this.banner.hidden = true;
     this.chart.reset(populationSize);

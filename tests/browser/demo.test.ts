@@ -12,6 +12,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { BONE_NAMES } from '../../src/core/skeleton';
 import { parseRunFile } from '../../src/core/runFile';
+import { STRATEGY_DESCRIPTIONS } from '../../src/core/strategy';
 import { MALFORMED_RUN_FILES } from '../malformedRunFiles';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -512,6 +513,27 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(await page.locator('#help-dialog').getAttribute('open')).not.toBeNull();
     await page.keyboard.press('Escape');
     expect(await page.locator('#help-dialog').getAttribute('open')).toBeNull();
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('runs another optimiser from the URL: the panel shows it, a sentence says how Table 2 reads, the chart can show σ', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=3&max-generations=2&strategy=cmaes&speed=skip`);
+    await waitForGeneration(page, 2);
+    expect(await page.locator('select[name=strategy]').inputValue()).toBe('cmaes');
+    expect(await page.locator('#table2-meaning').textContent()).toBe(STRATEGY_DESCRIPTIONS.cmaes.table2);
+    // CMA-ES samples every skeleton anew: each row replaces all three and passes none.
+    for (const row of await rows(page)) {
+      expect([...row.replaced].sort()).toEqual([1, 2, 3]);
+      expect(row.passed).toEqual([]);
+    }
+    // Its step size is in the chart's values and shown on request.
+    const sigma = await page.locator('#chart-table tbody tr').first().locator('td').nth(4).textContent();
+    expect(Number(sigma)).toBeGreaterThan(0);
+    const shown = () => page.evaluate(() => [...document.querySelectorAll('.u-legend .u-series')].map((e) => !e.classList.contains('u-off')));
+    expect((await shown()).at(-1)).toBe(false);
+    await page.locator('#show-sigma').check();
+    expect((await shown()).at(-1)).toBe(true);
     expect(errors).toEqual([]);
     await page.context().close();
   });
