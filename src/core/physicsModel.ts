@@ -55,6 +55,12 @@ export const PHYSICS = {
   footContactHeight: 0.03,
   /** The rise needs the hip centre above this height (m): a body lying curled up does not rise. */
   riseMinHipHeight: 0.3,
+  /**
+   * Fraction of the joints' strength the tuck and the rise use (standing balance uses all of it):
+   * rising from a squat takes well under half of a person's knee and hip strength, and driving
+   * the tone's targets with all of it extends the legs so fast that the body jumps.
+   */
+  riseEffort: 0.6,
   /** The tone targets blend from the squat to the standing pose over this time (s, smoothstep). */
   riseSeconds: 2,
   /**

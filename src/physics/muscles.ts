@@ -230,6 +230,8 @@ export class MuscleModel {
     const sagittal = this.error[0]!;
     const lateral = this.error[1]!;
     const b = PHYSICS.balance;
+    // Getting up takes a fraction of a person's strength; all of it at once would jump.
+    const effort = this.mode === 'stand' ? 1 : PHYSICS.riseEffort;
     for (let a = 0; a < this.anchor.length; a++) {
       let target = this.squat[a]! * (1 - blend);
       switch (this.role[a] as BalanceRole) {
@@ -252,7 +254,7 @@ export class MuscleModel {
           break;
       }
       const k = this.stiffness[a]!;
-      this.motor(a, target, k, k * PHYSICS.toneDampingRatio, this.capNegative[a]! + this.passive[a]!, this.capPositive[a]! + this.passive[a]!);
+      this.motor(a, target, k, k * PHYSICS.toneDampingRatio, effort * this.capNegative[a]! + this.passive[a]!, effort * this.capPositive[a]! + this.passive[a]!);
     }
   }
 
