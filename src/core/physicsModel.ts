@@ -9,13 +9,15 @@ export const PHYSICS = {
    * Solver precision, chosen every step from what the body is doing (README "Solver"): in flight
    * (every collision shape more than airborneClearance m above the ground) a few iterations
    * keep the joints together; on the ground the feet need many internal PGS iterations, or the
-   * body creeps (a 70 kg body on 1.1 kg feet converges slowly).
+   * body creeps (a 70 kg body on 1.1 kg feet converges slowly). Balancing (tuck, rise, stand)
+   * takes 24 substeps: at 16 two of 53 random standers' feet drifted 11 mm in a minute, at 24
+   * none more than 1 cm.
    */
   solver: {
     airborneClearance: 0.05,
     airborne: { iterations: 8, pgsIterations: 2 },
     contact: { iterations: 16, pgsIterations: 16 },
-    balancing: { iterations: 16, pgsIterations: 16 },
+    balancing: { iterations: 24, pgsIterations: 16 },
   },
   /**
    * Rapier's normalised contact prediction distance (its default is 0.02): contacts are created
