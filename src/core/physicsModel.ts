@@ -9,13 +9,15 @@ export const PHYSICS = {
    * Solver precision, chosen every step from what the body is doing (README "Solver"): in flight
    * (every collision shape more than airborneClearance m above the ground) a few iterations
    * keep the joints together; on the ground the feet need many internal PGS iterations, or the
-   * body creeps (a 70 kg body on 1.1 kg feet converges slowly).
+   * body creeps (a 70 kg body on 1.1 kg feet converges slowly). Balancing (tuck, rise, stand)
+   * takes 24 substeps: at 16 two of 53 random standers' feet drifted 11 mm in a minute, at 24
+   * none more than 1 cm.
    */
   solver: {
     airborneClearance: 0.05,
     airborne: { iterations: 8, pgsIterations: 2 },
     contact: { iterations: 16, pgsIterations: 16 },
-    balancing: { iterations: 16, pgsIterations: 16 },
+    balancing: { iterations: 24, pgsIterations: 16 },
   },
   /**
    * Rapier's normalised contact prediction distance (its default is 0.02): contacts are created
@@ -55,6 +57,12 @@ export const PHYSICS = {
   footContactHeight: 0.03,
   /** The rise needs the hip centre above this height (m): a body lying curled up does not rise. */
   riseMinHipHeight: 0.3,
+  /**
+   * Fraction of the joints' strength the tuck and the rise use (standing balance uses all of it):
+   * rising from a squat takes well under half of a person's knee and hip strength, and driving
+   * the tone's targets with all of it extends the legs so fast that the body jumps.
+   */
+  riseEffort: 0.6,
   /** The tone targets blend from the squat to the standing pose over this time (s, smoothstep). */
   riseSeconds: 2,
   /**
