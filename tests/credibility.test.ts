@@ -15,7 +15,7 @@ import { PUSH_DIRECTIONS, largestJointSeparation, runProbe } from '../src/physic
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
 import { POSE_FLOATS } from '../src/physics/bodyState';
 import type { Genome } from '../src/core/genome';
-import { DEFAULT_BURST, geneBounds, genesPerBone, randomGenome, zeroGenome } from '../src/core/genome';
+import { BURST_CEILING, DEFAULT_BURST, randomGenome, strongestGenome, zeroGenome } from '../src/core/genome';
 import { Rng } from '../src/core/rng';
 import { PHYSICS } from '../src/core/physicsModel';
 import { fitnessPoints } from '../src/core/fitness';
@@ -71,11 +71,10 @@ describe('the seated start rests', () => {
 });
 
 describe('impacts behave and bursts lift rather than throw', () => {
-  it('over random genomes and the strongest burst: no energy gain over 100 J in a step after the last impulse, joints within 5 cm, limits within 5°, no bone 2 cm in the ground, hips below 2.5 m', () => {
+  it('over random genomes and the strongest burst: no energy gain over 100 J in a step after the last impulse, joints within 5 cm, limits within 5°, no bone 2 cm in the ground, hips below 2.5 m, every part below the view\'s top', () => {
     const rng = new Rng(2026);
     const genomes = Array.from({ length: 6 }, () => randomGenome(rng, DEFAULT_BURST));
-    const { max } = geneBounds(DEFAULT_BURST);
-    genomes.push(max.map((v, i) => (i % genesPerBone(DEFAULT_BURST) === 0 ? 0 : v)));
+    genomes.push(strongestGenome(DEFAULT_BURST));
     for (const genome of genomes) {
       const r = runProbe(rapier, start, genome, options, { kind: 'invariants' }).report as InvariantsReport;
       expect(r.status).toBe('rest');
@@ -84,6 +83,8 @@ describe('impacts behave and bursts lift rather than throw', () => {
       expect((r.maxLimitOvershootRad * 180) / Math.PI).toBeLessThan(5);
       expect(r.maxPenetrationM).toBeLessThan(0.02);
       expect(r.peakHipHeightM).toBeLessThan(2.5);
+      // The page frames the view up to BURST_CEILING: no skeleton leaves it.
+      expect(r.peakHeightM).toBeLessThan(BURST_CEILING);
       if (r.reflexStartedAirborne !== null) expect(r.reflexStartedAirborne).toBe(false);
     }
   });

@@ -16,6 +16,7 @@ import { fitnessFromPoints, fitnessPoints } from '../core/fitness';
 import type { BodyPose, BoneName } from '../core/skeleton';
 import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin } from '../core/skeleton';
 import { shapeGeometry } from '../export/shapeGeometry';
+import { BURST_CEILING } from '../core/genome';
 
 /** Distance between neighbouring skeletons in the row (m). */
 export const SPACING = 1.3;
@@ -389,7 +390,9 @@ export class StandupView {
     const zs = this.offsets.map((o) => o.z);
     const b = this.boxes;
     const min = new THREE.Vector3(Math.min(...xs) + b.feet.min[0], 0, Math.min(...zs) + b.head.min[2]);
-    const max = new THREE.Vector3(Math.max(...xs) + b.feet.max[0], b.head.max[1] + 0.6, Math.max(...zs) + b.feet.max[2] + 0.4);
+    // Up to the highest any burst can lift a skeleton, and the balloons over standing heads.
+    const top = Math.max(BURST_CEILING, b.head.max[1] + 0.6);
+    const max = new THREE.Vector3(Math.max(...xs) + b.feet.max[0], top, Math.max(...zs) + b.feet.max[2] + 0.4);
     const center = min.clone().add(max).multiplyScalar(0.5);
     const rows = new Set(zs).size;
     const elevation = rows > 1 ? 0.6 : 0.22;

@@ -4,7 +4,7 @@
  * genomes and the final skeletons of the seeds' default runs, their invariants at every step,
  * standers simulated on for a minute, chest pushes, and the seated start at rest.
  */
-import { geneBounds, genesPerBone, randomGenome, zeroGenome } from '../core/genome';
+import { BURST_CEILING, randomGenome, strongestGenome, zeroGenome } from '../core/genome';
 import type { Genome } from '../core/genome';
 import { Rng } from '../core/rng';
 import { DEFAULT_SETTINGS } from '../core/settings';
@@ -93,9 +93,7 @@ runMain(USAGE, async () => {
 
   const rng = new Rng(genomeSeed);
   const randomGenomes = Array.from({ length: genomeCount }, () => randomGenome(rng, burst));
-  // The strongest burst the intervals allow: every impulse at β_j, every burst at τ = 0.
-  const { max } = geneBounds(burst);
-  const strongest = max.map((v, i) => (i % genesPerBone(burst) === 0 ? 0 : v));
+  const strongest = strongestGenome(burst);
   const evaluations = await probe<InvariantsReport>('evaluations', [...randomGenomes, ...finalGenomes, strongest], () => ({ kind: 'invariants' }));
   const strongestReport = evaluations[evaluations.length - 1]!;
   const random = evaluations.slice(0, randomGenomes.length);
@@ -149,6 +147,8 @@ runMain(USAGE, async () => {
     maxPenetrationM: round(Math.max(0, ...evaluations.map((e) => e.maxPenetrationM)), 4),
     peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },
     strongestBurstHipHeightM: round(strongestReport.peakHipHeightM, 3),
+    peakHeightM: round(Math.max(0, ...evaluations.map((e) => e.peakHeightM)), 3),
+    burstCeilingM: BURST_CEILING,
     reflexAirborne: reflexStarted.filter((e) => e.reflexStartedAirborne).length,
     reflexStarted: reflexStarted.length,
     randomStanders: randomStanders.length,
@@ -170,6 +170,7 @@ runMain(USAGE, async () => {
   console.log(`largest joint-limit overshoot: ${figures.maxLimitOvershootDeg}°`);
   console.log(`deepest ground penetration: ${mm(figures.maxPenetrationM)}`);
   console.log(`peak hip height of random genomes: median ${figures.peakHipHeightM.median} m, 95th percentile ${figures.peakHipHeightM.p95} m, max ${figures.peakHipHeightM.max} m; every impulse at its upper bound: ${figures.strongestBurstHipHeightM} m`);
+  console.log(`highest point of any skeleton: ${figures.peakHeightM} m (the page frames up to ${BURST_CEILING} m)`);
   console.log(`reflex started with no foot on the ground: ${figures.reflexAirborne} of ${figures.reflexStarted} random genomes whose reflex started`);
   console.log(`random genomes standing: ${figures.randomStanders}/${genomeCount}; evaluations that never came to rest: ${figures.timeouts}`);
   console.log(`seated start, 60 s of zero impulses: largest body drift ${mm(figures.seatedDriftM)}, potential energy rise ${figures.seatedEnergyGainJ} J`);

@@ -90,6 +90,23 @@ export function zeroGenome(burst: BurstSettings): number[] {
   return new Array<number>(genomeLength(burst)).fill(0);
 }
 
+/**
+ * Height (m) that no part of a skeleton reaches under any burst within the intervals
+ * (IMPULSE_INTERVALS): the strongest burst lifts its highest point to about 2.9 m, a standing
+ * skeleton's is 1.74 m (tests/credibility.test.ts checks both). The page frames the view up to
+ * it, so a thrown skeleton never leaves the picture.
+ */
+export const BURST_CEILING = 3;
+
+/**
+ * The strongest burst the intervals allow: every impulse at β_j, every bone's burst at τ = 0, so
+ * all of them act together. It bounds how high a skeleton can be thrown.
+ */
+export function strongestGenome(burst: BurstSettings): number[] {
+  const { max } = geneBounds(burst);
+  return max.map((beta, i) => (i % genesPerBone(burst) === 0 ? 0 : beta));
+}
+
 /** One impulse of a schedule. */
 export interface ScheduledImpulse {
   /** s after the start of the evaluation */

@@ -97,6 +97,8 @@ export interface InvariantsReport {
   readonly maxPenetrationM: number;
   /** Highest centre of the two hip bones (m). */
   readonly peakHipHeightM: number;
+  /** Highest point of any collision shape (m): what the page's view must hold. */
+  readonly peakHeightM: number;
   /** Whether the get-up reflex started with no sole near the ground (null: it never started). */
   readonly reflexStartedAirborne: boolean | null;
 }
@@ -209,6 +211,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
   let maxLimitOvershootRad = 0;
   let maxPenetrationM = 0;
   let peakHipHeightM = 0;
+  let peakHeightM = 0;
   let reflexStartedAirborne: boolean | null = null;
   // The muscle model decides a step from the state after the one before: so does this check.
   let footNearBefore = feetNearGround(start.bodies);
@@ -224,6 +227,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
       maxLimitOvershootRad = Math.max(maxLimitOvershootRad, largestLimitOvershoot(bodies));
       maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
       peakHipHeightM = Math.max(peakHipHeightM, sw.hipCenterHeight());
+      peakHeightM = Math.max(peakHeightM, sw.state.highestPoint());
       if (reflexStartedAirborne === null && sw.musclePhase !== 'brace') reflexStartedAirborne = !footNearBefore;
       footNearBefore = feetNearGround(bodies);
     },
@@ -237,6 +241,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
     maxLimitOvershootRad,
     maxPenetrationM,
     peakHipHeightM,
+    peakHeightM,
     reflexStartedAirborne,
   };
   return { result, report };

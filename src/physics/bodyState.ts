@@ -136,6 +136,17 @@ export class BodyState {
     return lowest;
   }
 
+  /** Height (m) of the highest point of every collision shape. */
+  highestPoint(): number {
+    const s = this.shapePoints;
+    let highest = -Infinity;
+    for (let r = 0; r < s.length; r += 5) {
+      const y = this.heightOf(s[r]!, s[r + 1]!, s[r + 2]!, s[r + 3]!) + s[r + 4]!;
+      if (y > highest) highest = y;
+    }
+    return highest;
+  }
+
   /**
    * Centre of mass and its velocity: writes x, y, z, vx, vy, vz into `out` (m, m/s).
    */
