@@ -171,6 +171,19 @@ function formatSummary(rows: readonly { readonly arm: Arm; readonly summary: Exp
   return [header, ...lines, note].join('\n');
 }
 
+/**
+ * Wall time per physics evaluation, per strategy: the experiment's measure of the model's cost
+ * (it moves with the machine's load, so compare runs made side by side).
+ */
+function formatWallTime(rows: readonly { readonly arm: Arm; readonly outcomes: readonly RunOutcome[]; readonly wallSeconds: number }[]): string {
+  const parts = rows.map(({ arm, outcomes, wallSeconds }) => {
+    const evaluations = outcomes.reduce((sum, o) => sum + o.evaluations, 0);
+    const perEvaluation = evaluations > 0 ? `${(wallSeconds / evaluations).toFixed(3)} s` : '-';
+    return `${arm.label} ${perEvaluation} (${evaluations} evaluations in ${wallSeconds.toFixed(1)} s)`;
+  });
+  return `wall time per evaluation: ${parts.join('; ')}`;
+}
+
 runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
   const seeds = parseSeeds(args.values.get('seeds') ?? '1..20');
@@ -194,7 +207,7 @@ runMain(USAGE, async () => {
   });
   print(`${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run`);
   print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
-  const rows: { arm: Arm; outcomes: RunOutcome[]; summary: ExperimentSummary }[] = [];
+  const rows: { arm: Arm; outcomes: RunOutcome[]; summary: ExperimentSummary; wallSeconds: number }[] = [];
   const began = performance.now();
   const runs = arms.length * seeds.length;
   let runsDone = 0;
@@ -206,6 +219,7 @@ runMain(USAGE, async () => {
     );
   for (const arm of arms) {
     const outcomes: RunOutcome[] = [];
+    let wallSeconds = 0;
     for (const seed of seeds) {
       const started = performance.now();
       const settings: RunSettings = { ...base, seed, strategy: arm.strategy, replace: arm.replace, sigma: arm.sigma, maxGenerations: NO_GENERATION_LIMIT };
@@ -215,13 +229,16 @@ runMain(USAGE, async () => {
       );
       runsDone++;
       outcomes.push(outcome);
-      print(formatRun(arm, outcome, base.populationSize, (performance.now() - started) / 1000));
+      const seconds = (performance.now() - started) / 1000;
+      wallSeconds += seconds;
+      print(formatRun(arm, outcome, base.populationSize, seconds));
     }
-    rows.push({ arm, outcomes, summary: summarizeOutcomes(outcomes) });
+    rows.push({ arm, outcomes, summary: summarizeOutcomes(outcomes), wallSeconds });
   }
   close();
   print('');
   print(formatSummary(rows, maxEvaluations));
+  print(formatWallTime(rows));
   if (plot !== undefined) {
     const series = rows.map(({ arm, summary }) => ({ label: `${arm.label} (${summary.allStanding.reached}/${summary.runs})`, points: summary.allStanding.ecdf }));
     const title = `Evaluations to all standing: ${seeds.length} seeds, ${base.populationSize} skeletons`;
@@ -230,7 +247,7 @@ runMain(USAGE, async () => {
   }
   if (json) {
     const settings = { populationSize: base.populationSize, sigma: base.sigma, propagation: base.propagation, zeroForces: base.zeroForces };
-    const report = { seeds, maxEvaluations, settings, bootstrap: DEFAULT_BOOTSTRAP, strategies: rows.map(({ arm, outcomes, summary }) => ({ ...arm, summary, runs: outcomes })) };
+    const report = { seeds, maxEvaluations, settings, bootstrap: DEFAULT_BOOTSTRAP, strategies: rows.map(({ arm, outcomes, summary, wallSeconds }) => ({ ...arm, summary, wallSeconds, runs: outcomes })) };
     console.log(JSON.stringify(report, null, 1));
   }
 });
