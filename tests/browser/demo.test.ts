@@ -195,7 +195,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('replaces a killed or crashed worker and goes on with the same run, whatever the pool size', async () => {
-    const query = 'seed=5&population=3&max-generations=3&speed=skip';
+    const query = 'seed=6&population=3&max-generations=3&speed=skip';
     // The reference runs on one worker, the killed run on a pool of two: the same Table 2.
     const { page: reference } = await openPage(browser, `${served.url}?${query}&workers=1`);
     await waitForGeneration(reference, 3);
