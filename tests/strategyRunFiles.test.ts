@@ -68,7 +68,7 @@ describe('saved runs of every strategy', () => {
       message: /checkpoint\.strategy\.covariance: not positive definite/,
     },
     { strategy: 'sep-cmaes', name: 'a negative variance', edit: (o) => (o.checkpoint.strategy.variances[0] = -2), message: /checkpoint\.strategy\.variances\[0\]: expected a number above 0/ },
-    { strategy: 'es', name: 'a text σ in Table 2', edit: (o) => (o.history[1].sigma = 'wide'), message: /history\[1\]\.sigma: expected a finite number/ },
+    { strategy: 'es', name: 'a text σ in Table 2', edit: (o) => (o.history[0].sigma = 'wide'), message: /history\[0\]\.sigma: expected a finite number/ },
     { strategy: 'cmaes', name: 'a count to replace', edit: (o) => (o.settings.replace = 2), message: /settings: replace: strategy cmaes resamples every skeleton/ },
     {
       strategy: 'paper',
