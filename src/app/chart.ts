@@ -49,8 +49,6 @@ export const CHART_SERIES: readonly SeriesSpec[] = [
   { label: 'standing', scale: 'count', shown: true, colourVariable: '--worst', dash: [2, 5], marker: 5, value: (r) => r.standing, format: (v) => String(v) },
   { label: 'step size σ', scale: 'sigma', shown: false, colourVariable: '--sigma', dash: [12, 3, 2, 3], marker: 4, value: (r) => r.sigma, format: (v) => v.toPrecision(2) },
 ];
-/** uPlot's index of the σ series (0 is the x axis). */
-const SIGMA_SERIES = 1 + CHART_SERIES.findIndex((s) => s.scale === 'sigma');
 
 const CHART_HEIGHT = 180;
 
@@ -71,7 +69,9 @@ export class FitnessChart {
     private readonly showSigma: HTMLInputElement,
   ) {
     new ResizeObserver(() => this.plot?.setSize({ width: this.width(), height: CHART_HEIGHT })).observe(container);
-    showSigma.addEventListener('change', () => this.plot?.setSeries(SIGMA_SERIES, { show: showSigma.checked }));
+    // The σ axis comes and goes with its series: uPlot cannot show an axis later, so the plot is
+    // rebuilt (a few dozen points at most).
+    showSigma.addEventListener('change', () => this.rebuild());
   }
 
   /** Empties the chart for a run of `populationSize` skeletons. */
@@ -79,9 +79,19 @@ export class FitnessChart {
     this.rows = [];
     this.populationSize = populationSize;
     this.table.replaceChildren();
+    this.rebuild();
+  }
+
+  private rebuild(): void {
     this.plot?.destroy();
     this.plot = new uPlot(this.options(), this.data(), this.container);
+    this.showLatest();
     this.update();
+  }
+
+  /** Every series at "no point": the legend shows the latest values. */
+  private showLatest(): void {
+    this.plot?.setLegend({ idxs: CHART_SERIES.map(() => null).concat(null) });
   }
 
   add(record: GenerationRecord): void {
@@ -95,8 +105,7 @@ export class FitnessChart {
     }
     this.table.appendChild(tr);
     this.plot?.setData(this.data());
-    // Every series at "no point": the legend shows the latest values.
-    this.plot?.setLegend({ idxs: CHART_SERIES.map(() => null).concat(null) });
+    this.showLatest();
     this.update();
   }
 
@@ -147,7 +156,17 @@ export class FitnessChart {
           incrs: integerTicks,
           values: (_u, ticks) => ticks.map((t) => String(t)),
         },
-        { scale: 'sigma', side: 1, stroke: text, grid: { show: false }, ticks: grid, label: 'σ', size: 44, values: (_u, ticks) => ticks.map((t) => t.toPrecision(2)) },
+        {
+          scale: 'sigma',
+          show: this.showSigma.checked,
+          side: 1,
+          stroke: text,
+          grid: { show: false },
+          ticks: grid,
+          label: 'σ',
+          size: 56,
+          values: (_u, ticks) => ticks.map((t) => t.toPrecision(2)),
+        },
       ],
       series: [
         // Away from the pointer, the legend shows the latest generation's values.

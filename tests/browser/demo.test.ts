@@ -531,9 +531,13 @@ describe('the live demo', { timeout: 900_000 }, () => {
     const sigma = await page.locator('#chart-table tbody tr').first().locator('td').nth(4).textContent();
     expect(Number(sigma)).toBeGreaterThan(0);
     const shown = () => page.evaluate(() => [...document.querySelectorAll('.u-legend .u-series')].map((e) => !e.classList.contains('u-off')));
+    // uPlot places one element per axis it draws: generation, Ψ and standing, and σ with its series.
+    const axes = () => page.locator('#chart .u-axis').count();
     expect((await shown()).at(-1)).toBe(false);
+    expect(await axes()).toBe(3);
     await page.locator('#show-sigma').check();
     expect((await shown()).at(-1)).toBe(true);
+    expect(await axes()).toBe(4);
     expect(errors).toEqual([]);
     await page.context().close();
   });
