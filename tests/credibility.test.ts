@@ -147,6 +147,9 @@ describe('muscles', () => {
       const r = body.rotation();
       const o = i * POSE_FLOATS;
       expect([...sw.state.pose.subarray(o, o + POSE_FLOATS)]).toEqual([t.x, t.y, t.z, r.x, r.y, r.z, r.w]);
+      const v = body.linvel();
+      const w = body.angvel();
+      expect([...sw.state.velocity.subarray(i * 6, i * 6 + 6)]).toEqual([v.x, v.y, v.z, w.x, w.y, w.z]);
     });
     const angles = new Float64Array(3);
     const pose = sw.readPose();

@@ -85,14 +85,16 @@ export class BodyState {
       this.pose[p + 6] = r.w;
       const q = i * VELOCITY_FLOATS;
       body.linvel(v as RAPIER_NS.Vector);
-      this.velocity[q] = v.x;
-      this.velocity[q + 1] = v.y;
-      this.velocity[q + 2] = v.z;
+      this.storeVelocity(q, v);
       body.angvel(v as RAPIER_NS.Vector);
-      this.velocity[q + 3] = v.x;
-      this.velocity[q + 4] = v.y;
-      this.velocity[q + 5] = v.z;
+      this.storeVelocity(q + 3, v);
     }
+  }
+
+  private storeVelocity(at: number, v: { x: number; y: number; z: number }): void {
+    this.velocity[at] = v.x;
+    this.velocity[at + 1] = v.y;
+    this.velocity[at + 2] = v.z;
   }
 
   /** Writes into `out` (from `offset`) the world position of the point (vx, vy, vz) of body i's frame (m). */
@@ -127,24 +129,23 @@ export class BodyState {
 
   /** Height (m) of the lowest point of every collision shape: below 0 means inside the ground. */
   lowestPoint(): number {
-    const s = this.shapePoints;
-    let lowest = Infinity;
-    for (let r = 0; r < s.length; r += 5) {
-      const y = this.heightOf(s[r]!, s[r + 1]!, s[r + 2]!, s[r + 3]!) - s[r + 4]!;
-      if (y < lowest) lowest = y;
-    }
-    return lowest;
+    return this.extremeShapeHeight(-1);
   }
 
   /** Height (m) of the highest point of every collision shape. */
   highestPoint(): number {
+    return this.extremeShapeHeight(1);
+  }
+
+  /** The lowest (side −1) or highest (side +1) height of any collision shape's surface (m). */
+  private extremeShapeHeight(side: 1 | -1): number {
     const s = this.shapePoints;
-    let highest = -Infinity;
+    let extreme = -Infinity;
     for (let r = 0; r < s.length; r += 5) {
-      const y = this.heightOf(s[r]!, s[r + 1]!, s[r + 2]!, s[r + 3]!) + s[r + 4]!;
-      if (y > highest) highest = y;
+      const y = side * this.heightOf(s[r]!, s[r + 1]!, s[r + 2]!, s[r + 3]!) + s[r + 4]!;
+      if (y > extreme) extreme = y;
     }
-    return highest;
+    return side * extreme;
   }
 
   /**
