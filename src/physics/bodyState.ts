@@ -116,15 +116,8 @@ export class BodyState {
 
   /** Height (m) of the point (vx, vy, vz) of body i's frame. */
   heightOf(i: number, vx: number, vy: number, vz: number): number {
-    const p = this.pose;
-    const o = i * POSE_FLOATS;
-    const qx = p[o + 3]!;
-    const qy = p[o + 4]!;
-    const qz = p[o + 5]!;
-    const qw = p[o + 6]!;
-    const tx = 2 * (qy * vz - qz * vy);
-    const tz = 2 * (qx * vy - qy * vx);
-    return p[o + 1]! + vy + qw * (2 * (qz * vx - qx * vz)) + (qz * tx - qx * tz);
+    this.pointOf(i, vx, vy, vz, this.point);
+    return this.point[1]!;
   }
 
   /** Height (m) of the lowest point of every collision shape: below 0 means inside the ground. */
@@ -180,6 +173,7 @@ export class BodyState {
   }
 
   private readonly scratch = new Float64Array(3);
+  private readonly point = new Float64Array(3);
   private readonly comScratch = new Float64Array(6);
 
   /** Potential energy of the bodies (J), from y = 0. */
