@@ -42,5 +42,6 @@ export function exposeForAutomation(source: AutomationSource): void {
     engineHeapBytes: () => evaluator.engineHeapBytes(),
     renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),
     camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray() }),
+    seatAndCeilingInView: () => view.seatAndCeilingInView(),
   };
 }

@@ -421,6 +421,21 @@ export class StandupView {
     this.controls.update();
   }
 
+  /**
+   * Where every skeleton's seat and the point BURST_CEILING above it fall in the view, in
+   * normalised device coordinates (x, y in [-1, 1] inside the frame), for automation: a thrown
+   * skeleton stays in the picture when every one is inside.
+   */
+  seatAndCeilingInView(): [number, number][] {
+    this.camera.updateMatrixWorld();
+    return this.offsets.flatMap((o) =>
+      [0, BURST_CEILING].map((y): [number, number] => {
+        const p = new THREE.Vector3(o.x, y, o.z).project(this.camera);
+        return [p.x, p.y];
+      }),
+    );
+  }
+
   /** Draws skeleton `index` in the given body transforms (BODY_BONES order, or a map). */
   setPose(index: number, bodies: readonly BodyPose[] | ReadonlyMap<BoneName, BodyPose>): void {
     const offset = this.offsets[index];

@@ -121,6 +121,16 @@ async function canvasIsDrawn(page: Page): Promise<boolean> {
   });
 }
 
+/** Every skeleton's seat and the highest a burst can lift it are inside the camera's frame. */
+async function expectRowInView(page: Page): Promise<void> {
+  const points = (await page.evaluate('window.standup.seatAndCeilingInView()')) as [number, number][];
+  expect(points.length).toBeGreaterThan(0);
+  for (const [x, y] of points) {
+    expect(Math.abs(x)).toBeLessThanOrEqual(1);
+    expect(Math.abs(y)).toBeLessThanOrEqual(1);
+  }
+}
+
 describe('the live demo', { timeout: 900_000 }, () => {
   it('runs the same evolution as `npm run evolve`: Table 2 rows are equal', async () => {
     const query = { seed: 2, population: 4, gens: 3 };
@@ -376,6 +386,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(boxes.panel.top).toBeGreaterThanOrEqual(boxes.scene.bottom);
     expect(boxes.panel.width).toBeGreaterThan(380);
     expect(await canvasIsDrawn(page)).toBe(true);
+    await expectRowInView(page);
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -508,6 +519,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
       return { width: c.width, cssWidth: c.getBoundingClientRect().width };
     });
     expect(canvas.width).toBe(Math.round(canvas.cssWidth * 2));
+    await expectRowInView(page);
     // The help dialog opens from its button and closes with Escape.
     await page.locator('#help-open').click();
     expect(await page.locator('#help-dialog').getAttribute('open')).not.toBeNull();
