@@ -23,9 +23,13 @@ export interface EcdfPlotOptions {
 
 /** Colour-blind-safe colours (Okabe and Ito), one per line in turn. */
 const COLOURS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#E69F00', '#56B4E9', '#000000'];
-const WIDTH = 720;
+/** And a line style per line, so that lines of near colours (or printed in grey) stay apart. */
+const DASHES = ['', '9 4', '2 3', '12 3 2 3', '5 5', '1 4', '16 4'];
+const PLOT_WIDTH = 476;
 const HEIGHT = 440;
-const MARGIN = { left: 64, right: 180, top: 40, bottom: 56 };
+const MARGIN = { left: 64, top: 40, bottom: 56 };
+/** The legend's width (px) for its longest label: line, gap, about 7 px a character at 12 px. */
+const legendWidth = (labels: readonly string[]) => 16 + 30 + 7 * Math.max(12, ...labels.map((l) => l.length)) + 8;
 
 function escapeXml(text: string): string {
   return text.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;').replace(/"/g, '&quot;');
@@ -49,7 +53,8 @@ const format = (v: number) => (Math.abs(v) >= 1e5 ? v.toExponential(0) : String(
 /** The chart as SVG text. */
 export function ecdfSvg(series: readonly EcdfSeries[], options: EcdfPlotOptions): string {
   const { limit, scale } = options;
-  const plotWidth = WIDTH - MARGIN.left - MARGIN.right;
+  const plotWidth = PLOT_WIDTH;
+  const width = MARGIN.left + PLOT_WIDTH + legendWidth(series.map((e) => e.label));
   const plotHeight = HEIGHT - MARGIN.top - MARGIN.bottom;
   const low = scale === 'log' ? 1 : 0;
   const x = (e: number) => {
@@ -58,8 +63,8 @@ export function ecdfSvg(series: readonly EcdfSeries[], options: EcdfPlotOptions)
   };
   const y = (f: number) => (MARGIN.top + (1 - f) * plotHeight).toFixed(1);
   const out: string[] = [];
-  out.push(`<svg xmlns="http://www.w3.org/2000/svg" width="${WIDTH}" height="${HEIGHT}" viewBox="0 0 ${WIDTH} ${HEIGHT}" font-family="sans-serif" font-size="12">`);
-  out.push(`<rect width="${WIDTH}" height="${HEIGHT}" fill="#ffffff"/>`);
+  out.push(`<svg xmlns="http://www.w3.org/2000/svg" width="${width}" height="${HEIGHT}" viewBox="0 0 ${width} ${HEIGHT}" font-family="sans-serif" font-size="12">`);
+  out.push(`<rect width="${width}" height="${HEIGHT}" fill="#ffffff"/>`);
   out.push(`<text x="${MARGIN.left}" y="${MARGIN.top - 16}" font-size="14">${escapeXml(options.title)}</text>`);
   const xTicks = (scale === 'log' ? logTicks(Math.max(limit, 10)) : linearTicks(limit)).filter((t) => t <= limit);
   for (const t of xTicks) {
@@ -86,10 +91,12 @@ export function ecdfSvg(series: readonly EcdfSeries[], options: EcdfPlotOptions)
       fraction = p.fraction;
     }
     corners.push(`${x(limit)},${y(fraction)}`);
-    out.push(`<polyline fill="none" stroke="${colour}" stroke-width="2" points="${corners.join(' ')}"/>`);
+    const dash = DASHES[k % DASHES.length]!;
+    const dashAttribute = dash ? ` stroke-dasharray="${dash}"` : '';
+    out.push(`<polyline fill="none" stroke="${colour}" stroke-width="2"${dashAttribute} points="${corners.join(' ')}"/>`);
     const legendY = MARGIN.top + 12 + 20 * k;
-    const legendX = WIDTH - MARGIN.right + 16;
-    out.push(`<line x1="${legendX}" y1="${legendY}" x2="${legendX + 24}" y2="${legendY}" stroke="${colour}" stroke-width="2"/>`);
+    const legendX = MARGIN.left + PLOT_WIDTH + 16;
+    out.push(`<line x1="${legendX}" y1="${legendY}" x2="${legendX + 24}" y2="${legendY}" stroke="${colour}" stroke-width="2"${dashAttribute}/>`);
     out.push(`<text x="${legendX + 30}" y="${legendY + 4}">${escapeXml(s.label)}</text>`);
   });
   out.push('</svg>');
