@@ -149,6 +149,27 @@ function stepFor(sw: SkeletonWorld, seconds: number, each?: () => void): void {
   }
 }
 
+/**
+ * Evaluates a genome as the evolution does, then hands the world at the end of the evaluation
+ * (and Ψ there) to `probe`, which simulates on and reports.
+ */
+function afterEvaluation<R extends ProbeReport>(
+  rapier: Rapier,
+  start: StartState,
+  genome: Genome,
+  options: ProbeOptions,
+  probe: (sw: SkeletonWorld, fitnessBefore: number) => R,
+): { readonly result: EvaluationResult; readonly report: R } {
+  let report: R | null = null;
+  const result = evaluateGenome(rapier, start, genome, {
+    ...options,
+    atEnd: (sw) => {
+      report = probe(sw, fitness(sw.readPose(), start.boxes).total);
+    },
+  });
+  return { result, report: report! };
+}
+
 /** Evaluates a genome as the evolution does and runs the probe on it. */
 export function runProbe(
   rapier: Rapier,
@@ -160,39 +181,25 @@ export function runProbe(
   switch (probe.kind) {
     case 'invariants':
       return invariants(rapier, start, genome, options);
-    case 'hold': {
-      let report: HoldReport | null = null;
-      const result = evaluateGenome(rapier, start, genome, {
-        ...options,
-        atEnd: (sw) => {
-          const fitnessBefore = fitness(sw.readPose(), start.boxes).total;
-          const feet = (['L-Foot', 'R-Foot'] as const).map((n) => sw.bodyPose(n).position);
-          let footDriftM = 0;
-          stepFor(sw, probe.seconds, () => {
-            feet.forEach((p, k) => (footDriftM = Math.max(footDriftM, distance(p, sw.bodyPose(k ? 'R-Foot' : 'L-Foot').position))));
-          });
-          const pose = sw.readPose();
-          const soleDepthM = -Math.min(...fitnessPoints(pose).feet.map((p) => p[1]));
-          report = { kind: 'hold', fitnessBefore, fitness: fitness(pose, start.boxes).total, footDriftM, soleDepthM };
-        },
+    case 'hold':
+      return afterEvaluation(rapier, start, genome, options, (sw, fitnessBefore): HoldReport => {
+        const feet = (['L-Foot', 'R-Foot'] as const).map((name) => ({ name, at: sw.bodyPose(name).position }));
+        let footDriftM = 0;
+        stepFor(sw, probe.seconds, () => {
+          for (const foot of feet) footDriftM = Math.max(footDriftM, distance(foot.at, sw.bodyPose(foot.name).position));
+        });
+        const pose = sw.readPose();
+        const soleDepthM = -Math.min(...fitnessPoints(pose).feet.map((p) => p[1]));
+        return { kind: 'hold', fitnessBefore, fitness: fitness(pose, start.boxes).total, footDriftM, soleDepthM };
       });
-      return { result, report: report! };
-    }
-    case 'push': {
-      let report: PushReport | null = null;
-      const result = evaluateGenome(rapier, start, genome, {
-        ...options,
-        atEnd: (sw) => {
-          const fitnessBefore = fitness(sw.readPose(), start.boxes).total;
-          stepFor(sw, probe.settle);
-          const d = PUSH_DIRECTIONS[probe.direction];
-          sw.applyImpulse('Spine3', d[0] * probe.impulse, d[1] * probe.impulse, d[2] * probe.impulse);
-          stepFor(sw, probe.after);
-          report = { kind: 'push', fitnessBefore, fitness: fitness(sw.readPose(), start.boxes).total };
-        },
+    case 'push':
+      return afterEvaluation(rapier, start, genome, options, (sw, fitnessBefore): PushReport => {
+        stepFor(sw, probe.settle);
+        const d = PUSH_DIRECTIONS[probe.direction];
+        sw.applyImpulse('Spine3', d[0] * probe.impulse, d[1] * probe.impulse, d[2] * probe.impulse);
+        stepFor(sw, probe.after);
+        return { kind: 'push', fitnessBefore, fitness: fitness(sw.readPose(), start.boxes).total };
       });
-      return { result, report: report! };
-    }
     case 'seated':
       return seated(rapier, start, options, probe.seconds);
     default: {
