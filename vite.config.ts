@@ -47,6 +47,7 @@ const SLOW_TESTS = [
   'tests/bvh.test.ts',
   'tests/glb.test.ts',
   'tests/runFile.test.ts',
+  'tests/motionEvolution.test.ts',
 ];
 /**
  * The worker's chunks are named after what they hold, so that each engine build is a file named

@@ -10,13 +10,12 @@ import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import type { StartState } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
+import { firstRandomStander } from './standers';
 import { InProcessEvaluator } from '../src/physics/inProcessEvaluator';
 import { recordExportMotion } from '../src/worker/recordMotion';
 import { BVH_ROTATION_CHANNELS, BVH_UNITS_PER_METRE, jointPositions, nearestZyx, quatToZyx, writeBvh } from '../src/export/bvh';
 import { DEFAULT_KEEP_STILL_SECONDS, STILL_ANGULAR, STILL_LINEAR, trimStillTail } from '../src/export/trim';
-import { evaluateGenome } from '../src/physics/evaluate';
-import { Rng } from '../src/core/search';
-import type { BodyPose, BoneName, Genome, Motion, Quat, Vec3 } from '../src/core/body';
+import type { BodyPose, BoneName, Motion, Quat, Vec3 } from '../src/core/body';
 import {
   ACTIVE_BONES,
   BONE_NAMES,
@@ -27,8 +26,7 @@ import {
   quatAngleBetween,
   quatFromAxisAngle,
   quatMultiply,
-  randomGenome,
-  zeroGenome,
+  noImpulseGenome,
 } from '../src/core/body';
 import type { Rapier } from '../src/physics/rapier';
 
@@ -37,16 +35,6 @@ let start: StartState;
 let motion: Motion;
 /** The motion of a real stander: the first random genome of seed 1 that stands, with the intro. */
 let standerMotion: Motion;
-
-/** The first of the random genomes of seed 1 that stands (as in physics.test.ts). */
-function firstRandomStander(): Genome {
-  const rng = new Rng(1);
-  for (let k = 0; k < 20; k++) {
-    const genome = randomGenome(rng, DEFAULT_BURST);
-    if (evaluateGenome(rapier, start, genome, { burst: DEFAULT_BURST, propagation: 'subtree' }).fitness === 0) return genome;
-  }
-  throw new Error('none of the first 20 random genomes of seed 1 stands');
-}
 
 /** A BVH file's channels ("bone Zrotation", …) and its frames' values, as a reader sees them. */
 function readChannels(text: string): { names: string[]; frames: number[][] } {
@@ -101,13 +89,13 @@ const DEG = 180 / Math.PI;
 
 beforeAll(async () => {
   ({ rapier, start } = await startEngine(TEST_ENGINE));
-  const genome = zeroGenome(DEFAULT_BURST);
+  const genome = noImpulseGenome(DEFAULT_BURST);
   const j = ACTIVE_BONES.indexOf('Spine2');
   for (let k = 1; k <= DEFAULT_BURST.count; k++) genome[j * genesPerBone(DEFAULT_BURST) + k] = 70;
   const evaluator = await InProcessEvaluator.create(TEST_ENGINE, DEFAULT_BURST, 'subtree');
   const options = { fps: 30 as const, withIntro: true, holdSeconds: 0 };
   motion = await recordExportMotion(evaluator, genome, options);
-  standerMotion = await recordExportMotion(evaluator, firstRandomStander(), options);
+  standerMotion = await recordExportMotion(evaluator, firstRandomStander(rapier, start), options);
 });
 
 describe('BVH export', () => {

@@ -8,9 +8,10 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
 import type { StartState } from '../src/physics/evaluate';
-import { RestWindow, evaluateGenome } from '../src/physics/evaluate';
+import { RestWindow } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
+import { firstRandomStander } from './standers';
 import type { HoldReport, InvariantsReport, PushDirection, PushReport, SeatedReport } from '../src/physics/audit';
 import { PUSH_DIRECTIONS, largestJointSeparation, runProbe } from '../src/physics/audit';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
@@ -22,7 +23,9 @@ import {
   POSE_FLOATS,
   SQUAT_POSE,
   STANDING_POSE,
+  decodeMotion,
   fitnessPoints,
+  referenceMotionGenes,
   jointAxisAngles,
   lowestPoint,
   poseOnGround,
@@ -30,7 +33,7 @@ import {
   quatMultiply,
   randomGenome,
   strongestGenome,
-  zeroGenome,
+  noImpulseGenome,
 } from '../src/core/body';
 import type { BodyPose, BoneName, Genome } from '../src/core/body';
 import { Rng } from '../src/core/search';
@@ -44,15 +47,7 @@ const options = { burst: DEFAULT_BURST, propagation: 'subtree' as const };
 
 beforeAll(async () => {
   ({ rapier, start } = await startEngine(TEST_ENGINE));
-  const rng = new Rng(1);
-  for (let k = 0; k < 20; k++) {
-    const genome = randomGenome(rng, DEFAULT_BURST);
-    if (evaluateGenome(rapier, start, genome, options).fitness === 0) {
-      stander = genome;
-      break;
-    }
-  }
-  if (!stander) throw new Error('none of the first 20 random genomes of seed 1 stands');
+  stander = firstRandomStander(rapier, start);
 });
 
 describe('standing lasts', () => {
@@ -90,7 +85,7 @@ describe('standing lasts', () => {
 
 describe('the seated start rests', () => {
   it('with no impulse for 60 s no body moves more than 5 mm and the potential energy does not rise by 0.05 J', () => {
-    const { report } = runProbe(rapier, start, zeroGenome(DEFAULT_BURST), options, { kind: 'seated', seconds: 60 });
+    const { report } = runProbe(rapier, start, noImpulseGenome(DEFAULT_BURST), options, { kind: 'seated', seconds: 60 });
     const seated = report as SeatedReport;
     expect(seated.driftM).toBeLessThan(0.005);
     expect(seated.energyGainJ).toBeLessThan(0.05);
@@ -134,11 +129,12 @@ describe('the get-up reflex needs the ground', () => {
       ]),
     );
     const sw = SkeletonWorld.create(rapier, placed);
+    sw.perform(decodeMotion(referenceMotionGenes(), 0));
     let startedWithSoleAt: number | null = null;
     for (let i = 0; i < 120 && startedWithSoleAt === null; i++) {
       const lowestSole = Math.min(...fitnessPoints(sw.readPose()).feet.map((p) => p[1]));
       sw.step();
-      if (sw.musclePhase !== 'brace') startedWithSoleAt = lowestSole;
+      if (sw.muscles.reflexStarted) startedWithSoleAt = lowestSole;
     }
     sw.free();
     expect(startedWithSoleAt).not.toBeNull();

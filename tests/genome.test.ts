@@ -3,13 +3,15 @@ import {
   ACTIVE_BONES,
   DEFAULT_BURST,
   IMPULSE_INTERVALS,
+  MOTION_GENES,
   burstSchedule,
   geneBounds,
   genesPerBone,
   genomeLength,
+  impulseGeneCount,
   randomGenome,
   totalImpulse,
-  zeroGenome,
+  noImpulseGenome,
 } from '../src/core/body';
 import { Rng } from '../src/core/search';
 
@@ -18,7 +20,8 @@ describe('burst genome (Eq. 1)', () => {
 
   it('has a start time and χ impulses per active bone', () => {
     expect(genesPerBone(burst)).toBe(1 + burst.count);
-    expect(genomeLength(burst)).toBe(ACTIVE_BONES.length * (1 + burst.count));
+    expect(impulseGeneCount(burst)).toBe(ACTIVE_BONES.length * (1 + burst.count));
+    expect(genomeLength(burst)).toBe(impulseGeneCount(burst) + MOTION_GENES.length);
   });
 
   it('draws initial genomes uniformly inside [α_j, β_j]', () => {
@@ -36,7 +39,7 @@ describe('burst genome (Eq. 1)', () => {
   });
 
   it('schedules impulse κ of bone j at τ_j + κΔt, sorted by time', () => {
-    const g = zeroGenome(burst);
+    const g = noImpulseGenome(burst);
     const per = genesPerBone(burst);
     const spine2 = ACTIVE_BONES.indexOf('Spine2');
     g[spine2 * per] = 0.2;
@@ -53,9 +56,13 @@ describe('burst genome (Eq. 1)', () => {
     expect(totalImpulse(g, burst)).toBe(23);
   });
 
-  it('zero forces pin every gene to 0', () => {
+  it('zero forces pin every impulse gene to 0', () => {
     const zero = { ...burst, impulseScale: 0, maxStart: 0 };
-    expect(randomGenome(new Rng(1), zero).every((v) => v === 0)).toBe(true);
+    expect(
+      randomGenome(new Rng(1), zero)
+        .slice(0, impulseGeneCount(zero))
+        .every((v) => v === 0),
+    ).toBe(true);
     expect(burstSchedule(randomGenome(new Rng(2), zero), zero)).toEqual([]);
   });
 });

@@ -12,13 +12,13 @@ import { recordExportMotion } from '../src/worker/recordMotion';
 import { TEST_ENGINE } from './testEngine';
 import { jointPositions } from '../src/export/bvh';
 import type { Motion } from '../src/core/body';
-import { ACTIVE_BONES, BONE_NAMES, DEFAULT_BURST, boneWorldPoint, genesPerBone, zeroGenome } from '../src/core/body';
+import { ACTIVE_BONES, BONE_NAMES, DEFAULT_BURST, boneWorldPoint, genesPerBone, noImpulseGenome } from '../src/core/body';
 import { writeGlb } from '../src/export/glb';
 
 let motion: Motion;
 
 beforeAll(async () => {
-  const genome = zeroGenome(DEFAULT_BURST);
+  const genome = noImpulseGenome(DEFAULT_BURST);
   const j = ACTIVE_BONES.indexOf('Spine2');
   for (let k = 1; k <= DEFAULT_BURST.count; k++) genome[j * genesPerBone(DEFAULT_BURST) + k] = 68;
   motion = await recordExportMotion(await InProcessEvaluator.create(TEST_ENGINE, DEFAULT_BURST, 'subtree'), genome, {

@@ -10,6 +10,7 @@ import type { StartState } from '../src/physics/evaluate';
 import { applySharedImpulse, evaluateGenome, impulseShares } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
+import { firstRandomStander } from './standers';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
 import {
   ACTIVE_BONES,
@@ -26,14 +27,15 @@ import {
   fitness,
   fitnessPoints,
   genesPerBone,
+  impulseGeneCount,
+  randomGenome,
   poseMap,
   quatAngleBetween,
-  randomGenome,
-  zeroGenome,
+  noImpulseGenome,
 } from '../src/core/body';
-import { Rng } from '../src/core/search';
 import type { BodyPose, BoneName } from '../src/core/body';
 import { PHYSICS } from '../src/physics/model';
+import { Rng } from '../src/core/search';
 
 let rapier: Rapier;
 let start: StartState;
@@ -45,19 +47,9 @@ beforeAll(async () => {
 const burst = DEFAULT_BURST;
 const bodyMap = poseMap;
 
-/** The first of the random genomes of seed 1 that stands. */
-function firstRandomStander() {
-  const rng = new Rng(1);
-  for (let k = 0; k < 20; k++) {
-    const genome = randomGenome(rng, burst);
-    if (evaluateGenome(rapier, start, genome, { burst, propagation: 'subtree' }).fitness === 0) return genome;
-  }
-  throw new Error('none of the first 20 random genomes of seed 1 stands');
-}
-
 /** A hand-made lift: Spine2 pulled up with the same impulse ten times (N s). */
 function spine2Lift(perImpulse: number) {
-  const g = zeroGenome(burst);
+  const g = noImpulseGenome(burst);
   const j = ACTIVE_BONES.indexOf('Spine2');
   for (let k = 1; k <= burst.count; k++) g[j * genesPerBone(burst) + k] = perImpulse;
   return g;
@@ -106,8 +98,8 @@ describe('the ragdoll', () => {
     sw.free();
   });
 
-  it('1. rests seated with zero forces, and stays seated', () => {
-    const result = evaluateGenome(rapier, start, zeroGenome(burst), { burst, propagation: 'subtree' });
+  it('1. rests seated with zero forces and bracing muscles, and stays seated', () => {
+    const result = evaluateGenome(rapier, start, noImpulseGenome(burst), { burst, propagation: 'subtree', motion: false });
     expect(result.status).toBe('rest');
     // Rest needs 5 s of stillness; the seated start settles its feet within a few seconds.
     expect(result.seconds).toBeLessThan(PHYSICS.restDuration + 10);
@@ -147,10 +139,13 @@ describe('the ragdoll', () => {
     sw.free();
   });
 
-  it('3. with all impulses zero, never reaches fitness 0 (either propagation)', () => {
+  it('3. with all impulses zero, never reaches fitness 0 (either propagation), whatever the muscles do', () => {
+    // The reference motion and random motions: muscles alone do not lift a seated body onto its feet.
+    const rng = new Rng(16);
+    const zero = impulseGeneCount(burst);
+    const genomes = [noImpulseGenome(burst), ...Array.from({ length: 4 }, () => randomGenome(rng, burst).fill(0, 0, zero))];
     for (const propagation of ['subtree', 'bone'] as const) {
-      const r = evaluateGenome(rapier, start, zeroGenome(burst), { burst, propagation });
-      expect(r.fitness).toBeGreaterThan(1);
+      for (const genome of genomes) expect(evaluateGenome(rapier, start, genome, { burst, propagation }).fitness).toBeGreaterThan(1);
     }
     expect(start.seatedFitness).toBeGreaterThan(1);
   });
@@ -243,7 +238,7 @@ describe('the settled start as a world snapshot', () => {
 
 describe('standing is real', () => {
   it('a lift that stands reaches Ψ = 0 touching the ground with its feet only, and keeps Ψ = 0 for 5 more seconds', () => {
-    const genome = firstRandomStander();
+    const genome = firstRandomStander(rapier, start);
     let checkedEnd = false;
     const r = evaluateGenome(rapier, start, genome, {
       burst,

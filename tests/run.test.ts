@@ -2,6 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { DEFAULT_SETTINGS, burstForSettings, runEvolution } from '../src/core/run';
 import { STRATEGY_NAMES, resamplesEveryone } from '../src/core/search';
 import { TargetEvaluator } from './targetEvaluator';
+import { impulseGeneCount } from '../src/core/body';
 
 /** The stand-in physics, 1 worse for every skeleton: Ψ never reaches 0, so nothing ever stands. */
 class NeverStands extends TargetEvaluator {
@@ -55,23 +56,25 @@ describe('the evolution loop', () => {
     expect(result.firstStandingEvaluations).toBeNull();
   });
 
-  it('with zero forces nothing can stand: the run stops at the limit, having simulated only the first generation', async () => {
+  it('with zero forces nothing can stand: the run stops at the limit, the motion genes still evolving', async () => {
     const evaluator = new TargetEvaluator();
     const result = await runEvolution({ ...DEFAULT_SETTINGS, zeroForces: true, maxGenerations: 3 }, evaluator);
     expect(result.solved).toBe(false);
     expect(result.generations).toBe(3);
     expect(result.history).toHaveLength(3);
-    // Every genome is all zeros and never changes: nothing is simulated again.
-    expect(evaluator.calls.map((c) => c.length)).toEqual([10, 0, 0]);
-    expect(result.evaluations).toBe(10);
+    // The best is kept unchanged; the others' motion genes mutate and are simulated again.
+    expect(evaluator.calls.map((c) => c.length)).toEqual([10, 9, 9]);
     expect(result.history.every((r) => r.standing === 0)).toBe(true);
   });
 
-  it('zero forces pin every impulse to zero', async () => {
+  it('zero forces pin every impulse to zero and leave the motion genes free', async () => {
     const settings = { ...DEFAULT_SETTINGS, zeroForces: true, maxGenerations: 2 };
-    expect(burstForSettings(settings).impulseScale).toBe(0);
+    const burst = burstForSettings(settings);
+    expect(burst.impulseScale).toBe(0);
     const result = await runEvolution(settings, new TargetEvaluator());
-    for (const generation of result.genomes) for (const g of generation) expect(g.every((v) => v === 0)).toBe(true);
+    const impulses = impulseGeneCount(burst);
+    for (const generation of result.genomes) for (const g of generation) expect(g.slice(0, impulses).every((v) => v === 0)).toBe(true);
+    expect(new Set(result.genomes[0]!.map((g) => g[impulses])).size).toBe(10);
   });
 });
 

@@ -64,18 +64,13 @@ describe('saved runs', () => {
     expect(parseRunFile(text)).toEqual(JSON.parse(text));
   });
 
-  it('a zero-forces run, every gene in an interval of width 0 and every Ψ tied, loads; a gene off 0 is refused', async () => {
+  it('a zero-forces run, every impulse gene in an interval of width 0, loads; an impulse gene off 0 is refused', async () => {
     const zero = await runEvolution(
       { ...DEFAULT_SETTINGS, seed: 3, populationSize: 4, zeroForces: true, maxGenerations: 2 },
       new TargetEvaluator(),
     );
     const text = JSON.stringify(zero);
     const saved = parseRunFile(text);
-    // All tie: the best is the first skeleton, the worst the last.
-    expect(saved.history.map((r) => [r.best, r.worst])).toEqual([
-      [1, 4],
-      [1, 4],
-    ]);
     expect(saved).toEqual(JSON.parse(text));
     const offZero = (g: number, i: number, k: number, v: number) => () => parseRunFile(editRunFile((o) => (o.genomes[g][i][k] = v))(text));
     expect(offZero(1, 3, 1, 0.1)).toThrowError(/genomes\[1\]\[3\]\[1\]: 0\.1 is outside its interval \[0, 0\]/);

@@ -9,6 +9,7 @@ import { describe, expect, it } from 'vitest';
 import type { RunResult, RunSettings } from '../src/core/run';
 import { DEFAULT_SETTINGS, RunFileError, parseRunFile, runEvolution } from '../src/core/run';
 import { STRATEGY_NAMES } from '../src/core/search';
+import { DEFAULT_BURST, genomeLength } from '../src/core/body';
 import { editRunFile } from './malformedRunFiles';
 import { TargetEvaluator } from './targetEvaluator';
 
@@ -77,7 +78,7 @@ describe('saved runs of every strategy', () => {
       strategy: 'es',
       name: 'a short mean',
       edit: (o) => o.checkpoint.strategy.mean.pop(),
-      message: /checkpoint\.strategy\.mean: expected 121 entries/,
+      message: new RegExp(`checkpoint\\.strategy\\.mean: expected ${genomeLength(DEFAULT_BURST)} entries`),
     },
     {
       strategy: 'cmaes',

@@ -20,10 +20,13 @@ import {
   fitness,
   fitnessPoints,
   jointAxisAngles,
+  poseMap,
+  postureOf,
   quatConjugate,
   quatMultiply,
+  totalImpulse,
   transformPoint,
-  zeroGenome,
+  noImpulseGenome,
 } from '../core/body';
 import type { Propagation } from '../core/run';
 import { PHYSICS } from './model';
@@ -92,7 +95,9 @@ export type Probe =
   /** After the evaluation, wait `settle` s, push the chest with `impulse` N s, look `after` s later. */
   | { readonly kind: 'push'; readonly impulse: number; readonly direction: PushDirection; readonly settle: number; readonly after: number }
   /** The seated start itself, no impulse at all, for `seconds` (the genome is not used). */
-  | { readonly kind: 'seated'; readonly seconds: number };
+  | { readonly kind: 'seated'; readonly seconds: number }
+  /** What the motion was like: airborne time, impulse, rise, postures, static stability (see MotionReport). */
+  | { readonly kind: 'motion' };
 
 /** What one evaluation did to the physical invariants. */
 export interface InvariantsReport {
@@ -111,6 +116,59 @@ export interface InvariantsReport {
   readonly peakHeightM: number;
   /** Whether the get-up reflex started with no sole near the ground (null: it never started). */
   readonly reflexStartedAirborne: boolean | null;
+  /**
+   * Largest power (W) the motors could have delivered in any step (Σ cap × shortening speed
+   * after the governor): their real power is at most this.
+   */
+  readonly peakMotorPowerBoundW: number;
+  /**
+   * Largest rate (W) at which the body's mechanical energy rose over any ENERGY_RATE_WINDOW after
+   * the last impulse: the motors delivered at least this (they are the only source then).
+   */
+  readonly peakEnergyRateW: number;
+}
+
+/** The window (s) over which the rate of energy gain is measured (a step's own rate is solver noise). */
+export const ENERGY_RATE_WINDOW = 0.1;
+
+/** A skeleton whose lowest collision point is higher than this (m) touches nothing: it is airborne. */
+export const AIRBORNE_CLEARANCE = 0.01;
+/** The rise is aligned where the centre of the hip bones first passes this height (m). */
+export const RISE_ALIGN_HEIGHT = 0.5;
+/** The rise compared between motions: this long (s) from the alignment, a posture every RISE_SAMPLE_SECONDS. */
+export const RISE_COMPARE_SECONDS = 1.5;
+export const RISE_SAMPLE_SECONDS = 0.1;
+/** The rise ends where the hip centre first comes within this (m) of its height at the end of the evaluation. */
+export const RISE_END_TOLERANCE = 0.02;
+/**
+ * Static stability (after Tao et al. 2022): every STABILITY_SAMPLE_SECONDS from the first lift
+ * (the hip centre STABILITY_LIFT m above its seated height) until the stance is reached, the muscle
+ * targets are frozen; the point is statically stable if after STABILITY_HOLD_SECONDS no body has
+ * moved more than STABILITY_DRIFT m and the hip centre has not dropped below the fallen height.
+ */
+export const STABILITY_SAMPLE_SECONDS = 0.25;
+export const STABILITY_LIFT = 0.05;
+export const STABILITY_HOLD_SECONDS = 3;
+export const STABILITY_DRIFT = 0.05;
+
+/** What a genome's motion was like, for the experiment's motion diversity and naturalness figures. */
+export interface MotionReport {
+  readonly kind: 'motion';
+  readonly fitness: number;
+  /** Simulated time with no part of the body touching the ground (s). */
+  readonly airborneSeconds: number;
+  /** Sum of the impulses the body received (N s). */
+  readonly totalImpulseNs: number;
+  /** From the hip centre first passing RISE_ALIGN_HEIGHT to its reaching its final height (s); null: it never passed. */
+  readonly riseSeconds: number | null;
+  /** Posture at the end of the evaluation (src/core/body/posture.ts). */
+  readonly finalPosture: readonly number[];
+  /** Postures every RISE_SAMPLE_SECONDS over RISE_COMPARE_SECONDS from the alignment (empty: never aligned). */
+  readonly risePostures: readonly (readonly number[])[];
+  /** Points checked for static stability and how many of them held still. */
+  readonly stabilityPoints: number;
+  readonly stablePoints: number;
+  readonly peakMotorPowerBoundW: number;
 }
 
 /** A stander simulated on with no new impulse. */
@@ -140,7 +198,7 @@ export interface SeatedReport {
   readonly energyGainJ: number;
 }
 
-export type ProbeReport = InvariantsReport | HoldReport | PushReport | SeatedReport;
+export type ProbeReport = InvariantsReport | HoldReport | PushReport | SeatedReport | MotionReport;
 
 export interface ProbeOptions {
   readonly burst: BurstSettings;
@@ -212,6 +270,8 @@ export function runProbe(
       });
     case 'seated':
       return seated(rapier, start, options, probe.seconds);
+    case 'motion':
+      return motion(rapier, start, genome, options);
     default: {
       const never: never = probe;
       throw new Error(`unknown probe ${JSON.stringify(never)}`);
@@ -230,6 +290,10 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
   let peakHipHeightM = 0;
   let peakHeightM = 0;
   let reflexStartedAirborne: boolean | null = null;
+  let peakMotorPowerBoundW = 0;
+  let peakEnergyRateW = 0;
+  const windowSteps = Math.round(ENERGY_RATE_WINDOW / PHYSICS.dt);
+  const energies: number[] = [];
   // The muscle model decides a step from the state after the one before: so does this check.
   let footNearBefore = feetNearGround(start.bodies);
   const result = evaluateGenome(rapier, start, genome, {
@@ -240,12 +304,17 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
       // Step `step` has just been taken; impulses fire before the step of their index.
       if (previousEnergy !== null && step > lastImpulseStep + 1) maxEnergyGainJ = Math.max(maxEnergyGainJ, energy - previousEnergy);
       previousEnergy = energy;
+      energies.push(energy);
+      if (step > lastImpulseStep + windowSteps) {
+        peakEnergyRateW = Math.max(peakEnergyRateW, (energy - energies[energies.length - 1 - windowSteps]!) / ENERGY_RATE_WINDOW);
+      }
+      peakMotorPowerBoundW = sw.muscles.peakPowerBoundW;
       maxJointSeparationM = Math.max(maxJointSeparationM, largestJointSeparation(bodies));
       maxLimitOvershootRad = Math.max(maxLimitOvershootRad, largestLimitOvershoot(bodies));
       maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
       peakHipHeightM = Math.max(peakHipHeightM, sw.hipCenterHeight());
       peakHeightM = Math.max(peakHeightM, sw.state.highestPoint());
-      if (reflexStartedAirborne === null && sw.musclePhase !== 'brace') reflexStartedAirborne = !footNearBefore;
+      if (reflexStartedAirborne === null && sw.muscles.reflexStarted) reflexStartedAirborne = !footNearBefore;
       footNearBefore = feetNearGround(bodies);
     },
   });
@@ -260,12 +329,84 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
     peakHipHeightM,
     peakHeightM,
     reflexStartedAirborne,
+    peakMotorPowerBoundW,
+    peakEnergyRateW,
   };
   return { result, report };
 }
 
+/** The motion probe: one evaluation observed step by step, then the frozen-target checks. */
+function motion(rapier: Rapier, start: StartState, genome: Genome, options: ProbeOptions) {
+  const dt = PHYSICS.dt;
+  const seatedHip = fitnessPoints(start.bodies).hipCenter[1];
+  const sampleSteps = Math.round(STABILITY_SAMPLE_SECONDS / dt);
+  const riseSampleSteps = Math.round(RISE_SAMPLE_SECONDS / dt);
+  const riseSamples = Math.round(RISE_COMPARE_SECONDS / RISE_SAMPLE_SECONDS);
+  let airborneSteps = 0;
+  let alignedAt: number | null = null;
+  let liftedAt: number | null = null;
+  let stoodAt: number | null = null;
+  let peakMotorPowerBoundW = 0;
+  const hips: number[] = [];
+  const risePostures: number[][] = [];
+  const frozen: ReturnType<SkeletonWorld['snapshot']>[] = [];
+  const result = evaluateGenome(rapier, start, genome, {
+    ...options,
+    observer: (step, sw) => {
+      if (sw.state.lowestPoint() > AIRBORNE_CLEARANCE) airborneSteps++;
+      const hip = sw.hipCenterHeight();
+      hips.push(hip);
+      if (alignedAt === null && hip > RISE_ALIGN_HEIGHT) alignedAt = step;
+      if (alignedAt !== null && (step - alignedAt) % riseSampleSteps === 0 && risePostures.length <= riseSamples) {
+        risePostures.push([...postureOf(sw.readPose())]);
+      }
+      if (liftedAt === null && hip > seatedHip + STABILITY_LIFT) liftedAt = step;
+      if (stoodAt === null && sw.musclePhase === 'stand') stoodAt = step;
+      if (liftedAt !== null && stoodAt === null && (step - liftedAt) % sampleSteps === 0) frozen.push(sw.snapshot());
+      peakMotorPowerBoundW = sw.muscles.peakPowerBoundW;
+    },
+  });
+  let riseSeconds: number | null = null;
+  if (alignedAt !== null) {
+    const final = hips[hips.length - 1]!;
+    const end = hips.findIndex((h, i) => i + 1 >= alignedAt! && Math.abs(h - final) < RISE_END_TOLERANCE);
+    if (end >= 0) riseSeconds = (end + 1 - alignedAt) * dt;
+  }
+  const stablePoints = frozen.filter((snapshot) => holdsStill(rapier, snapshot)).length;
+  const report: MotionReport = {
+    kind: 'motion',
+    fitness: result.fitness,
+    airborneSeconds: airborneSteps * dt,
+    totalImpulseNs: totalImpulse(genome, options.burst),
+    riseSeconds,
+    finalPosture: [...postureOf(poseMap(result.bodies))],
+    risePostures: risePostures.length > riseSamples ? risePostures : [],
+    stabilityPoints: frozen.length,
+    stablePoints,
+    peakMotorPowerBoundW,
+  };
+  return { result, report };
+}
+
+/** Whether a body frozen in the snapshot's muscle targets holds still for STABILITY_HOLD_SECONDS. */
+function holdsStill(rapier: Rapier, snapshot: ReturnType<SkeletonWorld['snapshot']>): boolean {
+  const sw = SkeletonWorld.restoreFrozen(rapier, snapshot);
+  try {
+    const before = sw.readPose();
+    const steps = Math.round(STABILITY_HOLD_SECONDS / PHYSICS.dt);
+    for (let i = 0; i < steps; i++) {
+      sw.stepFrozen();
+      if (sw.hipCenterHeight() < PHYSICS.fallenHipHeight) return false;
+    }
+    const after = sw.readPose();
+    return BODY_BONES.every((name) => distance(before.get(name)!.position, after.get(name)!.position) <= STABILITY_DRIFT);
+  } finally {
+    sw.free();
+  }
+}
+
 /**
- * The seated start with no impulse at all: the zero genome's evaluation (it rests seated), then
+ * The seated start with no impulse and no motion (the muscles brace): its evaluation (it rests seated), then
  * simulated on to `seconds` in all, measuring every step from the settled start.
  */
 function seated(rapier: Rapier, start: StartState, options: ProbeOptions, seconds: number) {
@@ -279,8 +420,9 @@ function seated(rapier: Rapier, start: StartState, options: ProbeOptions, second
     for (const name of BODY_BONES) driftM = Math.max(driftM, distance(start.bodies.get(name)!.position, now.get(name)!.position));
     energyGainJ = Math.max(energyGainJ, sw.state.potentialEnergy() - energyAtStart);
   };
-  const result = evaluateGenome(rapier, start, zeroGenome(options.burst), {
+  const result = evaluateGenome(rapier, start, noImpulseGenome(options.burst), {
     ...options,
+    motion: false,
     observer: (_step, sw) => measure(sw),
     atEnd: (sw) => stepFor(sw, Math.max(0, seconds - sw.stepCount * PHYSICS.dt), () => measure(sw)),
   });

@@ -18,6 +18,7 @@ import {
   descendants,
   fitness,
   fitnessPoints,
+  motionPlan,
   poseList,
 } from '../core/body';
 import type { EvaluationOutcome, EvaluationStatus, Propagation } from '../core/run';
@@ -98,6 +99,11 @@ export interface EvaluateOptions {
   readonly observer?: StepObserver;
   /** Called with the world once the evaluation has ended, before it is freed (tests, recording). */
   readonly atEnd?: (world: SkeletonWorld) => void;
+  /**
+   * False: the muscles only brace, whatever the motion genes say (the seated start's own rest,
+   * which the audit and the tests check with no impulse and no motion). Default true.
+   */
+  readonly motion?: boolean;
 }
 
 export function evaluateGenome(rapier: Rapier, start: StartState, genome: Genome, options: EvaluateOptions): EvaluationResult {
@@ -119,6 +125,7 @@ function runEvaluation(sw: SkeletonWorld, start: StartState, genome: Genome, opt
     impulse: s.impulse,
   }));
   const lastImpulseStep = schedule.length ? schedule[schedule.length - 1]!.step : 0;
+  if (options.motion !== false) sw.perform(motionPlan(genome, options.burst));
   const restSteps = Math.round(PHYSICS.restDuration / dt);
   const maxSteps = Math.round(PHYSICS.maxSimulatedSeconds / dt);
   const rest = new RestWindow(sw.state.pose);

@@ -2,7 +2,16 @@
  * Physical model parameters that are not skeleton geometry: solver settings, the muscle model
  * and the rest rule. Every value is documented in docs/model.md with its reason.
  */
-import { STEP_SECONDS } from '../core/body';
+import { STEP_SECONDS, TOTAL_MASS } from '../core/body';
+
+/**
+ * Peak mechanical power of a person jumping (W), Sayers et al. (1999), "Cross-validation of
+ * three jump power equations", Med. Sci. Sports Exerc. 31:572-577: 60.7 × jump height (cm)
+ * + 45.3 × body mass (kg) − 2055. For the model's mass and an average man's jump of 40 cm.
+ */
+export function sayersPeakPowerW(massKg: number, jumpHeightCm: number): number {
+  return 60.7 * jumpHeightCm + 45.3 * massKg - 2055;
+}
 
 export const PHYSICS = {
   /** Fixed timestep (s). */
@@ -53,20 +62,23 @@ export const PHYSICS = {
    */
   reflexHipHeight: 0.2,
   reflexSupportRadius: 0.25,
-  /** The tuck lasts at least this long (s); the rise starts once both feet are flat. */
-  tuckMinSeconds: 0.3,
   /** A sole corner within this height (m) of the ground is on it. */
   footContactHeight: 0.03,
   /** The rise needs the hip centre above this height (m): a body lying curled up does not rise. */
   riseMinHipHeight: 0.3,
   /**
-   * Fraction of the joints' strength the tuck and the rise use (standing balance uses all of it):
-   * rising from a squat takes well under half of a person's knee and hip strength, and driving
-   * the tone's targets with all of it extends the legs so fast that the body jumps.
+   * Muscles that weaken with speed (docs/model.md, "Muscles"): Hill's hyperbola with curvature
+   * a / F0 = hillCurvature (0.25, Hill 1938) and, per muscle group, the shortening speed ω_max
+   * (rad/s) at which it makes no torque. The ω_max are this model's assumption, of the order of
+   * the fastest joint speeds people reach unloaded (knee and elbow in a kick or throw, 15-25
+   * rad/s); the trunk's is lower, as its muscles are long and slow. peakPowerW governs the sum of
+   * the motors' power over the body (see sayersPeakPowerW).
    */
-  riseEffort: 0.6,
-  /** The tone targets blend from the squat to the standing pose over this time (s, smoothstep). */
-  riseSeconds: 2,
+  muscle: {
+    hillCurvature: 0.25,
+    maxSpeed: { trunk: 8, neck: 10, shoulder: 14, elbow: 16, wrist: 16, hip: 12, knee: 16, ankle: 14 },
+    peakPowerW: sayersPeakPowerW(TOTAL_MASS, 40),
+  },
   /**
    * Balance while rising and standing: the error is the centre of mass led by velocityLead (s)
    * times its velocity, minus the middle of the soles, in the pelvis's heading frame (m). Gains

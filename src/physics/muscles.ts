@@ -1,31 +1,38 @@
 /**
  * The muscle model: one force-based motor per joint axis of the 15 articulated joints, driven
- * once per step from the bodies' state (read once into reused buffers, see bodyState.ts).
+ * once per step from the bodies' state (read once into reused buffers, see bodyState.ts), along
+ * the motion the genome's motion genes decide (src/core/body/motion.ts).
  *
  * Phases (docs/model.md, "Muscles"):
- * - brace: the seated start and the body in flight before the reflex. The muscles hold the pose
- *   the body is in, isometrically, with a fraction of their strength: a "stiction spring" towards
- *   an anchor angle that is dragged along once the load exceeds the hold (a velocity motor has no
- *   memory of the pose and lets a loaded joint creep).
- * - tuck: the get-up reflex. Once the hips are lifted, the centre of mass is over the feet and a
- *   foot is on the ground, tone pulls every joint towards a squat.
- * - rise: with both feet flat, the tone targets blend from the squat to the standing pose, with
- *   the balance reflex (ankle and hip strategies, sagittal and lateral) on top.
- * - stand: the rise is complete; tone holds the standing pose and balance goes on.
+ * - brace: the seated start, until the gather begins. The muscles hold the pose the body is in,
+ *   isometrically, with a fraction of their strength: a "stiction spring" towards an anchor
+ *   angle that is dragged along once the load exceeds the hold (a velocity motor has no memory of
+ *   the pose and lets a loaded joint creep).
+ * - gather: from the time the genes give, tone draws the joints from where they are to the
+ *   gather key pose, with the gather's effort.
+ * - crouch: the get-up reflex. Once the hips are lifted, the centre of mass is over the feet and
+ *   a foot is on the ground, tone takes every joint to the crouch key pose.
+ * - rise: once the crouch has been held long enough and both feet are flat, the tone targets
+ *   blend from the crouch to the stance, with the balance reflex (ankle and hip strategies,
+ *   sagittal and lateral) on top: the one part of the motion that is not evolved.
+ * - stand: the rise is complete; tone holds the stance and balance goes on.
  * - fallen: the body fell after the reflex started; it gives up rising and braces the pose it
  *   lies in, as in the brace.
  * Every torque is capped by the joint's strength in the direction it acts (flexion, extension,
- * ...; JOINT_STRENGTH in src/core/body/joints.ts) plus its passive friction (PASSIVE_FRICTION): a
- * joint's own resistance is a few N m, as in people, and what holds a pose is the muscles.
+ * ...; JOINT_STRENGTH in src/core/body/joints.ts) plus its passive friction (PASSIVE_FRICTION),
+ * scaled by the phase's effort and by the muscles' force-velocity relation (forceVelocityFactor),
+ * and the body's mechanical power is governed to a person's (PHYSICS.muscle.peakPowerW).
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { PHYSICS } from './model';
-import type { BoneName, JointDef, Vec3 } from '../core/body';
-import { ARTICULATED_JOINTS, POSE_FLOATS, SQUAT_POSE, bodyOrigin, bone, soleCorners, sub } from '../core/body';
+import type { BoneName, JointDef, MotionPlan, MotionTiming, Vec3 } from '../core/body';
+import { ARTICULATED_JOINTS, POSE_FLOATS, bodyOrigin, bone, soleCorners, sub } from '../core/body';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
+export type MusclePhase = 'brace' | 'gather' | 'crouch' | 'rise' | 'stand' | 'fallen';
 
-export type MusclePhase = 'brace' | 'tuck' | 'rise' | 'stand' | 'fallen';
+/** The phases after the get-up reflex started (the crouch's trigger). */
+const REFLEX_PHASES: ReadonlySet<MusclePhase> = new Set(['crouch', 'rise', 'stand']);
 
 /** RawJointAxis.AngX, AngY, AngZ. */
 const ANG_AXES = [3, 4, 5] as const;
@@ -47,6 +54,32 @@ function localPoint(body: BoneName, referencePoint: Vec3): Vec3 {
   return sub(referencePoint, bodyOrigin(body));
 }
 
+/** x² (3 − 2x) for x clamped to [0, 1]: a blend that starts and ends at rest. */
+function smoothstep(x: number): number {
+  const c = x < 0 ? 0 : x > 1 ? 1 : x;
+  return c * c * (3 - 2 * c);
+}
+
+/**
+ * Hill's force-velocity relation (Hill 1938), at the joint: the torque a muscle group makes
+ * while shortening at `speed` (rad/s, ≥ 0) is T0 (1 − v) / (1 + v / k) with v = speed / maxSpeed
+ * and k = a / F0 (PHYSICS.muscle). At v = 1 it makes none. Lengthening (the joint moving against
+ * the torque) keeps T0: no eccentric gain is modelled, which errs on the weak side.
+ */
+export function forceVelocityFactor(speed: number, maxSpeed: number): number {
+  if (speed <= 0) return 1;
+  const v = speed / maxSpeed;
+  if (v >= 1) return 0;
+  return (1 - v) / (1 + v / PHYSICS.muscle.hillCurvature);
+}
+
+/** Which muscle group's ω_max an axis of a joint uses (PHYSICS.muscle.maxSpeed). */
+function jointGroup(def: JointDef): keyof typeof PHYSICS.muscle.maxSpeed {
+  const name = def.name.replace(/^[LR]-/, '');
+  if (name === 'Spine2' || name === 'Spine3') return 'trunk';
+  return name.toLowerCase() as keyof typeof PHYSICS.muscle.maxSpeed;
+}
+
 const PELVIS = bodyIndex('Spine1');
 const FEET = [bodyIndex('L-Foot'), bodyIndex('R-Foot')] as const;
 /** The centre of the two hip bones (Ψ2's point, Eq. 3) in the pelvis body's frame. */
@@ -64,10 +97,12 @@ export class MuscleModel {
   private mode: MusclePhase = 'brace';
   private phaseStartStep = 0;
   private step = 0;
-  /** Progress of the rise, 0 (squat) to 1 (standing). */
+  /** Progress of the rise, 0 (crouch) to 1 (stance). */
   private riseProgress = 0;
   private readonly raw: RAPIER_NS.ImpulseJointSet['raw'];
   private readonly state: BodyState;
+  /** The motion's timings; null: no motion (the seated start settling, tests): brace only. */
+  private timing: MotionTiming | null = null;
 
   // One entry per joint axis (39), struct of arrays.
   /** Engine joint handles: Rapier's handles are the raw bits of a u64 read as an f64 (tiny denormals), so they need a Float64Array. */
@@ -79,9 +114,24 @@ export class MuscleModel {
   private readonly capPositive: Float64Array;
   private readonly passive: Float64Array;
   private readonly stiffness: Float64Array;
-  private readonly squat: Float64Array;
+  /** ω_max of the axis's muscles (rad/s), see forceVelocityFactor. */
+  private readonly maxSpeed: Float64Array;
+  /** The axis's range of motion (rad): no target lies beyond it. */
+  private readonly limitLow: Float64Array;
+  private readonly limitHigh: Float64Array;
+  /** The key poses' targets (rad) and the angles a blend starts from. */
+  private readonly gather: Float64Array;
+  private readonly crouch: Float64Array;
+  private readonly stance: Float64Array;
+  private readonly blendFrom: Float64Array;
+  /** Joint name and axis of each motor axis, to read key poses into. */
+  private readonly axisJoints: readonly { readonly name: JointDef['name']; readonly axis: number }[];
   private readonly role: Uint8Array;
   private readonly anchor: Float64Array;
+  /** This step's motor settings before the power governor: target, stiffness, damping, cap (N m). */
+  private readonly pending: Float64Array;
+  /** This step's shortening speed of each axis's acting muscles (rad/s, 0 when lengthening). */
+  private readonly shortening: Float64Array;
   private readonly configured: Float64Array;
 
   private readonly jointParents: Uint8Array;
@@ -92,8 +142,17 @@ export class MuscleModel {
   private readonly point = new Float64Array(3);
   /** Balance error [forward, left] (m), see balanceError. */
   private readonly error = new Float64Array(2);
+  /**
+   * Largest power (W) the motors could have delivered in any step: the sum over the axes of
+   * cap × shortening speed, after the governor. The motors' real work is at most this.
+   */
+  peakPowerBoundW = 0;
 
-  constructor(raw: RAPIER_NS.ImpulseJointSet['raw'], jointHandles: readonly number[], state: BodyState) {
+  /**
+   * `configure` false leaves the motors as the engine has them (a restored world whose muscle
+   * targets are to stay frozen, see SkeletonWorld.restoreFrozen); true braces the current pose.
+   */
+  constructor(raw: RAPIER_NS.ImpulseJointSet['raw'], jointHandles: readonly number[], state: BodyState, configure = true) {
     this.raw = raw;
     this.state = state;
     const axes: { joint: number; def: JointDef; axis: number }[] = [];
@@ -108,7 +167,14 @@ export class MuscleModel {
     this.capPositive = Float64Array.from(axes, (a) => a.def.strength[a.axis]![1]);
     this.passive = Float64Array.from(axes, (a) => a.def.passiveFriction);
     this.stiffness = Float64Array.from(axes, (a) => a.def.toneStiffness);
-    this.squat = Float64Array.from(axes, (a) => (SQUAT_POSE.joints[a.def.name] ?? [0, 0, 0])[a.axis]!);
+    this.maxSpeed = Float64Array.from(axes, (a) => PHYSICS.muscle.maxSpeed[jointGroup(a.def)]);
+    this.limitLow = Float64Array.from(axes, (a) => a.def.limits[a.axis]![0]);
+    this.limitHigh = Float64Array.from(axes, (a) => a.def.limits[a.axis]![1]);
+    this.gather = new Float64Array(n);
+    this.crouch = new Float64Array(n);
+    this.stance = new Float64Array(n);
+    this.blendFrom = new Float64Array(n);
+    this.axisJoints = axes.map((a) => ({ name: a.def.name, axis: a.axis }));
     this.role = Uint8Array.from(axes, (a) => {
       const ankle = a.def.name.endsWith('Ankle');
       const hip = a.def.name.endsWith('Hip');
@@ -117,6 +183,8 @@ export class MuscleModel {
       return BalanceRole.None;
     });
     this.anchor = new Float64Array(n);
+    this.pending = new Float64Array(n * 4);
+    this.shortening = new Float64Array(n);
     // target, stiffness, damping, cap as last sent to the engine (NaN: never)
     this.configured = new Float64Array(n * 4).fill(NaN);
     this.jointParents = Uint8Array.from(ARTICULATED_JOINTS, (d) => bodyIndex(d.parentBody!));
@@ -126,14 +194,29 @@ export class MuscleModel {
     this.readAngles();
     this.previousAngles.set(this.angles);
     this.resetAnchors();
-    this.hold();
+    if (configure) this.hold();
   }
 
   get phase(): MusclePhase {
     return this.mode;
   }
 
-  /** Standing placement (tests): the reflex holds the standing pose from the first step. */
+  /** Whether the get-up reflex has started (the crouch's trigger fired and the body has not fallen). */
+  get reflexStarted(): boolean {
+    return REFLEX_PHASES.has(this.mode);
+  }
+
+  /** The motion to perform from now on (the genome's motion genes, decoded). */
+  perform(plan: MotionPlan): void {
+    this.timing = plan.timing;
+    this.axisJoints.forEach(({ name, axis }, a) => {
+      this.gather[a] = plan.poses.gather[name]?.[axis] ?? 0;
+      this.crouch[a] = plan.poses.crouch[name]?.[axis] ?? 0;
+      this.stance[a] = plan.poses.stance[name]?.[axis] ?? 0;
+    });
+  }
+
+  /** Standing placement (tests): the reflex holds the stance (the zero pose without a plan) from the first step. */
   holdStanding(): void {
     this.mode = 'stand';
     this.riseProgress = 1;
@@ -151,13 +234,18 @@ export class MuscleModel {
     this.readAngles();
     this.state.centreOfMass(this.com);
     const hip = this.hipHeight();
+    const timing = this.timing;
+    const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
     switch (this.mode) {
       case 'brace':
-        if (hip > PHYSICS.reflexHipHeight && this.footOnGround() && this.supportDistance() < PHYSICS.reflexSupportRadius) {
-          this.enter('tuck');
+      case 'gather':
+        if (timing && hip > PHYSICS.reflexHipHeight && this.footOnGround() && this.supportDistance() < PHYSICS.reflexSupportRadius) {
+          this.enter('crouch');
+        } else if (timing && this.mode === 'brace' && this.step * PHYSICS.dt >= timing.gatherStart) {
+          this.enter('gather');
         }
         break;
-      case 'tuck':
+      case 'crouch':
       case 'rise':
       case 'stand':
         if (hip < PHYSICS.fallenHipHeight) {
@@ -166,16 +254,11 @@ export class MuscleModel {
           this.resetAnchors();
           break;
         }
-        if (
-          this.mode === 'tuck' &&
-          (this.step - this.phaseStartStep) * PHYSICS.dt >= PHYSICS.tuckMinSeconds &&
-          this.feetFlat() &&
-          hip > PHYSICS.riseMinHipHeight
-        ) {
+        if (this.mode === 'crouch' && inPhase >= timing!.crouchHold && this.feetFlat() && hip > PHYSICS.riseMinHipHeight) {
           this.enter('rise');
         }
         if (this.mode === 'rise') {
-          this.riseProgress = Math.min(1, this.riseProgress + PHYSICS.dt / PHYSICS.riseSeconds);
+          this.riseProgress = Math.min(1, this.riseProgress + PHYSICS.dt / timing!.riseSeconds);
           if (this.riseProgress === 1) this.enter('stand');
         }
         break;
@@ -190,6 +273,10 @@ export class MuscleModel {
   private enter(phase: MusclePhase): void {
     this.mode = phase;
     this.phaseStartStep = this.step;
+    // A key pose is approached from where the joints are, not from where the last target was.
+    if (phase === 'gather' || phase === 'crouch') {
+      for (let a = 0; a < this.blendFrom.length; a++) this.blendFrom[a] = this.angles[this.angleIndex[a]!]!;
+    }
   }
 
   private readAngles(): void {
@@ -218,21 +305,39 @@ export class MuscleModel {
       else if (this.anchor[a]! - angle > positive / k) this.anchor[a] = angle + positive / k;
       this.motor(a, this.anchor[a]!, k, k * PHYSICS.holdDampingRatio, negative, positive);
     }
+    this.applyMotors();
   }
 
-  /** Tuck, rise and stand: tone towards the squat blended into the standing pose, plus balance. */
+  /** The effort (share of strength) and the blend towards the phase's key pose. */
+  private phaseBlend(): { effort: number; blend: number } {
+    const t = this.timing;
+    const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
+    switch (this.mode) {
+      case 'gather':
+        return { effort: t!.gatherEffort, blend: smoothstep(inPhase / t!.gatherSeconds) };
+      case 'crouch':
+        return { effort: t!.crouchEffort, blend: smoothstep(inPhase / t!.crouchSeconds) };
+      case 'rise':
+        return { effort: t!.riseEffort, blend: smoothstep(this.riseProgress) };
+      default:
+        return { effort: 1, blend: 1 };
+    }
+  }
+
+  /** Gather, crouch, rise and stand: tone towards the phase's key pose, plus balance in the rise and stance. */
   private drive(): void {
-    const x = this.mode === 'tuck' ? 0 : this.riseProgress;
-    const blend = x * x * (3 - 2 * x);
-    if (this.mode === 'tuck') this.error.fill(0);
-    else this.balanceError();
+    const { effort, blend } = this.phaseBlend();
+    const balancing = this.mode === 'crouch' || this.mode === 'rise' || this.mode === 'stand';
+    if (balancing) this.balanceError();
+    else this.error.fill(0);
     const sagittal = this.error[0]!;
     const lateral = this.error[1]!;
     const b = PHYSICS.balance;
-    // Getting up takes a fraction of a person's strength; all of it at once would jump.
-    const effort = this.mode === 'stand' ? 1 : PHYSICS.riseEffort;
     for (let a = 0; a < this.anchor.length; a++) {
-      let target = this.squat[a]! * (1 - blend);
+      let target: number;
+      if (this.mode === 'gather') target = this.blendFrom[a]! * (1 - blend) + this.gather[a]! * blend;
+      else if (this.mode === 'crouch') target = this.blendFrom[a]! * (1 - blend) + this.crouch[a]! * blend;
+      else target = this.crouch[a]! * (1 - blend) + this.stance[a]! * blend;
       switch (this.role[a] as BalanceRole) {
         case BalanceRole.AnkleSagittal:
           // Centre of mass ahead: plantar flex (x > 0) to push it back.
@@ -262,29 +367,62 @@ export class MuscleModel {
         effort * this.capPositive[a]! + this.passive[a]!,
       );
     }
+    this.applyMotors();
   }
 
   /**
-   * Configures axis a's position motor: torque k (target - angle) - d · rate, capped by the
-   * strength of the direction it acts in (predicted from the current angle and rate). The
-   * engine is only called when something changed.
+   * Prepares axis a's position motor: torque k (target - angle) - d · rate, capped by the
+   * strength of the direction it acts in (predicted from the current angle and rate) times the
+   * force-velocity factor of the speed at which that direction's muscles shorten.
    */
-  private motor(a: number, target: number, k: number, d: number, capNegative: number, capPositive: number): void {
+  private motor(a: number, aim: number, k: number, d: number, capNegative: number, capPositive: number): void {
+    // Balance's corrections can carry a key pose's target past the range of motion: a muscle
+    // pulling into the limit drives the joint through it when the body lands (measured: 6.6°).
+    const low = this.limitLow[a]!;
+    const high = this.limitHigh[a]!;
+    const target = aim < low ? low : aim > high ? high : aim;
     const i = this.angleIndex[a]!;
     const rate = (this.angles[i]! - this.previousAngles[i]!) / PHYSICS.dt;
     const torque = k * (target - this.angles[i]!) - d * rate;
-    const cap = torque >= 0 ? capPositive : capNegative;
-    const c = a * 4;
+    const shortening = torque >= 0 ? rate : -rate;
+    const speed = shortening > 0 ? shortening : 0;
+    const p = a * 4;
+    this.pending[p] = target;
+    this.pending[p + 1] = k;
+    this.pending[p + 2] = d;
+    this.pending[p + 3] = (torque >= 0 ? capPositive : capNegative) * forceVelocityFactor(speed, this.maxSpeed[a]!);
+    this.shortening[a] = speed;
+  }
+
+  /**
+   * The power governor, then the engine: if the motors at their caps would deliver more power
+   * (Σ cap × shortening speed) than a person's peak (PHYSICS.muscle.peakPowerW), every
+   * shortening axis's cap is scaled down to it. The engine is only called when something changed.
+   */
+  private applyMotors(): void {
+    const n = this.shortening.length;
+    let power = 0;
+    for (let a = 0; a < n; a++) power += this.pending[a * 4 + 3]! * this.shortening[a]!;
+    const limit = PHYSICS.muscle.peakPowerW;
+    const scale = power > limit ? limit / power : 1;
+    if (power * scale > this.peakPowerBoundW) this.peakPowerBoundW = power * scale;
     const cfg = this.configured;
-    if (cfg[c] !== target || cfg[c + 1] !== k || cfg[c + 2] !== d) {
-      this.raw.jointConfigureMotorPosition(this.handle[a]!, this.rawAxis[a]!, target, k, d);
-      cfg[c] = target;
-      cfg[c + 1] = k;
-      cfg[c + 2] = d;
-    }
-    if (cfg[c + 3] !== cap) {
-      this.raw.jointSetMotorMaxForce(this.handle[a]!, this.rawAxis[a]!, cap);
-      cfg[c + 3] = cap;
+    for (let a = 0; a < n; a++) {
+      const c = a * 4;
+      const target = this.pending[c]!;
+      const k = this.pending[c + 1]!;
+      const d = this.pending[c + 2]!;
+      const cap = this.shortening[a]! > 0 ? this.pending[c + 3]! * scale : this.pending[c + 3]!;
+      if (cfg[c] !== target || cfg[c + 1] !== k || cfg[c + 2] !== d) {
+        this.raw.jointConfigureMotorPosition(this.handle[a]!, this.rawAxis[a]!, target, k, d);
+        cfg[c] = target;
+        cfg[c + 1] = k;
+        cfg[c + 2] = d;
+      }
+      if (cfg[c + 3] !== cap) {
+        this.raw.jointSetMotorMaxForce(this.handle[a]!, this.rawAxis[a]!, cap);
+        cfg[c + 3] = cap;
+      }
     }
   }
 

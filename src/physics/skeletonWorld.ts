@@ -7,7 +7,7 @@
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import type { Rapier } from './rapier';
 import { PHYSICS } from './model';
-import type { BodyPose, BoneDef, BoneName, PoseSpec, Vec3 } from '../core/body';
+import type { BodyPose, BoneDef, BoneName, MotionPlan, PoseSpec, Vec3 } from '../core/body';
 import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, sub } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
 import type { MusclePhase } from './muscles';
@@ -66,12 +66,12 @@ export class SkeletonWorld {
   /** Handles of the articulated joints, ARTICULATED_JOINTS order. */
   private readonly jointHandles: readonly number[];
 
-  private constructor(world: World, bodies: Map<BoneName, RigidBody>, jointHandles: readonly number[]) {
+  private constructor(world: World, bodies: Map<BoneName, RigidBody>, jointHandles: readonly number[], configureMuscles = true) {
     this.world = world;
     this.bodies = bodies;
     this.jointHandles = jointHandles;
     this.state = new BodyState(BODY_BONES.map((n) => bodies.get(n)!));
-    this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state);
+    this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state, configureMuscles);
   }
 
   /**
@@ -147,6 +147,19 @@ export class SkeletonWorld {
    * solver warm start included), its muscles bracing the current pose.
    */
   static restore(rapier: Rapier, snapshot: WorldSnapshot): SkeletonWorld {
+    return SkeletonWorld.restoreWorld(rapier, snapshot, true);
+  }
+
+  /**
+   * A world identical to the one the snapshot was taken of, motors included: stepped with
+   * stepFrozen, its muscle targets stay as they were when the snapshot was taken (the static
+   * stability check, after Tao et al. 2022, "Learning to Get Up").
+   */
+  static restoreFrozen(rapier: Rapier, snapshot: WorldSnapshot): SkeletonWorld {
+    return SkeletonWorld.restoreWorld(rapier, snapshot, false);
+  }
+
+  private static restoreWorld(rapier: Rapier, snapshot: WorldSnapshot, configureMuscles: boolean): SkeletonWorld {
     if (restorePipeline?.rapier !== rapier) restorePipeline = { rapier, pipeline: new rapier.SerializationPipeline() };
     const raw = restorePipeline.pipeline.raw.deserializeAll(snapshot.bytes);
     if (!raw) throw new Error('the world snapshot could not be deserialised');
@@ -157,7 +170,7 @@ export class SkeletonWorld {
     BODY_BONES.forEach((name, k) => {
       bodies.set(name, world.getRigidBody(snapshot.bodyHandles[k]!));
     });
-    return new SkeletonWorld(world, bodies, snapshot.jointHandles);
+    return new SkeletonWorld(world, bodies, snapshot.jointHandles, configureMuscles);
   }
 
   /** The whole world as bytes, to be restored any number of times. */
@@ -171,6 +184,11 @@ export class SkeletonWorld {
 
   get musclePhase(): MusclePhase {
     return this.muscles.phase;
+  }
+
+  /** The motion the muscles perform from now on (a genome's motion genes, decoded). */
+  perform(plan: MotionPlan): void {
+    this.muscles.perform(plan);
   }
 
   /** Standing placement: the reflex holds the standing pose from the first step. */
@@ -192,15 +210,22 @@ export class SkeletonWorld {
     this.stepCount++;
   }
 
+  /** Advances one fixed step with the motors as they are (no muscle update), at the balancing precision. */
+  stepFrozen(): void {
+    this.setPrecision(PHYSICS.solver.balancing);
+    this.world.step();
+    this.state.read();
+    this.stepCount++;
+  }
+
   /**
    * In flight the joints need few iterations; on the ground the contacts need more; balancing
    * on the feet needs the most, or the feet creep (docs/model.md, "Solver").
    */
   private solverPrecision(): SolverPrecision {
     const solver = PHYSICS.solver;
-    const phase = this.muscles.phase;
     // The reflex's tone drives every joint hard: even a body that hops keeps the full precision.
-    if (phase === 'tuck' || phase === 'rise' || phase === 'stand') return solver.balancing;
+    if (this.muscles.reflexStarted) return solver.balancing;
     return this.state.lowestPoint() > solver.airborneClearance ? solver.airborne : solver.contact;
   }
 

@@ -1,11 +1,13 @@
 /**
  * The genome: for every active bone j ∈ A_B, a burst of χ vertical upward impulses ξ^κ_j (N s)
- * at times τ_j + κΔt (section 3, Eq. 1). Genes are laid out per active bone as
- * [τ_j, ξ^1_j, …, ξ^χ_j].
+ * at times τ_j + κΔt (section 3, Eq. 1), laid out per active bone as [τ_j, ξ^1_j, …, ξ^χ_j];
+ * then the motion genes (motion.ts): the key poses, stance, timings and efforts of the get-up.
  */
 import type { Genome, Rng } from '../search';
 import type { BoneName } from './bones';
 import { ACTIVE_BONES } from './bones';
+import type { MotionPlan } from './motion';
+import { MOTION_GENES, decodeMotion } from './motion';
 
 export interface BurstSettings {
   /** χ: impulses per burst. */
@@ -30,8 +32,18 @@ export function genesPerBone(burst: BurstSettings): number {
   return 1 + burst.count;
 }
 
-export function genomeLength(burst: BurstSettings): number {
+/** Genes of Eq. 1's impulses; the motion genes follow them. */
+export function impulseGeneCount(burst: BurstSettings): number {
   return ACTIVE_BONES.length * genesPerBone(burst);
+}
+
+export function genomeLength(burst: BurstSettings): number {
+  return impulseGeneCount(burst) + MOTION_GENES.length;
+}
+
+/** What a genome's motion genes decide. */
+export function motionPlan(genome: Genome, burst: BurstSettings): MotionPlan {
+  return decodeMotion(genome, impulseGeneCount(burst));
 }
 
 /**
@@ -76,6 +88,10 @@ export function geneBounds(burst: BurstSettings): { readonly min: number[]; read
       max.push(beta);
     }
   }
+  for (const gene of MOTION_GENES) {
+    min.push(gene.min);
+    max.push(gene.max);
+  }
   return { min, max };
 }
 
@@ -85,8 +101,54 @@ export function randomGenome(rng: Rng, burst: BurstSettings): number[] {
   return min.map((lo, i) => rng.uniform(lo, max[i]!));
 }
 
-export function zeroGenome(burst: BurstSettings): number[] {
-  return new Array<number>(genomeLength(burst)).fill(0);
+/**
+ * The reference motion: the get-up script every genome ran before the motion genes (seated
+ * gather that only holds the seat, SQUAT_POSE at once, a 2 s rise at 0.6 of the strength into the
+ * zero pose), as gene values inside the intervals. Tests and probes that set impulses by hand
+ * use it, so that what they measure does not depend on a random motion.
+ */
+export const REFERENCE_MOTION: Readonly<Record<string, number>> = {
+  'gather.Spine2.x': 0.05,
+  'gather.Spine3.x': 0.05,
+  'gather.L-Hip.x': -2.3,
+  'gather.R-Hip.x': -2.3,
+  'gather.L-Knee.x': 1.9,
+  'gather.R-Knee.x': 1.9,
+  'gather.L-Ankle.x': 0.75,
+  'gather.R-Ankle.x': 0.75,
+  'gather.L-Shoulder.x': -0.6,
+  'gather.R-Shoulder.x': -0.6,
+  'gather.L-Elbow.x': -0.5,
+  'gather.R-Elbow.x': -0.5,
+  'crouch.Spine2.x': 0.35,
+  'crouch.Spine3.x': 0.35,
+  'crouch.pelvisTilt': 0.4,
+  'crouch.L-Knee.x': 1.6,
+  'crouch.R-Knee.x': 1.6,
+  'crouch.L-Ankle.x': -0.5,
+  'crouch.R-Ankle.x': -0.5,
+  'crouch.L-Shoulder.x': -0.8,
+  'crouch.R-Shoulder.x': -0.8,
+  'crouch.L-Elbow.x': 0,
+  'crouch.R-Elbow.x': 0,
+  'gather.start': 0.6,
+  'gather.seconds': 0.5,
+  'gather.effort': 0.5,
+  'crouch.seconds': 0.05,
+  'crouch.hold': 0.3,
+  'crouch.effort': 0.6,
+  'rise.seconds': 2,
+  'rise.effort': 0.6,
+};
+
+/** The motion genes of the reference motion (0 where the table has none: the standing value). */
+export function referenceMotionGenes(): number[] {
+  return MOTION_GENES.map((g) => REFERENCE_MOTION[g.name] ?? 0);
+}
+
+/** A genome with no impulse at all and the reference motion. */
+export function noImpulseGenome(burst: BurstSettings): number[] {
+  return [...new Array<number>(impulseGeneCount(burst)).fill(0), ...referenceMotionGenes()];
 }
 
 /**
@@ -103,7 +165,8 @@ export const BURST_CEILING = 3;
  */
 export function strongestGenome(burst: BurstSettings): number[] {
   const { max } = geneBounds(burst);
-  return max.map((beta, i) => (i % genesPerBone(burst) === 0 ? 0 : beta));
+  const impulses = max.slice(0, impulseGeneCount(burst)).map((beta, i) => (i % genesPerBone(burst) === 0 ? 0 : beta));
+  return [...impulses, ...referenceMotionGenes()];
 }
 
 /** One impulse of a schedule. */
@@ -117,6 +180,7 @@ export interface ScheduledImpulse {
 
 /** Eq. 1: the impulses of every burst, sorted by time (ties keep Table 1 order). */
 export function burstSchedule(genome: Genome, burst: BurstSettings): ScheduledImpulse[] {
+  if (genome.length !== genomeLength(burst)) throw new Error(`a genome has ${genomeLength(burst)} genes, got ${genome.length}`);
   const out: ScheduledImpulse[] = [];
   const per = genesPerBone(burst);
   ACTIVE_BONES.forEach((name, j) => {

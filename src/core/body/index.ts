@@ -11,4 +11,6 @@ export * from './intro';
 export * from './joints';
 export * from './kinematics';
 export * from './math';
+export * from './motion';
 export * from './poses';
+export * from './posture';

@@ -66,7 +66,8 @@ export interface FinalSkeleton {
 }
 
 export interface RunResult {
-  readonly formatVersion: 1;
+  /** 2: genomes with motion genes (1: impulses only, refused by parseRunFile). */
+  readonly formatVersion: 2;
   /** The engine build that simulated the run (LEGACY_ENGINE for a file saved before this was recorded). */
   readonly engine: EngineBuild;
   readonly seed: number;
@@ -203,7 +204,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
   function snapshot(isSolved: boolean): RunResult {
     const last = outcomes as EvaluationOutcome[];
     return {
-      formatVersion: 1,
+      formatVersion: 2,
       engine: evaluator.engine,
       seed: settings.seed,
       populationSize: settings.populationSize,

@@ -14,7 +14,17 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION = 1;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 2;
+
+/**
+ * Why a file of format 1 is refused rather than converted: its genomes are the impulses of Eq. 1
+ * alone, evaluated under the one fixed get-up script of earlier versions. This version's genome
+ * adds the motion genes (key poses, stance, timings, efforts; src/core/body/motion.ts) and its
+ * muscles weaken with speed, so no choice of motion genes replays a format-1 run as it was.
+ */
+const FORMAT_1_REFUSAL =
+  'version 1 holds impulse-only genomes from before the motion genes (key poses, stance, timings); ' +
+  'this version evolves the motion too and cannot replay or continue it: start a new run with the same settings';
 
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
 export { SchemaError as RunFileError };
@@ -109,6 +119,7 @@ export function validateRunFile(value: Json): RunResult {
   if (o.formatVersion === undefined) fail('formatVersion', 'missing: this is not a stand-up run file');
   const version = num(o.formatVersion, 'formatVersion');
   if (version > RUN_FORMAT_VERSION) fail('formatVersion', `version ${version} is newer than this program reads (${RUN_FORMAT_VERSION})`);
+  if (version === 1) fail('formatVersion', FORMAT_1_REFUSAL);
   if (version !== RUN_FORMAT_VERSION) fail('formatVersion', `unknown version ${version}`);
   // Absent in files saved before the build was recorded: they were all made with LEGACY_ENGINE.
   const engine: EngineBuild = o.engine === undefined ? LEGACY_ENGINE : engineOf(o.engine);

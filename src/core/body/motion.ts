@@ -1,0 +1,257 @@
+/**
+ * The motion genes: what the muscles do, evolved beside the paper's impulses (Eq. 1).
+ *
+ * A get-up is three key poses joined by timed transitions, after the keyframe-and-timing
+ * controllers of Stelter et al. (2021) and SIMBICON (Yin, Loken & van de Panne 2007), whose
+ * target poses and timings are parameters an optimiser finds:
+ * - gather: from the seated start, at a time the genes give, the muscles draw the body towards
+ *   a first key pose (feet in, trunk forward, arms set) while the bursts act;
+ * - crouch: once the body's weight is over a foot on the ground (the one state trigger, see
+ *   PHYSICS in src/physics/model.ts), the muscles take it to a second key pose, hold it for a
+ *   time the genes give, and
+ * - rise: blend from the crouch to the final stance over a time and with an effort the genes
+ *   give; the stance (width, knee and hip flexion, trunk lean, arms) is evolved too.
+ * The balance reflex (ankle and hip strategies) is feedback on top of the rise and the stance:
+ * the one part of the motion that is not evolved.
+ *
+ * Every gene has an interval [min, max] from human ranges of motion or a stated reason; the
+ * paper's σ is a fraction of it like any gene's (section 4). The gene table is data: a later
+ * task (rising from lying on the back, from a box) is another table and another start pose.
+ */
+import type { Vec3 } from './math';
+import type { JointName } from './joints';
+
+/** The key poses of the get-up, in the order the motion reaches them. */
+export const KEY_POSES = ['gather', 'crouch', 'stance'] as const;
+export type KeyPoseName = (typeof KEY_POSES)[number];
+
+/** Joint targets of one key pose (rad, joint conventions of joints.ts); missing axes are 0. */
+export type JointTargets = Partial<Record<JointName, Vec3>>;
+
+export type MotionGeneUnit = 'rad' | 's' | 'share';
+
+/** One motion gene: what it decides, its interval and why. */
+export interface MotionGene {
+  /** Unique name, e.g. 'crouch.L-Knee.x' or 'rise.seconds'. */
+  readonly name: string;
+  /** What a reader of the page's gene panel sees. */
+  readonly label: string;
+  readonly unit: MotionGeneUnit;
+  readonly min: number;
+  readonly max: number;
+}
+
+/** How the timing genes are named; each is one number of MotionTiming. */
+export interface MotionTiming {
+  /** s after the start of the evaluation at which the gather begins. */
+  readonly gatherStart: number;
+  /** s the gather's targets take to blend from the seated pose to the gather pose. */
+  readonly gatherSeconds: number;
+  /** Share of the joints' strength the gather uses (0-1). */
+  readonly gatherEffort: number;
+  /** s the crouch's targets take to blend from the pose at the trigger to the crouch pose. */
+  readonly crouchSeconds: number;
+  /** s the crouch lasts at least before the rise may start (the feet must also be flat). */
+  readonly crouchHold: number;
+  readonly crouchEffort: number;
+  /** s the targets take to blend from the crouch to the stance (smoothstep). */
+  readonly riseSeconds: number;
+  readonly riseEffort: number;
+}
+
+/** What the motion genes of one genome decide, decoded (see decodeMotion). */
+export interface MotionPlan {
+  readonly timing: MotionTiming;
+  readonly poses: Readonly<Record<KeyPoseName, JointTargets>>;
+  /** Forward tilt (rad) of the pelvis the crouch's hips are derived for (what a drawing of the crouch stands on). */
+  readonly crouchPelvisTilt: number;
+}
+
+type Side = 'L' | 'R';
+const SIDES: readonly Side[] = ['L', 'R'];
+
+/**
+ * Joint-axis genes of a key pose: [joint (without side), axis, min, max, label]. A limb joint
+ * gets one gene per side, so left and right are free to differ.
+ */
+type AxisGene = readonly [string, 0 | 1 | 2, number, number, string];
+
+/**
+ * The gather: drawn from the seated start (hips flexed 132°, knees 109°, ankles plantar flexed
+ * 43°). Hips from 115° to the joint's limit of 140° and knees from 92° to their full flexion of
+ * 132° (pulling the heels in under the seat, as people do before they rise); the ankle from 17° to
+ * the seated 43°; the trunk from 6° back to 17° forward, the chest to 14°; the shoulder from
+ * reaching forward (80°) to hanging, the elbow from straight to 86°. Wider ranges let the gather
+ * topple the body in most genomes (measured one gene at a time on three standers: a trunk bent
+ * 29° forward felled all three, arms raised 115° two of them).
+ */
+const GATHER_GENES: readonly AxisGene[] = [
+  ['Spine2', 0, -0.1, 0.3, 'waist flexion'],
+  ['Spine3', 0, -0.1, 0.25, 'chest flexion'],
+  ['Hip', 0, -2.45, -2.0, 'hip flexion (negative)'],
+  ['Knee', 0, 1.6, 2.3, 'knee flexion'],
+  ['Ankle', 0, 0.3, 0.75, 'ankle plantar flexion'],
+  ['Shoulder', 0, -1.4, 0, 'shoulder flexion (negative)'],
+  ['Elbow', 0, -1.5, 0, 'elbow flexion (negative)'],
+];
+
+/**
+ * The crouch the body reaches on its feet, from a squat with the knees at 86° to a deep one
+ * (120°), the shanks tilted forward by 20-32° (ankle dorsiflexion, to its limit). The hips are not
+ * a gene of their own: their flexion is what tilts the pelvis forward by `crouch.pelvisTilt`
+ * (6-34°) over the thighs the knees and ankles give (hip flexion = knee flexion − dorsiflexion +
+ * tilt), so that every crouch has its weight over the feet, as a person's has; independent hip
+ * genes, shallower knees (57°) or a pelvis tilted 46° made most crouches fall (measured). The
+ * trunk and chest bend forward up to 29° and 23° more.
+ */
+const CROUCH_GENES: readonly AxisGene[] = [
+  ['Spine2', 0, 0, 0.5, 'waist flexion'],
+  ['Spine3', 0, 0, 0.4, 'chest flexion'],
+  ['Knee', 0, 1.5, 2.1, 'knee flexion'],
+  ['Ankle', 0, -0.55, -0.35, 'ankle (dorsiflexion negative)'],
+  ['Shoulder', 0, -2.2, 0.3, 'shoulder flexion (negative)'],
+  ['Elbow', 0, -1.8, 0, 'elbow flexion (negative)'],
+];
+const CROUCH_TILT: MotionGene = { name: 'crouch.pelvisTilt', label: 'pelvis tilt forward', unit: 'rad', min: 0.1, max: 0.6 };
+
+/** Hip flexion's limit (rad, joints.ts): a derived crouch hip stays inside it. */
+const HIP_FLEXION_LIMIT = -2.45;
+
+/**
+ * The stance: standing, in the ranges a person stands in. Width is each hip's abduction (0 to
+ * 6°: feet from hip width to about 17 cm further apart; 11° felled all three standers tried);
+ * knees from straight to 20°; hips from 3° extended to 20° flexed; the trunk from upright to 17°
+ * forward (the head stays in B3); the arms hanging, forward to 57° or back to 17°, abducted up
+ * to 23°, elbows straight to 69°.
+ */
+const STANCE_SHARED: readonly MotionGene[] = [
+  { name: 'stance.width', label: 'stance width (hip abduction)', unit: 'rad', min: 0, max: 0.1 },
+  { name: 'stance.knee', label: 'knee flexion', unit: 'rad', min: 0, max: 0.35 },
+  { name: 'stance.hip', label: 'hip flexion (negative)', unit: 'rad', min: -0.35, max: 0.05 },
+  { name: 'stance.lean', label: 'trunk lean', unit: 'rad', min: 0, max: 0.3 },
+];
+const STANCE_ARM_GENES: readonly AxisGene[] = [
+  ['Shoulder', 0, -1.0, 0.3, 'shoulder flexion (negative)'],
+  ['Shoulder', 2, 0, 0.4, 'shoulder abduction'],
+  ['Elbow', 0, -1.2, 0, 'elbow flexion (negative)'],
+];
+
+/**
+ * Timings and efforts. The gather starts 0.3-0.8 s into the bursts (the latest burst starts at
+ * 0.3 s; a gather that starts earlier curls the body up before it is lifted, and it lands back on
+ * its seat: a seated body scores better than a fallen one, a trap the search climbs into) and
+ * takes 0.1-1 s; the crouch is reached in 0.05-0.5 s and held 0.1-1 s; the rise takes 0.8-3 s
+ * (people rise from a squat in about 1-2 s). Efforts are shares of the joints' isometric
+ * strength: the gather's 0.45-0.7 (less lets the lifted body sag back onto its seat, measured:
+ * 7 of 80 random genomes seated against 4; more throws the lifted body about), the crouch's and the
+ * rise's at least 0.5 (less cannot carry the body up), at most 0.9 (all of it extends the legs
+ * so fast that the body jumps; docs/model.md, "Muscles").
+ */
+const TIMING_GENES: readonly MotionGene[] = [
+  { name: 'gather.start', label: 'gather starts', unit: 's', min: 0.3, max: 0.8 },
+  { name: 'gather.seconds', label: 'gather takes', unit: 's', min: 0.1, max: 1 },
+  { name: 'gather.effort', label: 'gather effort', unit: 'share', min: 0.45, max: 0.7 },
+  { name: 'crouch.seconds', label: 'crouch takes', unit: 's', min: 0.05, max: 0.5 },
+  { name: 'crouch.hold', label: 'crouch held at least', unit: 's', min: 0.1, max: 1 },
+  { name: 'crouch.effort', label: 'crouch effort', unit: 'share', min: 0.5, max: 0.9 },
+  { name: 'rise.seconds', label: 'rise takes', unit: 's', min: 0.8, max: 3 },
+  { name: 'rise.effort', label: 'rise effort', unit: 'share', min: 0.5, max: 0.9 },
+];
+
+const SPINE_JOINTS = new Set(['Spine2', 'Spine3', 'Neck']);
+
+function axisGenes(pose: KeyPoseName, table: readonly AxisGene[]): MotionGene[] {
+  const out: MotionGene[] = [];
+  for (const [joint, axis, min, max, label] of table) {
+    const sides: readonly (Side | null)[] = SPINE_JOINTS.has(joint) ? [null] : SIDES;
+    for (const side of sides) {
+      const name = side ? `${side}-${joint}` : joint;
+      out.push({ name: `${pose}.${name}.${'xyz'[axis]}`, label: `${side ? `${side} ` : ''}${label}`, unit: 'rad', min, max });
+    }
+  }
+  return out;
+}
+
+/** Every motion gene, in genome order (after the impulse genes of Eq. 1). */
+export const MOTION_GENES: readonly MotionGene[] = [
+  ...axisGenes('gather', GATHER_GENES),
+  ...axisGenes('crouch', CROUCH_GENES),
+  CROUCH_TILT,
+  ...STANCE_SHARED,
+  ...axisGenes('stance', STANCE_ARM_GENES),
+  ...TIMING_GENES,
+];
+
+const GENE_INDEX = new Map(MOTION_GENES.map((g, i) => [g.name, i]));
+
+function geneIndex(name: string): number {
+  const i = GENE_INDEX.get(name);
+  if (i === undefined) throw new Error(`no motion gene ${name}`);
+  return i;
+}
+
+/** The key pose a gene belongs to and the joint axis it sets, or null for a stance or timing gene. */
+function axisOf(gene: MotionGene): { pose: KeyPoseName; joint: JointName; axis: number } | null {
+  const [pose, joint, axis] = gene.name.split('.');
+  if (axis === undefined || !KEY_POSES.includes(pose as KeyPoseName)) return null;
+  return { pose: pose as KeyPoseName, joint: joint as JointName, axis: 'xyz'.indexOf(axis) };
+}
+
+function setAxis(targets: Record<string, [number, number, number]>, joint: string, axis: number, value: number): void {
+  targets[joint] ??= [0, 0, 0];
+  const v = targets[joint]!;
+  // + 0 turns a mirrored −0 into 0: a target is an angle, and −0 would only confuse a reader.
+  v[axis] = value + 0;
+}
+
+/**
+ * Mirrors a left-side value of a z axis (abduction, see joints.ts) for the right side: the z
+ * axis points forward for both legs, so abduction is +z on the left and -z on the right.
+ */
+function sideSign(joint: string, axis: number): number {
+  return axis === 2 && joint.startsWith('R-') ? -1 : 1;
+}
+
+/** What the motion genes (genes[offset...]) decide. */
+export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPlan {
+  const value = (name: string) => genes[offset + geneIndex(name)]!;
+  const poses: Record<KeyPoseName, Record<string, [number, number, number]>> = { gather: {}, crouch: {}, stance: {} };
+  MOTION_GENES.forEach((gene, i) => {
+    const at = axisOf(gene);
+    if (at) setAxis(poses[at.pose], at.joint, at.axis, sideSign(at.joint, at.axis) * genes[offset + i]!);
+  });
+  // The stance's legs: abduction `width` on each hip (the soles kept level by the ankles), the
+  // knees flexed by `knee`, the hips by `hip`, and the ankles dorsiflexed by what keeps the
+  // shanks' tilt over flat feet (shank tilt forward = knee - hip flexion, see joints.ts).
+  const tilt = value('crouch.pelvisTilt');
+  for (const side of SIDES) {
+    const legs = poses.crouch;
+    const knee = legs[`${side}-Knee`]![0];
+    const ankle = legs[`${side}-Ankle`]![0];
+    setAxis(legs, `${side}-Hip`, 0, Math.max(HIP_FLEXION_LIMIT, -(knee + ankle + tilt)));
+  }
+  const width = value('stance.width');
+  const knee = value('stance.knee');
+  const hip = value('stance.hip');
+  const stance = poses.stance;
+  for (const side of SIDES) {
+    const s = side === 'L' ? 1 : -1;
+    setAxis(stance, `${side}-Hip`, 0, hip);
+    setAxis(stance, `${side}-Hip`, 2, s * width);
+    setAxis(stance, `${side}-Knee`, 0, knee);
+    setAxis(stance, `${side}-Ankle`, 0, 0 - knee - hip);
+    setAxis(stance, `${side}-Ankle`, 2, 0 - s * width);
+  }
+  setAxis(stance, 'Spine2', 0, value('stance.lean'));
+  const timing: MotionTiming = {
+    gatherStart: value('gather.start'),
+    gatherSeconds: value('gather.seconds'),
+    gatherEffort: value('gather.effort'),
+    crouchSeconds: value('crouch.seconds'),
+    crouchHold: value('crouch.hold'),
+    crouchEffort: value('crouch.effort'),
+    riseSeconds: value('rise.seconds'),
+    riseEffort: value('rise.effort'),
+  };
+  return { timing, poses, crouchPelvisTilt: tilt };
+}

@@ -1,0 +1,166 @@
+import { describe, expect, it } from 'vitest';
+import {
+  DEFAULT_BURST,
+  JOINTS,
+  MOTION_GENES,
+  REFERENCE_MOTION,
+  SQUAT_POSE,
+  STANDING_POSE,
+  decodeMotion,
+  geneBounds,
+  genomeLength,
+  impulseGeneCount,
+  motionPlan,
+  noImpulseGenome,
+  poseBodies,
+  postureDistance,
+  postureOf,
+  randomGenome,
+  referenceMotionGenes,
+} from '../src/core/body';
+import type { JointName, JointTargets } from '../src/core/body';
+import { Rng } from '../src/core/search';
+import type { StanderMotion } from '../src/core/run';
+import { motionDiversity } from '../src/core/run';
+
+const limitsOf = (name: JointName) => JOINTS.find((j) => j.name === name)!.limits;
+
+function everyTarget(targets: JointTargets, visit: (joint: JointName, axis: number, value: number) => void): void {
+  for (const [joint, v] of Object.entries(targets)) v!.forEach((value, axis) => visit(joint as JointName, axis, value));
+}
+
+describe('motion genes', () => {
+  it('follow the impulses of Eq. 1 in the genome, with an interval each', () => {
+    expect(genomeLength(DEFAULT_BURST)).toBe(impulseGeneCount(DEFAULT_BURST) + MOTION_GENES.length);
+    const { min, max } = geneBounds(DEFAULT_BURST);
+    const offset = impulseGeneCount(DEFAULT_BURST);
+    MOTION_GENES.forEach((g, i) => {
+      expect(g.min, g.name).toBeLessThan(g.max);
+      expect([min[offset + i], max[offset + i]]).toEqual([g.min, g.max]);
+    });
+    expect(new Set(MOTION_GENES.map((g) => g.name)).size).toBe(MOTION_GENES.length);
+  });
+
+  it('cover two key poses and the stance over spine, hips, knees, ankles, shoulders and elbows, left and right apart', () => {
+    for (const pose of ['gather', 'crouch']) {
+      for (const joint of ['Spine2', 'L-Knee', 'R-Knee', 'L-Ankle', 'R-Ankle', 'L-Shoulder', 'R-Shoulder', 'L-Elbow', 'R-Elbow']) {
+        expect(MOTION_GENES.some((g) => g.name.startsWith(`${pose}.${joint}.`))).toBe(true);
+      }
+    }
+    // The crouch's hips follow from the knees, ankles and the pelvis tilt; the gather's are genes.
+    expect(MOTION_GENES.some((g) => g.name === 'gather.L-Hip.x')).toBe(true);
+    expect(MOTION_GENES.some((g) => g.name === 'crouch.pelvisTilt')).toBe(true);
+    for (const name of ['stance.width', 'stance.knee', 'stance.hip', 'stance.lean', 'rise.seconds', 'rise.effort', 'gather.start']) {
+      expect(MOTION_GENES.some((g) => g.name === name)).toBe(true);
+    }
+  });
+
+  it('decode to targets inside every joint limit for random genomes', () => {
+    const rng = new Rng(5);
+    for (let n = 0; n < 200; n++) {
+      const plan = motionPlan(randomGenome(rng, DEFAULT_BURST), DEFAULT_BURST);
+      for (const pose of Object.values(plan.poses)) {
+        everyTarget(pose, (joint, axis, value) => {
+          const [lo, hi] = limitsOf(joint)[axis]!;
+          expect(value, `${joint} ${axis}`).toBeGreaterThanOrEqual(lo);
+          expect(value, `${joint} ${axis}`).toBeLessThanOrEqual(hi);
+        });
+      }
+      expect(plan.timing.riseSeconds).toBeGreaterThan(0);
+      expect(plan.timing.crouchSeconds).toBeGreaterThan(0);
+    }
+  });
+
+  it('give the reference motion the script of earlier versions: the squat and the zero stance', () => {
+    for (const g of MOTION_GENES) {
+      const v = REFERENCE_MOTION[g.name] ?? 0;
+      expect(v, g.name).toBeGreaterThanOrEqual(g.min);
+      expect(v, g.name).toBeLessThanOrEqual(g.max);
+    }
+    const plan = decodeMotion(referenceMotionGenes(), 0);
+    everyTarget(SQUAT_POSE.joints, (joint, axis, value) => expect(plan.poses.crouch[joint]?.[axis] ?? 0).toBeCloseTo(value, 12));
+    everyTarget(plan.poses.stance, (_joint, _axis, value) => expect(value).toBe(0));
+    expect(plan.timing).toMatchObject({ riseSeconds: 2, riseEffort: 0.6 });
+    expect(
+      noImpulseGenome(DEFAULT_BURST)
+        .slice(0, impulseGeneCount(DEFAULT_BURST))
+        .every((v) => v === 0),
+    ).toBe(true);
+  });
+
+  it('let left and right differ and derive the stance legs from width, knee and hip flexion', () => {
+    const genes = referenceMotionGenes();
+    const at = (name: string) => MOTION_GENES.findIndex((g) => g.name === name);
+    genes[at('crouch.L-Knee.x')] = 2.0;
+    genes[at('crouch.R-Knee.x')] = 1.6;
+    genes[at('stance.width')] = 0.1;
+    genes[at('stance.knee')] = 0.3;
+    genes[at('stance.hip')] = -0.1;
+    const plan = decodeMotion(genes, 0);
+    expect(plan.poses.crouch['L-Knee']![0]).toBe(2.0);
+    expect(plan.poses.crouch['R-Knee']![0]).toBe(1.6);
+    // Hip flexion = knee flexion − dorsiflexion + pelvis tilt (negative angles flex the hip).
+    expect(plan.poses.crouch['L-Hip']![0]).toBeCloseTo(-(2.0 - 0.5 + 0.4), 12);
+    expect(plan.poses.stance['L-Hip']).toEqual([-0.1, 0, 0.1]);
+    expect(plan.poses.stance['R-Hip']).toEqual([-0.1, 0, -0.1]);
+    expect(plan.poses.stance['L-Ankle']![0]).toBeCloseTo(-0.2, 12);
+    expect(plan.poses.stance['R-Ankle']![2]).toBeCloseTo(0.1, 12);
+  });
+});
+
+describe('posture distance', () => {
+  const standing = postureOf(poseBodies(STANDING_POSE, [0, 0.9, 0]));
+
+  it('is zero for the same posture wherever the body stands and whichever way it faces', () => {
+    const elsewhere = poseBodies({ rootRotation: [0, 1.2, 0], joints: {} }, [3, 0.9, -2]);
+    expect(postureDistance(standing, postureOf(elsewhere))).toBeCloseTo(0, 9);
+  });
+
+  it('grows with how far the joints move, ignoring the arms', () => {
+    const armsUp = postureOf(
+      poseBodies({ rootRotation: [0, 0, 0], joints: { 'L-Shoulder': [-2, 0, 0], 'R-Elbow': [-1.5, 0, 0] } }, [0, 0.9, 0]),
+    );
+    expect(postureDistance(standing, armsUp)).toBeCloseTo(0, 9);
+    const bent = postureOf(poseBodies({ rootRotation: [0, 0, 0], joints: { 'L-Knee': [1, 0, 0], 'R-Knee': [1, 0, 0] } }, [0, 0.9, 0]));
+    const moreBent = postureOf(poseBodies({ rootRotation: [0, 0, 0], joints: { 'L-Knee': [2, 0, 0], 'R-Knee': [2, 0, 0] } }, [0, 0.9, 0]));
+    expect(postureDistance(standing, bent)).toBeGreaterThan(0.02);
+    expect(postureDistance(standing, moreBent)).toBeGreaterThan(postureDistance(standing, bent));
+  });
+});
+
+describe('motion diversity', () => {
+  const standing = postureOf(poseBodies(STANDING_POSE, [0, 0.9, 0]));
+  const bent = postureOf(poseBodies({ rootRotation: [0, 0, 0], joints: { 'L-Knee': [1, 0, 0], 'R-Knee': [1, 0, 0] } }, [0, 0.9, 0]));
+  const stander = (seed: number, final: typeof standing, riseSeconds: number | null): StanderMotion => ({
+    seed,
+    airborneSeconds: seed / 10,
+    totalImpulseNs: 600 + seed,
+    riseSeconds,
+    finalPosture: final,
+    risePostures: [final, final],
+    stabilityPoints: 4,
+    stablePoints: seed,
+    peakMotorPowerBoundW: 1000 * seed,
+  });
+
+  it('takes the median of the pairwise distances, the span of the rise times and the shares over all standers', () => {
+    const d = motionDiversity([stander(1, standing, 1.2), stander(2, standing, 2.5), stander(3, bent, null)]);
+    const apart = postureDistance(standing, bent);
+    // Pairs: (1,2) 0, (1,3) apart, (2,3) apart.
+    expect(d.finalPoseMedianM).toBeCloseTo(apart, 12);
+    expect(d.finalPoseMaxM).toBeCloseTo(apart, 12);
+    expect(d.riseMedianM).toBeCloseTo(apart, 12);
+    expect(d.riseSecondsSpan).toBeCloseTo(1.3, 12);
+    expect(d.airborneMedianSeconds).toBeCloseTo(0.2, 12);
+    expect(d.staticStabilityShare).toBeCloseTo(6 / 12, 12);
+    expect(d.peakMotorPowerBoundW).toBe(3000);
+  });
+
+  it('says nothing rather than zero when there is nothing to compare', () => {
+    const d = motionDiversity([]);
+    expect(d.standers).toBe(0);
+    expect(d.finalPoseMedianM).toBeNull();
+    expect(d.riseSecondsSpan).toBeNull();
+    expect(d.staticStabilityShare).toBeNull();
+  });
+});

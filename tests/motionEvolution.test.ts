@@ -1,0 +1,87 @@
+/**
+ * The motion is evolution's result, through the real engine (issue 16): random genomes seldom
+ * stand, a short run of the paper's operators brings one seed to all standing, the best standers
+ * of two seeds move differently, and the evolved motion keeps the physical invariants and a
+ * person's power.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import type { Rapier } from '../src/physics/rapier';
+import type { StartState } from '../src/physics/evaluate';
+import { evaluateGenome } from '../src/physics/evaluate';
+import { startEngine } from '../src/physics/engine';
+import { TEST_ENGINE } from './testEngine';
+import type { InvariantsReport, MotionReport } from '../src/physics/audit';
+import { runProbe } from '../src/physics/audit';
+import { InProcessEvaluator } from '../src/physics/inProcessEvaluator';
+import { DEFAULT_BURST, motionDistance, postureDistance, randomGenome } from '../src/core/body';
+import type { Genome } from '../src/core/body';
+import { DEFAULT_SETTINGS, runEvolution } from '../src/core/run';
+import { Rng } from '../src/core/search';
+import { PHYSICS } from '../src/physics/model';
+
+let rapier: Rapier;
+let start: StartState;
+const options = { burst: DEFAULT_BURST, propagation: 'subtree' as const };
+
+beforeAll(async () => {
+  ({ rapier, start } = await startEngine(TEST_ENGINE));
+});
+
+/** The best skeleton of the last generation of a default run of `seed` (all standing if solved). */
+async function bestOfRun(seed: number, maxGenerations: number): Promise<{ solved: boolean; genome: Genome; generations: number }> {
+  const evaluator = await InProcessEvaluator.create(TEST_ENGINE, DEFAULT_BURST, 'subtree');
+  const result = await runEvolution({ ...DEFAULT_SETTINGS, seed, maxGenerations }, evaluator);
+  const last = result.history.at(-1)!;
+  return { solved: result.solved, genome: result.genomes.at(-1)![last.best - 1]!, generations: result.generations };
+}
+
+describe('random genomes', () => {
+  it('of 40 uniform random genomes at most 20 % stand (the audit measures 200: under 10 %), and some do not', () => {
+    const rng = new Rng(1);
+    const fitness = Array.from({ length: 40 }, () => evaluateGenome(rapier, start, randomGenome(rng, DEFAULT_BURST), options).fitness);
+    const standing = fitness.filter((f) => f === 0).length;
+    expect(standing).toBeLessThanOrEqual(8);
+    expect(standing).toBeGreaterThan(0);
+    expect(standing).toBeLessThan(40);
+  });
+});
+
+describe('evolution shapes the get-up', () => {
+  let first: Awaited<ReturnType<typeof bestOfRun>>;
+  let second: Awaited<ReturnType<typeof bestOfRun>>;
+
+  beforeAll(async () => {
+    first = await bestOfRun(3, 15);
+    second = await bestOfRun(5, 15);
+  }, 600_000);
+
+  it('a short run of the paper operators brings seeds 3 and 5 to all standing', () => {
+    expect(first.solved).toBe(true);
+    expect(second.solved).toBe(true);
+  });
+
+  it('the best standers of two seeds end in different postures and rise differently', () => {
+    const a = runProbe(rapier, start, first.genome, options, { kind: 'motion' }).report as MotionReport;
+    const b = runProbe(rapier, start, second.genome, options, { kind: 'motion' }).report as MotionReport;
+    expect(a.fitness).toBe(0);
+    expect(b.fitness).toBe(0);
+    // The issue's floors are medians over 20 seeds (5 cm, 15 cm); one pair must at least show a difference of that order.
+    expect(postureDistance(a.finalPosture, b.finalPosture)).toBeGreaterThan(0.02);
+    expect(a.risePostures.length).toBeGreaterThan(0);
+    expect(motionDistance(a.risePostures, b.risePostures)).toBeGreaterThan(0.05);
+  });
+
+  it("the evolved motion keeps the invariants, and the muscles stay within a person's power", () => {
+    for (const genome of [first.genome, second.genome]) {
+      const r = runProbe(rapier, start, genome, options, { kind: 'invariants' }).report as InvariantsReport;
+      expect(r.fitness).toBe(0);
+      expect(r.maxEnergyGainJ).toBeLessThan(100);
+      expect(r.maxJointSeparationM).toBeLessThan(0.05);
+      expect((r.maxLimitOvershootRad * 180) / Math.PI).toBeLessThan(5);
+      expect(r.maxPenetrationM).toBeLessThan(0.02);
+      expect(r.reflexStartedAirborne).toBe(false);
+      expect(r.peakMotorPowerBoundW).toBeGreaterThan(0);
+      expect(r.peakMotorPowerBoundW).toBeLessThanOrEqual(PHYSICS.muscle.peakPowerW + 1e-6);
+    }
+  });
+});
