@@ -12,13 +12,24 @@ import {
   MIN_BOOTSTRAP_SAMPLE,
   burstForSettings,
   errorMessage,
+  motionDiversity,
   parseSetting,
   runEvolution,
   specByName,
   summarizeOutcomes,
   validateSettings,
 } from '../core/run';
-import type { Estimate, ExperimentSummary, RunOutcome, RunResult, RunSettings, SampleEstimate } from '../core/run';
+import type {
+  Estimate,
+  ExperimentSummary,
+  MotionDiversity,
+  RunOutcome,
+  RunResult,
+  RunSettings,
+  SampleEstimate,
+  StanderMotion,
+} from '../core/run';
+import type { MotionReport } from '../physics/audit';
 import type { StrategyName } from '../core/search';
 import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../core/search';
 import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
@@ -226,6 +237,39 @@ function formatSummary(rows: readonly { readonly arm: Arm; readonly summary: Exp
   return [header, ...lines, note].join('\n');
 }
 
+const metres = (v: number | null) => (v === null ? '-' : `${(100 * v).toFixed(1)} cm`);
+const seconds = (v: number | null) => (v === null ? '-' : `${v.toFixed(2)} s`);
+
+/**
+ * Motion diversity and naturalness over each strategy's best standers (one per seed whose last
+ * generation has one): how far apart their final postures and rises are, how long their rises
+ * take, how long they are in the air and what impulse they receive, and how much of their get-up
+ * is statically stable (docs/model.md, "Motion genes").
+ */
+function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly motion: MotionDiversity }[]): string {
+  const header =
+    'strategy | standers | final pose: median [max] | rise: median | rise takes: min-max (span) | airborne: median | impulse: median | statically stable | motor power bound: max';
+  const lines = rows.map(({ arm, motion: m }) =>
+    [
+      arm.label,
+      m.standers,
+      `${metres(m.finalPoseMedianM)} [${metres(m.finalPoseMaxM)}]`,
+      metres(m.riseMedianM),
+      m.riseSecondsSpan === null ? '-' : `${seconds(m.riseSecondsMin)}-${seconds(m.riseSecondsMax)} (${seconds(m.riseSecondsSpan)})`,
+      seconds(m.airborneMedianSeconds),
+      m.impulseMedianNs === null ? '-' : `${m.impulseMedianNs.toFixed(0)} N s`,
+      m.staticStabilityShare === null ? '-' : percent(m.staticStabilityShare),
+      m.peakMotorPowerBoundW === null ? '-' : `${(m.peakMotorPowerBoundW / 1000).toFixed(2)} kW`,
+    ].join(' | '),
+  );
+  const note =
+    'Motion diversity over the best stander of each seed: pairwise RMS distance of the trunk, head and leg joints relative to the pelvis ' +
+    '(heading frame, arms left out) at the end, and over 1.5 s of the rise from where the hip centre first passes 0.5 m; ' +
+    'airborne: time with no part touching the ground; statically stable: share of the points every 0.25 s of the get-up at which ' +
+    'frozen muscle targets hold the body still for 3 s.';
+  return [header, ...lines, note].join('\n');
+}
+
 /**
  * Wall time per physics evaluation, per strategy: the experiment's measure of the model's cost
  * (it moves with the machine's load, so compare runs made side by side).
@@ -272,7 +316,14 @@ runMain(USAGE, async () => {
     `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}`,
   );
   print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
-  const rows: { arm: Arm; outcomes: RunOutcome[]; summary: ExperimentSummary; wallSeconds: number }[] = [];
+  const rows: {
+    arm: Arm;
+    outcomes: RunOutcome[];
+    summary: ExperimentSummary;
+    wallSeconds: number;
+    motions: StanderMotion[];
+    motion: MotionDiversity;
+  }[] = [];
   const began = performance.now();
   const runs = arms.length * seeds.length;
   let runsDone = 0;
@@ -294,6 +345,7 @@ runMain(USAGE, async () => {
     );
   for (const [a, arm] of arms.entries()) {
     const outcomes: RunOutcome[] = [];
+    const motions: StanderMotion[] = [];
     let wallSeconds = 0;
     for (const seed of seeds) {
       const started = performance.now();
@@ -308,22 +360,21 @@ runMain(USAGE, async () => {
       const before = costs[a]!;
       let spent = 0;
       showProgress(seed, 0);
-      const outcome = outcomeOf(
-        await runEvolution(settings, evaluator, {
-          maxEvaluations,
-          onGeneration: ({ record, evaluated }) => {
-            spent += evaluated.length;
-            const seconds = (performance.now() - started) / 1000;
-            costs[a] = {
-              ...before,
-              evaluations: before.evaluations + spent,
-              seconds: before.seconds + seconds,
-              evaluationsInProgress: spent,
-            };
-            showProgress(seed, Math.min(record.generation, generationsAllowed));
-          },
-        }),
-      );
+      const run = await runEvolution(settings, evaluator, {
+        maxEvaluations,
+        onGeneration: ({ record, evaluated }) => {
+          spent += evaluated.length;
+          const seconds = (performance.now() - started) / 1000;
+          costs[a] = {
+            ...before,
+            evaluations: before.evaluations + spent,
+            seconds: before.seconds + seconds,
+            evaluationsInProgress: spent,
+          };
+          showProgress(seed, Math.min(record.generation, generationsAllowed));
+        },
+      });
+      const outcome = outcomeOf(run);
       runsDone++;
       outcomes.push(outcome);
       const seconds = (performance.now() - started) / 1000;
@@ -336,13 +387,22 @@ runMain(USAGE, async () => {
         evaluationsInProgress: 0,
       };
       print(formatRun(arm, outcome, base.populationSize, seconds));
+      // The run's best stander (not timed: the probe is the experiment's, not the strategy's, cost).
+      const last = run.history[run.history.length - 1]!;
+      if (last.fitness[last.best - 1] === 0) {
+        const genome = run.genomes[run.genomes.length - 1]![last.best - 1]!;
+        const [report] = (await evaluator.probe([{ genome, probe: { kind: 'motion' } }])) as MotionReport[];
+        motions.push({ seed, ...report! });
+      }
     }
-    rows.push({ arm, outcomes, summary: summarizeOutcomes(outcomes), wallSeconds });
+    rows.push({ arm, outcomes, summary: summarizeOutcomes(outcomes), wallSeconds, motions, motion: motionDiversity(motions) });
   }
   close();
   print('');
   print(formatSummary(rows, maxEvaluations));
   print(formatWallTime(rows));
+  print('');
+  print(formatMotionDiversity(rows));
   let plotFailure: string | null = null;
   if (plot !== undefined) {
     const series = rows.map(({ arm, summary }) => ({
@@ -362,7 +422,14 @@ runMain(USAGE, async () => {
       engine,
       settings,
       bootstrap: DEFAULT_BOOTSTRAP,
-      strategies: rows.map(({ arm, outcomes, summary, wallSeconds }) => ({ ...arm, summary, wallSeconds, runs: outcomes })),
+      strategies: rows.map(({ arm, outcomes, summary, wallSeconds, motions, motion }) => ({
+        ...arm,
+        summary,
+        wallSeconds,
+        runs: outcomes,
+        motionDiversity: motion,
+        standerMotions: motions.map(({ finalPosture: _f, risePostures: _r, ...figures }) => figures),
+      })),
     };
     console.log(JSON.stringify(report, null, 1));
   }

@@ -4,12 +4,13 @@
  * genomes and the final skeletons of the seeds' default runs, their invariants at every step,
  * standers simulated on for a minute, chest pushes, and the seated start at rest.
  */
-import { BURST_CEILING, randomGenome, strongestGenome, zeroGenome } from '../core/body';
+import { BURST_CEILING, randomGenome, strongestGenome, noImpulseGenome } from '../core/body';
 import type { Genome } from '../core/body';
 import { Rng } from '../core/search';
 import { DEFAULT_SETTINGS, burstForSettings, runEvolution } from '../core/run';
 import type { HoldReport, InvariantsReport, Probe, PushDirection, PushReport, SeatedReport } from '../physics/audit';
-import { PUSH_DIRECTIONS } from '../physics/audit';
+import { ENERGY_RATE_WINDOW, PUSH_DIRECTIONS } from '../physics/audit';
+import { PHYSICS } from '../physics/model';
 import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
 import type { OptionSpec } from './args';
 import { ENGINE_OPTION, describeOptions, parseArgs, parseCount, parseEngineOption, parseSeeds, parseWorkers, runMain } from './args';
@@ -139,7 +140,7 @@ runMain(USAGE, async () => {
     }
   }
 
-  const [seated] = await probe<SeatedReport>('seated start', [zeroGenome(burst)], () => ({ kind: 'seated', seconds: SEATED_SECONDS }));
+  const [seated] = await probe<SeatedReport>('seated start', [noImpulseGenome(burst)], () => ({ kind: 'seated', seconds: SEATED_SECONDS }));
   close();
   const separations = evaluations.map((e) => e.maxJointSeparationM);
   const hips = random.map((e) => e.peakHipHeightM);
@@ -174,6 +175,9 @@ runMain(USAGE, async () => {
     reflexStarted: reflexStarted.length,
     randomStanders: randomStanders.length,
     timeouts: evaluations.filter((e) => e.status !== 'rest').length,
+    peakMotorPowerBoundW: round(Math.max(0, ...evaluations.map((e) => e.peakMotorPowerBoundW)), 0),
+    peakEnergyRateW: round(Math.max(0, ...evaluations.map((e) => e.peakEnergyRateW)), 0),
+    personPeakPowerW: round(PHYSICS.muscle.peakPowerW, 0),
     seatedDriftM: round(seated!.driftM, 4),
     seatedEnergyGainJ: round(seated!.energyGainJ, 4),
   };
@@ -194,6 +198,9 @@ runMain(USAGE, async () => {
   for (const impulse of PUSH_IMPULSES)
     console.log(`  ${impulse} N s: ${directions.map((d) => `${d} ${pushCounts[impulse]![d]}/${pushSet.length}`).join(', ')}`);
   console.log(`largest one-step energy gain after the last impulse: ${figures.maxEnergyGainJ} J`);
+  console.log(
+    `peak mechanical power of the muscles: at most ${figures.peakMotorPowerBoundW} W (the governor's bound, Σ cap × shortening speed), at least ${figures.peakEnergyRateW} W (energy gained over ${ENERGY_RATE_WINDOW} s after the last impulse); a person's peak: ${figures.personPeakPowerW} W (Sayers et al. 1999, 40 cm jump)`,
+  );
   console.log(
     `joint separation (each evaluation's largest): largest ${mm(figures.maxJointSeparationM)}, 90th percentile ${mm(figures.p90JointSeparationM)}`,
   );

@@ -7,6 +7,7 @@ export * from './engine';
 export * from './errors';
 export * from './fitnessStats';
 export * from './loop';
+export * from './motionDiversity';
 export * from './runFile';
 export * from './settings';
 export * from './statistics';

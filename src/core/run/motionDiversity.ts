@@ -1,0 +1,72 @@
+/**
+ * Motion diversity over the best standers of many seeds (`npm run experiment`): whether two runs
+ * really move differently, and how natural the motions are (time in the air, impulse received,
+ * static stability). Pure: it works on what the motion probe measured (src/physics/audit.ts).
+ */
+import type { Posture } from '../body';
+import { motionDistance, postureDistance } from '../body';
+import { median } from './statistics';
+
+/** What the motion probe measured of one stander (the fields the summary reads). */
+export interface StanderMotion {
+  readonly seed: number;
+  readonly airborneSeconds: number;
+  readonly totalImpulseNs: number;
+  readonly riseSeconds: number | null;
+  readonly finalPosture: Posture;
+  readonly risePostures: readonly Posture[];
+  readonly stabilityPoints: number;
+  readonly stablePoints: number;
+  readonly peakMotorPowerBoundW: number;
+}
+
+export interface MotionDiversity {
+  /** Best standers compared (one per solved seed). */
+  readonly standers: number;
+  /** Median and largest pairwise RMS distance of the final postures (m). */
+  readonly finalPoseMedianM: number | null;
+  readonly finalPoseMaxM: number | null;
+  /** Median pairwise RMS distance of the rises, aligned where the hip centre first passes 0.5 m, over 1.5 s (m). */
+  readonly riseMedianM: number | null;
+  /** Fastest and slowest rise (s) and the span between them. */
+  readonly riseSecondsMin: number | null;
+  readonly riseSecondsMax: number | null;
+  readonly riseSecondsSpan: number | null;
+  /** Median time with no part touching the ground (s) and median total impulse (N s). */
+  readonly airborneMedianSeconds: number | null;
+  readonly impulseMedianNs: number | null;
+  /** Share of the get-up points, over all standers, at which frozen muscle targets hold the body still. */
+  readonly staticStabilityShare: number | null;
+  /** Highest motor power bound over the standers' evaluations (W). */
+  readonly peakMotorPowerBoundW: number | null;
+}
+
+function pairwise<T>(items: readonly T[], measure: (a: T, b: T) => number): number[] {
+  const out: number[] = [];
+  for (let i = 0; i < items.length; i++) for (let j = i + 1; j < items.length; j++) out.push(measure(items[i]!, items[j]!));
+  return out.filter((d) => Number.isFinite(d));
+}
+
+const medianOrNull = (values: readonly number[]) => (values.length ? median(values) : null);
+
+export function motionDiversity(standers: readonly StanderMotion[]): MotionDiversity {
+  const finals = pairwise(standers, (a, b) => postureDistance(a.finalPosture, b.finalPosture));
+  const rising = standers.filter((s) => s.risePostures.length > 0);
+  const rises = pairwise(rising, (a, b) => motionDistance(a.risePostures, b.risePostures));
+  const durations = standers.flatMap((s) => (s.riseSeconds === null ? [] : [s.riseSeconds]));
+  const points = standers.reduce((sum, s) => sum + s.stabilityPoints, 0);
+  const stable = standers.reduce((sum, s) => sum + s.stablePoints, 0);
+  return {
+    standers: standers.length,
+    finalPoseMedianM: medianOrNull(finals),
+    finalPoseMaxM: finals.length ? Math.max(...finals) : null,
+    riseMedianM: medianOrNull(rises),
+    riseSecondsMin: durations.length ? Math.min(...durations) : null,
+    riseSecondsMax: durations.length ? Math.max(...durations) : null,
+    riseSecondsSpan: durations.length ? Math.max(...durations) - Math.min(...durations) : null,
+    airborneMedianSeconds: medianOrNull(standers.map((s) => s.airborneSeconds)),
+    impulseMedianNs: medianOrNull(standers.map((s) => s.totalImpulseNs)),
+    staticStabilityShare: points ? stable / points : null,
+    peakMotorPowerBoundW: standers.length ? Math.max(...standers.map((s) => s.peakMotorPowerBoundW)) : null,
+  };
+}
