@@ -117,9 +117,11 @@ class StandupApp {
       activityLog: () => this.status.log,
       playbackGeneration: () => this.session.playbackGeneration,
     });
-    // A short screen (a laptop): the export section starts closed, so that the chart and
-    // Table 2 are in view beside the scene.
-    if (window.innerHeight < 820) (document.querySelector('#skeleton-section') as HTMLDetailsElement).open = false;
+    // A short screen (a laptop): the export and gene sections start closed, so that the chart
+    // and Table 2 are in view beside the scene.
+    if (window.innerHeight < 820) {
+      for (const id of ['#skeleton-section', '#genes-section']) (document.querySelector(id) as HTMLDetailsElement).open = false;
+    }
     this.status.set({ kind: 'loading' });
     new FrameLoop(this.view, () => this.session).start();
     this.autosave.onError = (message) => {

@@ -185,6 +185,7 @@ export class RunSession implements RunFacts, FrameContent {
           view.setPose(i, o.bodies);
         });
         this.showRunGeneration(resume.history[resume.history.length - 1]!.fitness);
+        this.showGenes();
       } else {
         if (this.deps.settings().speed !== 'skip') {
           status.set({ kind: 'intro' });
@@ -312,6 +313,7 @@ export class RunSession implements RunFacts, FrameContent {
     this.genomes = event.genomes;
     this.current = event.result;
     ui.addGeneration(event.record);
+    this.showGenes();
     this.showRunGeneration(event.record.fitness);
     event.outcomes.forEach((o, i) => {
       view.setPose(i, o.bodies);
@@ -438,8 +440,18 @@ export class RunSession implements RunFacts, FrameContent {
     return genome ? { seed: this.settings.seed, generation: last.generation, skeleton, genome } : null;
   }
 
+  /** The gene panel: the picked skeleton (else the best) of the last generation shown. */
+  private showGenes(): void {
+    const last = this.history.at(-1);
+    if (!last) return;
+    const skeleton = this.picked ?? last.best - 1;
+    const genome = this.genomes[skeleton];
+    if (genome) this.deps.ui.genes.show(last.generation, skeleton, this.picked !== null, genome, burstForSettings(this.settings));
+  }
+
   setPicked(index: number | null): void {
     this.picked = index;
+    this.showGenes();
     this.deps.view.setHighlight(index);
     this.deps.ui.picker.value = index === null ? '' : String(index + 1);
     document.querySelector('#export-target')!.textContent =

@@ -5,6 +5,7 @@
 import type { GenerationRecord, StrategyName } from '../core/search';
 import type { RunSettings } from '../core/run';
 import { FitnessChart } from './chart';
+import { GenePanel } from './genePanel';
 import type { SettingProblem } from './pageSettings';
 import { RUN_SETTING_NAMES } from './pageSettings';
 import { PAGE_SETTING_SPECS } from '../core/run';
@@ -54,6 +55,7 @@ export class StandupUi {
   readonly resetButton = $<HTMLButtonElement>('#reset');
   readonly speed = $<HTMLSelectElement>('#speed');
   readonly picker = $<HTMLSelectElement>('#skeleton-picker');
+  readonly genes = new GenePanel();
   readonly tbody = $<HTMLTableSectionElement>('#table2 tbody');
   private readonly problems = $<HTMLParagraphElement>('#settings-problems');
   private readonly table2Meaning = $<HTMLParagraphElement>('#table2-meaning');
@@ -118,6 +120,7 @@ export class StandupUi {
     const options = [new Option('the best of the last generation', '')];
     for (let i = 1; i <= populationSize; i++) options.push(new Option(`skeleton ${i}`, String(i)));
     this.picker.replaceChildren(...options);
+    this.genes.clear();
   }
 
   addGeneration(r: GenerationRecord): void {
