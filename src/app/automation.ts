@@ -21,6 +21,8 @@ export interface AutomationSource {
   readonly activityLog: () => readonly string[];
   /** The generation being played back, held or not, or null. */
   readonly playbackGeneration: () => number | null;
+  /** Generations simulated so far (one may be waiting to be played). */
+  readonly simulatedGeneration: () => number;
 }
 
 export function exposeForAutomation(source: AutomationSource): void {
@@ -43,6 +45,7 @@ export function exposeForAutomation(source: AutomationSource): void {
       return { best: best < 0 ? null : best + 1, worst: worst < 0 ? null : worst + 1 };
     },
     playbackGeneration: () => source.playbackGeneration(),
+    simulatedGeneration: () => source.simulatedGeneration(),
     heads: () => view.heads.map((h) => h.toArray()),
     killWorker: () => evaluator.kill(),
     crashWorker: () => evaluator.crash(),
@@ -62,5 +65,8 @@ export function exposeForAutomation(source: AutomationSource): void {
     renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),
     camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray() }),
     seatAndCeilingInView: () => view.seatAndCeilingInView(),
+    /** How many skeletons are drawn standing (all three of their boxes green). */
+    drawnStanding: () =>
+      Array.from({ length: source.populationSize() }, (_, i) => view.boxesHold(i)).filter((h) => h.feet && h.hips && h.head).length,
   };
 }

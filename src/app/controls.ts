@@ -14,6 +14,8 @@ export interface ControlActions {
   /** The run settings form was submitted. */
   readonly applyRunSettings: () => void;
   readonly setSpeed: (raw: string) => void;
+  /** "Skip the still part" was ticked (true) or cleared. */
+  readonly setSkipStill: (on: boolean) => void;
   readonly togglePause: () => void;
   readonly step: () => void;
   readonly reset: () => void;
@@ -24,6 +26,8 @@ export interface ControlActions {
   /** Picks skeleton `index` (0-based) for replay and export; null: the best. */
   readonly pick: (index: number | null) => void;
   readonly replayPicked: () => void;
+  /** The scene's "Stop the replay" button. */
+  readonly stopReplay: () => void;
 }
 
 /** A click that moves less than this (px) between press and release picks; more is an orbit drag. */
@@ -35,6 +39,8 @@ export function bindControls(ui: StandupUi, view: StandupView, actions: ControlA
     actions.applyRunSettings();
   });
   ui.speed.addEventListener('change', () => actions.setSpeed(ui.speed.value));
+  ui.skipStill.addEventListener('change', () => actions.setSkipStill(ui.skipStill.checked));
+  document.querySelector('#stop-replay')!.addEventListener('click', () => actions.stopReplay());
   ui.pauseButton.addEventListener('click', () => actions.togglePause());
   ui.stepButton.addEventListener('click', () => actions.step());
   ui.resetButton.addEventListener('click', () => actions.reset());

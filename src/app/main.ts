@@ -80,9 +80,15 @@ class StandupApp {
     this.session = this.newSession();
     this.ui.fillRunForm(this.settings.run);
     this.ui.speed.value = this.settings.speed;
+    this.ui.skipStill.checked = this.settings.skipStill;
     bindControls(this.ui, this.view, {
       applyRunSettings: () => void this.applyRunSettings(),
       setSpeed: (raw) => this.setSpeed(raw),
+      setSkipStill: (on) => {
+        // A view setting: applies from the next frame on; the run and its autosave go on.
+        this.settings = { ...this.settings, skipStill: on };
+        this.writeUrl();
+      },
       togglePause: () => this.session.togglePause(),
       step: () => this.session.step(),
       reset: () => {
@@ -98,6 +104,7 @@ class StandupApp {
       replayGeneration: (g) => void this.session.replay(g),
       pick: (index) => this.session.setPicked(index),
       replayPicked: () => this.session.replayPicked(),
+      stopReplay: () => this.session.stopReplay(),
     });
     new ExportPanel({
       evaluator: this.evaluator,
@@ -116,10 +123,13 @@ class StandupApp {
       lastReplay: () => this.session.replays.last,
       activityLog: () => this.status.log,
       playbackGeneration: () => this.session.playbackGeneration,
+      simulatedGeneration: () => this.session.simulatedGenerations,
     });
     // A short screen (a laptop): the export section starts closed, so that the chart and
-    // Table 2 are in view beside the scene.
-    if (window.innerHeight < 820) (document.querySelector('#skeleton-section') as HTMLDetailsElement).open = false;
+    // Table 2 are in view beside the scene; on a phone (the panel under the scene) it would
+    // push the chart more than a scroll down.
+    if (window.innerHeight < 820 || window.innerWidth < 760)
+      (document.querySelector('#skeleton-section') as HTMLDetailsElement).open = false;
     this.status.set({ kind: 'loading' });
     new FrameLoop(this.view, () => this.session).start();
     this.autosave.onError = (message) => {

@@ -24,6 +24,12 @@ export type Speed = (typeof SPEEDS)[number];
 export interface PageSettings {
   readonly run: RunSettings;
   readonly speed: Speed;
+  /**
+   * "Skip the still part" (URL `skip-still`, 1 or 0; default 1): each evaluation's 5 s
+   * stillness check, the end of a playback or replay where every skeleton has come to rest,
+   * plays at STILLNESS_CHECK_SPEED (8×) when the playback is slower than that.
+   */
+  readonly skipStill: boolean;
   /** Physics workers in the pool (URL `workers`, 1 to 16; default: the number of cores). */
   readonly workers: number;
   /**
@@ -37,7 +43,13 @@ export interface PageSettings {
 
 const cores = typeof navigator !== 'undefined' ? Math.min(16, Math.max(1, navigator.hardwareConcurrency || 2)) : 2;
 
-export const DEFAULT_PAGE_SETTINGS: PageSettings = { run: DEFAULT_SETTINGS, speed: '1', workers: cores, engine: 'auto' };
+export const DEFAULT_PAGE_SETTINGS: PageSettings = {
+  run: DEFAULT_SETTINGS,
+  speed: '1',
+  skipStill: true,
+  workers: cores,
+  engine: 'auto',
+};
 
 /**
  * The run settings the page reads, by URL parameter and panel field name: the core's setting
@@ -121,6 +133,12 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
     if (checked) speed = checked;
     else errors.push(`speed: expected one of ${SPEEDS.join(', ')}, got "${rawSpeed}"; using the default 1`);
   }
+  let skipStill = DEFAULT_PAGE_SETTINGS.skipStill;
+  const rawSkipStill = get('skip-still');
+  if (rawSkipStill !== null) {
+    if (rawSkipStill === '0' || rawSkipStill === '1') skipStill = rawSkipStill === '1';
+    else errors.push(`skip-still: expected 1 or 0, got "${rawSkipStill}"; using the default 1`);
+  }
   let workers = DEFAULT_PAGE_SETTINGS.workers;
   const rawWorkers = get('workers');
   if (rawWorkers !== null) {
@@ -143,7 +161,7 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
     }
   }
   const testNoSimd = get('test-no-simd') === '1';
-  return { settings: { run, speed, workers, engine }, testEngineFailures, testNoSimd, errors };
+  return { settings: { run, speed, skipStill, workers, engine }, testEngineFailures, testNoSimd, errors };
 }
 
 /** A playback speed, or null for anything else. */
@@ -176,6 +194,7 @@ export function settingsToQuery(s: PageSettings): string {
     if (s.run[spec.key] !== DEFAULT_SETTINGS[spec.key]) params.set(spec.name, String(s.run[spec.key]));
   }
   if (s.speed !== DEFAULT_PAGE_SETTINGS.speed) params.set('speed', s.speed);
+  if (s.skipStill !== DEFAULT_PAGE_SETTINGS.skipStill) params.set('skip-still', s.skipStill ? '1' : '0');
   if (s.workers !== DEFAULT_PAGE_SETTINGS.workers) params.set('workers', String(s.workers));
   if (s.engine !== DEFAULT_PAGE_SETTINGS.engine) params.set('engine', s.engine);
   const q = params.toString();

@@ -15,7 +15,11 @@ export type Activity =
   | { readonly kind: 'playing'; readonly generation: number; readonly speed: string }
   | { readonly kind: 'replay-simulating'; readonly what: string; readonly done: number; readonly total: number }
   | { readonly kind: 'replaying'; readonly what: string }
-  | { readonly kind: 'paused' }
+  /**
+   * Paused; `at`: on the result of a generation (its final poses on screen, nothing half-played)
+   * or in the playback of one.
+   */
+  | { readonly kind: 'paused'; readonly at?: { readonly result: number } | { readonly playback: number } }
   | { readonly kind: 'limit' }
   | { readonly kind: 'solved' }
   | { readonly kind: 'error' };
@@ -61,6 +65,8 @@ export function describeActivity(a: Activity, canResume = true): string {
     case 'replaying':
       return canResume ? `Replaying ${a.what} (the run is paused: Resume goes on)` : `Replaying ${a.what}`;
     case 'paused':
+      if (a.at && 'result' in a.at) return `Paused on the result of generation ${a.at.result}`;
+      if (a.at) return `Paused in the playback of generation ${a.at.playback}`;
       return 'Paused';
     case 'limit':
       return 'Stopped at the generation limit';

@@ -37,6 +37,23 @@ export class WallClock {
   }
 }
 
+/**
+ * Simulated seconds per wall second of the fast-forward through a stillness check: its 5 s pass
+ * in about 0.6 s of wall time.
+ */
+export const STILLNESS_CHECK_SPEED = 8;
+
+/**
+ * The part of a timeline in which nothing moves: every skeleton has come to rest and the rest
+ * rule's 5 s of stillness (section 3) run out before the fitness is taken.
+ */
+export interface StillPart {
+  /** Simulated second from which every skeleton is still. */
+  readonly from: number;
+  /** Simulated second at which the stillness check ends (the recordings' end). */
+  readonly until: number;
+}
+
 /** A stretch of simulated time being played: a generation's playback, a replay or the intro. */
 export class Timeline {
   /** Simulated seconds shown so far. */
@@ -45,12 +62,34 @@ export class Timeline {
   constructor(
     /** Simulated seconds to play. */
     readonly duration: number,
+    /** Where nothing moves, if anywhere: played fast when asked (`advance`'s `fastStill`). */
+    readonly still: StillPart | null = null,
   ) {}
 
-  /** Plays `wallSeconds` at `speed` simulated seconds per wall second; true once the end is reached. */
-  advance(wallSeconds: number, speed: number): boolean {
-    this.time = Math.min(this.duration, this.time + wallSeconds * speed);
+  /**
+   * Plays `wallSeconds` at `speed` simulated seconds per wall second; with `fastStill`, the
+   * still part plays at STILLNESS_CHECK_SPEED (when that is faster). The frame that reaches the
+   * still part stops at its start, so that the part's first pose (and its label) is drawn once
+   * however slow the frames are. True once the end is reached.
+   */
+  advance(wallSeconds: number, speed: number, fastStill = false): boolean {
+    const still = this.still;
+    const fast = fastStill && still !== null && speed < STILLNESS_CHECK_SPEED;
+    if (!fast || this.time >= still.until) {
+      this.time = Math.min(this.duration, this.time + wallSeconds * speed);
+      return this.finished;
+    }
+    if (this.time < still.from) {
+      this.time = Math.min(still.from, this.time + wallSeconds * speed);
+      return this.finished;
+    }
+    this.time = Math.min(still.until, this.time + wallSeconds * STILLNESS_CHECK_SPEED);
     return this.finished;
+  }
+
+  /** The time shown is in the still part, before its end (what plays fast with `fastStill`). */
+  get inStillPart(): boolean {
+    return this.still !== null && this.time >= this.still.from && this.time < this.still.until;
   }
 
   get finished(): boolean {

@@ -8,6 +8,7 @@ import type { BodyPose, Genome, PackedFrames } from '../core/body';
 import { createPoseFrame, interpolateFrameInto } from '../core/body';
 import type { EvaluatorPool } from '../worker/pool';
 import type { Activity } from './pageState';
+import type { StillPart } from './playbackClock';
 import { Timeline } from './playbackClock';
 import type { StandupView } from './view';
 
@@ -16,6 +17,37 @@ export const FRAME_STRIDE = 2;
 
 /** Seconds a replay holds its last pose before the run's poses come back. */
 const REPLAY_HOLD_SECONDS = 1;
+
+/**
+ * Seconds every body is still before an evaluation ends: the rest rule's restDuration
+ * (src/physics/model.ts, which the page may not import). The last this many seconds of a
+ * recording that ended at rest are its stillness check.
+ */
+export const STILLNESS_SECONDS = 5;
+
+/** A still part shorter than this (s) is not worth a fast-forward (nor its label). */
+const SHORTEST_STILL_PART = 0.5;
+
+/**
+ * The part of a playback of these recordings in which nothing moves: from the moment the last
+ * skeleton came to rest (its recording's end minus the STILLNESS_SECONDS it was still; a
+ * recording that ended still moving, at the time cap, has no still tail) to the end of the
+ * longest recording. Null when there is no such part.
+ */
+export function stillPartOf(
+  motions: ReadonlyMap<number, PackedFrames>,
+  rested: (index: number) => boolean,
+  frameSeconds: number,
+): StillPart | null {
+  let from = 0;
+  let until = 0;
+  for (const [index, motion] of motions) {
+    const end = motion.frameCount * frameSeconds;
+    until = Math.max(until, end);
+    from = Math.max(from, rested(index) ? end - STILLNESS_SECONDS : end);
+  }
+  return until - from >= SHORTEST_STILL_PART ? { from, until } : null;
+}
 
 /** The pose being drawn (module level: drawing motions allocates nothing). */
 const _pose = createPoseFrame();
@@ -68,6 +100,8 @@ export class ReplayPlayer {
   private active: { motions: Map<number, PackedFrames>; timeline: Timeline } | null = null;
   /** The last replay started (automation, and "replay it alone" acts on its generation). */
   last: ReplayInfo | null = null;
+  /** The scene's "Stop the replay" button: shown while a replay plays. */
+  private readonly stopButton = document.querySelector('#stop-replay') as HTMLButtonElement;
 
   constructor(private readonly deps: ReplayDependencies) {}
 
@@ -84,26 +118,43 @@ export class ReplayPlayer {
     const indices = only === null ? genomes.map((_, k) => k) : [only];
     const motions = new Map<number, PackedFrames>();
     const fitness: Record<number, number> = {};
+    const rested = new Set<number>();
     for (const [k, i] of indices.entries()) {
       this.deps.setActivity({ kind: 'replay-simulating', what, done: k, total: indices.length });
       const { outcome, motion } = await this.deps.live(this.deps.evaluator.record(genomes[i]!, FRAME_STRIDE));
       motions.set(i, motion);
       fitness[i + 1] = outcome.fitness;
+      if (outcome.status === 'rest') rested.add(i);
     }
     let frames = 0;
     for (const m of motions.values()) frames = Math.max(frames, m.frameCount);
     this.deps.view.setSolo(only);
-    this.active = { motions, timeline: new Timeline(frames * this.deps.frameSeconds + REPLAY_HOLD_SECONDS) };
+    const still = stillPartOf(motions, (i) => rested.has(i), this.deps.frameSeconds);
+    this.active = { motions, timeline: new Timeline(frames * this.deps.frameSeconds + REPLAY_HOLD_SECONDS, still) };
+    this.stopButton.hidden = false;
     this.last = { generation: g, skeleton: only, fitness };
     document.body.dataset.replay = only === null ? String(g) : `${g}:${only + 1}`;
     this.deps.setActivity({ kind: 'replaying', what: only === null ? what : `${what} alone` });
   }
 
-  /** Plays `wallSeconds` at `speed`; true when the replay has ended (and was taken down). */
-  advance(wallSeconds: number, speed: number, count: number, finals: readonly (readonly BodyPose[] | null)[]): boolean {
+  /** Simulated seconds the replay's recordings last (its timeline adds a hold of its last pose). */
+  get recordedSeconds(): number {
+    return this.active ? this.active.timeline.duration - REPLAY_HOLD_SECONDS : 0;
+  }
+
+  /** The replay's timeline, or null when none plays. */
+  get timeline(): Timeline | null {
+    return this.active?.timeline ?? null;
+  }
+
+  /**
+   * Plays `wallSeconds` at `speed` (the still part fast with `fastStill`); true when the replay
+   * has ended (and was taken down).
+   */
+  advance(wallSeconds: number, speed: number, fastStill: boolean, count: number, finals: readonly (readonly BodyPose[] | null)[]): boolean {
     const r = this.active;
     if (!r) return false;
-    r.timeline.advance(wallSeconds, speed);
+    r.timeline.advance(wallSeconds, speed, fastStill);
     drawMotionsAt(this.deps.view, count, r.timeline.time, r.motions, finals, this.deps.frameSeconds);
     if (!r.timeline.finished) return false;
     this.stop();
@@ -113,6 +164,7 @@ export class ReplayPlayer {
   /** Ends the replay: every skeleton shown again. */
   stop(): void {
     this.active = null;
+    this.stopButton.hidden = true;
     this.deps.view.setSolo(null);
     delete document.body.dataset.replay;
   }

@@ -18,15 +18,21 @@ import type { AutosaveStore } from './autosaveStore';
 import type { FrameContent } from './frameLoop';
 import type { PageSettings } from './pageSettings';
 import type { Activity } from './pageState';
-import { Timeline } from './playbackClock';
-import { FRAME_STRIDE, ReplayPlayer, drawMotionsAt } from './replay';
+import type { StillPart } from './playbackClock';
+import { STILLNESS_CHECK_SPEED, Timeline } from './playbackClock';
+import { FRAME_STRIDE, ReplayPlayer, drawMotionsAt, stillPartOf } from './replay';
 import type { RunFacts, StatusLine } from './statusLine';
 import type { StandupUi } from './ui';
 import type { StandupView } from './view';
 
 const FRAME_SECONDS = FRAME_STRIDE * STEP_SECONDS;
-/** "Skip to result" has no real-time pace: its replays play at this speed. */
-const SKIP_REPLAY_SPEED = 16;
+/**
+ * Fastest a replay plays (simulated s per wall s): a replay is asked for to be watched, so it
+ * plays in real time even when the run plays faster or skips to its results.
+ */
+const FASTEST_REPLAY_SPEED = 1;
+/** "Skip to result" chosen while a generation plays: what is left of it plays at this speed (skipPlaying ends it at once). */
+const SKIP_SPEED = 16;
 
 /** A stretch of simulated time the frame loop plays, and what to do at its end. */
 interface Playing {
@@ -70,6 +76,8 @@ export class RunSession implements RunFacts, FrameContent {
   private simulation: Activity | null = null;
   /** The generation the next evaluation simulates. */
   private nextGeneration = 1;
+  /** Generations simulated so far (the last may not be shown yet: for automation). */
+  simulatedGenerations = 0;
   private intro: Playing | null = null;
   private shownGenerations = 0;
   private readonly history: GenerationRecord[] = [];
@@ -78,6 +86,12 @@ export class RunSession implements RunFacts, FrameContent {
   private finals: (readonly BodyPose[] | null)[] = [];
   /** Ψ of every skeleton's last evaluation, by index: the generation simulated last. */
   private lastFitness: number[] = [];
+  /**
+   * Whether every skeleton's last evaluation ended at rest, by index: its recording (the pool
+   * keeps an unchanged skeleton's from the generation that simulated it) ends in the 5 s
+   * stillness check.
+   */
+  private rested: boolean[] = [];
   /**
    * Ψ of every skeleton in the run's generation on screen (the one played back, else the last
    * shown), or null before the first: what the balloons mark whenever no replay is playing.
@@ -249,18 +263,25 @@ export class RunSession implements RunFacts, FrameContent {
     evaluator.frameStride = speed === 'skip' ? 0 : FRAME_STRIDE;
     const outcomes = await this.live(evaluator.evaluate(requests));
     this.simulation = null;
+    this.simulatedGenerations = generation;
     // One playback at a time: the previous generation plays to its end first.
     await this.live(this.playbackEnded);
+    // Paused (or stepped) on the previous generation's result: this one starts to play only
+    // once the run goes on, so that the scene and the status stay on that result.
+    await this.live(this.whenRunning());
     requests.forEach((r, k) => {
       this.finals[r.index] = outcomes[k]!.bodies;
       this.lastFitness[r.index] = outcomes[k]!.fitness;
+      this.rested[r.index] = outcomes[k]!.status === 'rest';
     });
     let frames = 0;
     for (const m of evaluator.motions.values()) frames = Math.max(frames, m.frameCount);
     const playSpeed = this.deps.settings().speed;
     if (playSpeed !== 'skip' && frames > 0) {
       // A copy: the pool overwrites its motions as the next generation's results arrive.
-      this.playbackEnded = this.playGeneration(generation, frames * FRAME_SECONDS, new Map(evaluator.motions));
+      const motions = new Map(evaluator.motions);
+      const still = stillPartOf(motions, (i) => this.rested[i] === true, FRAME_SECONDS);
+      this.playbackEnded = this.playGeneration(generation, frames * FRAME_SECONDS, still, motions);
       // Its balloons from its first frame on: its Ψ are known (Table 2's row follows at its end).
       this.showRunGeneration([...this.lastFitness]);
       status.set({ kind: 'playing', generation, speed: playSpeed });
@@ -278,15 +299,30 @@ export class RunSession implements RunFacts, FrameContent {
   }
 
   /** Plays recorded motions through the frame loop; resolves at their end. */
-  private playGeneration(generation: number, duration: number, motions: ReadonlyMap<number, PackedFrames>): Promise<void> {
+  private playGeneration(
+    generation: number,
+    duration: number,
+    still: StillPart | null,
+    motions: ReadonlyMap<number, PackedFrames>,
+  ): Promise<void> {
     return new Promise<void>((done) => {
-      this.playback = { generation, timeline: new Timeline(duration), motions, done };
+      this.playback = { generation, timeline: new Timeline(duration, still), motions, done };
     });
   }
 
   /** The generation being played back (held or not), or null (for automation). */
   get playbackGeneration(): number | null {
     return this.playback?.generation ?? null;
+  }
+
+  /**
+   * Where the run is paused: in a generation's playback (held half-way), else on the result of
+   * its last generation shown (a step ends here: the scene shows its final poses).
+   */
+  get pausedAt(): { result: number } | { playback: number } | null {
+    if (!this.isPaused || this.intro) return null;
+    if (this.playback) return { playback: this.playback.generation };
+    return this.shownGenerations > 0 ? { result: this.shownGenerations } : null;
   }
 
   /**
@@ -391,6 +427,14 @@ export class RunSession implements RunFacts, FrameContent {
     this.replays.stop();
     this.drawFinals();
     this.showBalloons(this.fitnessOnScreen);
+    this.showStillnessLabel(null, 1);
+  }
+
+  /** The reader stopped the replay: the run's own view (and status) come back, the run stays paused. */
+  stopReplay(): void {
+    if (!this.replays.playing) return;
+    this.endReplay();
+    this.deps.status.set(this.deps.status.runActivity);
   }
 
   private drawFinals(): void {
@@ -448,9 +492,35 @@ export class RunSession implements RunFacts, FrameContent {
         : `Skeleton ${index + 1} (picked; pick another here or in the scene)`;
   }
 
+  /** The run's playback speed (simulated s per wall s); "skip" plays what is left at once. */
   private speedFactor(): number {
     const speed = this.deps.settings().speed;
-    return speed === 'skip' ? SKIP_REPLAY_SPEED : Number(speed);
+    return speed === 'skip' ? SKIP_SPEED : Number(speed);
+  }
+
+  /** A replay's speed: the run's, but never faster than real time (see FASTEST_REPLAY_SPEED). */
+  private replaySpeed(): number {
+    return Math.min(this.speedFactor(), FASTEST_REPLAY_SPEED);
+  }
+
+  /** The label over the scene while a stillness check is fast-forwarded: shown or not, written only when it changes. */
+  private readonly stillnessLabel = document.querySelector('#stillness-label') as HTMLElement;
+  private stillnessShown: StillPart | null = null;
+
+  /**
+   * Shows the stillness-check label while `timeline` (played at `speed`) is in its still part
+   * and "Skip the still part" fast-forwards it; hides it otherwise (null: nothing plays).
+   */
+  private showStillnessLabel(timeline: Timeline | null, speed: number): void {
+    const fast = timeline !== null && this.deps.settings().skipStill && speed < STILLNESS_CHECK_SPEED && timeline.inStillPart;
+    const still = fast ? timeline.still : null;
+    if (still === this.stillnessShown) return;
+    this.stillnessShown = still;
+    this.stillnessLabel.hidden = still === null;
+    if (still) {
+      this.stillnessLabel.textContent = `${Math.round(still.until - still.from)} s stillness check ▸▸ ${STILLNESS_CHECK_SPEED}×`;
+      document.body.dataset.stillnessCheck = 'true';
+    } else delete document.body.dataset.stillnessCheck;
   }
 
   /** One animation frame of the run: the intro, a replay or the playback, `wallSeconds` after the last. */
@@ -463,22 +533,37 @@ export class RunSession implements RunFacts, FrameContent {
       for (let i = 0; i < n; i++) view.setPose(i, pose);
       if (finished) this.intro.done();
     } else if (this.replays.playing) {
-      if (this.replays.advance(wallSeconds, this.speedFactor(), n, this.finals)) {
+      const speed = this.replaySpeed();
+      if (this.replays.advance(wallSeconds, speed, this.deps.settings().skipStill, n, this.finals)) {
         this.drawFinals();
         this.showBalloons(this.fitnessOnScreen);
         this.deps.status.set(this.deps.status.runActivity);
       }
+      this.showStillnessLabel(this.replays.timeline, speed);
+      this.showReplayTime(this.replays.timeline, this.replays.recordedSeconds);
     } else if (this.playback) {
       const timeline = this.playback.timeline;
-      if (!this.isPaused) timeline.advance(wallSeconds, this.speedFactor());
+      const speed = this.speedFactor();
+      if (!this.isPaused) timeline.advance(wallSeconds, speed, this.deps.settings().skipStill);
       drawMotionsAt(view, n, timeline.time, this.playback.motions, this.finals, FRAME_SECONDS);
       this.showPlaybackTime(timeline, this.playback.generation);
+      this.showStillnessLabel(timeline, speed);
       if (timeline.finished) {
         const done = this.playback.done;
         this.playback = null;
+        this.showStillnessLabel(null, speed);
         done();
       }
     }
+  }
+
+  /** The replay's simulated time in the playback time readout (its hold at the end shown as its end). */
+  private showReplayTime(timeline: Timeline | null, end: number): void {
+    if (!timeline) return;
+    const text = `replay ${Math.min(timeline.time, end).toFixed(1)} of ${end.toFixed(1)} s`;
+    if (this.playbackTime.textContent !== text) this.playbackTime.textContent = text;
+    // The run's playback is written again when it goes on.
+    this.shownTimeline = null;
   }
 
   /** The timeline and simulated time (s) showPlaybackTime last wrote: a held playback writes nothing again. */

@@ -16,6 +16,12 @@ export interface RunFacts {
   readonly generation: number;
   /** Skeletons standing in the last generation shown. */
   readonly standing: number;
+  /**
+   * Where the run is paused: on the result of its last generation shown (its final poses on
+   * screen, as after a step), in the playback of a generation (its number), or null (not paused,
+   * or neither).
+   */
+  readonly pausedAt: { readonly result: number } | { readonly playback: number } | null;
   readonly settings: RunSettings;
 }
 
@@ -60,7 +66,10 @@ export class StatusLine {
     const over = state === 'solved' || state === 'error' || (state === 'paused' && facts.finished);
     this.ui.pauseButton.disabled = over;
     this.ui.stepButton.disabled = over;
-    const shown = state === 'paused' && !isReplay(activity) && activity.kind !== 'limit' ? { kind: 'paused' as const } : activity;
+    const shown: Activity =
+      state === 'paused' && !isReplay(activity) && activity.kind !== 'limit'
+        ? { kind: 'paused', at: facts.pausedAt ?? undefined }
+        : activity;
     const text = `${describeActivity(shown, !over)} · ${describeProgress(facts.generation, run.maxGenerations, facts.standing, run.populationSize, run.seed)}`;
     if (this.ui.status.textContent !== text) this.ui.status.textContent = text;
   }

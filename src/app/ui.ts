@@ -53,6 +53,7 @@ export class StandupUi {
   readonly stepButton = $<HTMLButtonElement>('#step');
   readonly resetButton = $<HTMLButtonElement>('#reset');
   readonly speed = $<HTMLSelectElement>('#speed');
+  readonly skipStill = $<HTMLInputElement>('#skip-still');
   readonly picker = $<HTMLSelectElement>('#skeleton-picker');
   readonly tbody = $<HTMLTableSectionElement>('#table2 tbody');
   private readonly problems = $<HTMLParagraphElement>('#settings-problems');
