@@ -64,7 +64,8 @@ export function exposeForAutomation(source: AutomationSource): void {
     engineHeapBytes: () => evaluator.engineHeapBytes(),
     renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),
     camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray() }),
-    seatAndCeilingInView: () => view.seatAndCeilingInView(),
+    seatAndTopInView: () => view.seatAndTopInView(),
+    rowExtentsInView: () => view.rowExtentsInView(),
     /** How many skeletons are drawn standing (all three of their boxes green). */
     drawnStanding: () =>
       Array.from({ length: source.populationSize() }, (_, i) => view.boxesHold(i)).filter((h) => h.feet && h.hips && h.head).length,

@@ -1,11 +1,12 @@
 /**
- * The camera: orbit controls, the framing of the whole population, following the best skeleton,
- * framing a skeleton replayed alone (and back) and going back to the starting view.
+ * The camera: orbit controls, the framing of the whole population (as high as the skeletons
+ * reach at the moment, eased), following the best skeleton, framing a skeleton replayed alone
+ * (and back) and going back to the starting view.
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { BURST_CEILING } from '../core/body';
 import type { RowLayout, SeatOffset } from './rowLayout';
+import { ROW_ELEVATION } from './rowLayout';
 
 let reducedMotionQuery: MediaQueryList | null = null;
 
@@ -15,8 +16,12 @@ export function reducedMotion(): boolean {
   return reducedMotionQuery.matches;
 }
 
-/** Scratch for the per-frame follow (module level, as three.js keeps its own). */
+/** Scratch for the per-frame follow and framing (module level, as three.js keeps its own). */
 const _goal = new THREE.Vector3();
+const _corner = new THREE.Vector3();
+const _direction = new THREE.Vector3();
+const _up = new THREE.Vector3();
+const _right = new THREE.Vector3(1, 0, 0);
 
 /** A camera placement: where it is and the point it looks at. */
 interface View {
@@ -24,53 +29,99 @@ interface View {
   readonly target: THREE.Vector3;
 }
 
+/** Seats (m) on the ground that a framing takes in: the row's, or one skeleton's. */
+interface SeatBounds {
+  readonly minX: number;
+  readonly maxX: number;
+  readonly minZ: number;
+  readonly maxZ: number;
+}
+
+/** What the page's camera frames, every frame, as high as the skeletons reach. */
+interface Tracked {
+  readonly seats: SeatBounds;
+  readonly elevation: number;
+}
+
 /** Distance (m) at which an eased move has arrived: the camera is put on its goal. */
 const ARRIVED = 1e-3;
+
+/**
+ * Room (m) above the highest point of a skeleton: the balloon over its head (0.67 m above the
+ * head's centre) and a margin.
+ */
+const ROOM_ABOVE = 0.6;
+/**
+ * Rates (1/s) at which the framed height eases to the height the skeletons need: up fast, so a
+ * thrown skeleton stays in the picture, down slowly, so the view settles without a jump.
+ */
+const RISE_RATE = 6;
+const FALL_RATE = 1.2;
+/** How much farther than the tightest fit a framing stands: a margin round the picture. */
+const FRAME_MARGIN = 1.04;
+/** Share of a picture's spare height left above the highest point framed (the rest goes to the ground in front). */
+const SKY_SHARE = 0.3;
+/** Rate (1/s) of the eased moves between framings (to a skeleton replayed alone, and back). */
+const MOVE_RATE = 4;
 
 export class CameraRig {
   readonly camera = new THREE.PerspectiveCamera(40, 1, 0.05, 300);
   readonly controls: OrbitControls;
   private layout: RowLayout | null = null;
-  /** The reader moved the camera: a resize keeps their view instead of framing the row again. */
-  private moved = false;
+  /** The whole row's seats, as a framing takes them. */
+  private rowSeats: SeatBounds = { minX: 0, maxX: 0, minZ: 0, maxZ: 0 };
   /** Keep the best skeleton in the middle of the view. */
   private following = false;
+  /**
+   * What the page frames, or null once the reader has taken the camera (dragged, zoomed,
+   * followed): the framing then stays theirs until Frame all or Reset view.
+   */
+  private tracked: Tracked | null = null;
+  /** Easing to the tracked framing (a skeleton replayed alone, or back from it) rather than sitting on it. */
+  private settling = false;
+  /** The height (m) framed, eased towards what the skeletons on screen need. */
+  private framedTop = 0;
 
-  /** Where the camera eases to (a skeleton replayed alone, or back from it), or null. */
+  /** A fixed view the camera eases to (the reader's own view, back from a solo replay), or null. */
   private goal: View | null = null;
-  /** The view to go back to once a skeleton replayed alone is done, or null. */
-  private home: View | null = null;
+  /**
+   * Where a solo replay goes back to: the whole row (tracked) when the page framed it, the
+   * reader's own view otherwise; null when no solo replay is framed.
+   */
+  private home: 'row' | View | null = null;
+  /** The placement the tracked framing asks for this frame (scratch). */
+  private readonly placement: View = { position: new THREE.Vector3(), target: new THREE.Vector3() };
 
   constructor(domElement: HTMLElement) {
     this.controls = new OrbitControls(this.camera, domElement);
     // Easing after a drag is motion the reader did not ask for: off with reduced motion.
     this.controls.enableDamping = !reducedMotion();
-    // The reader takes the camera: an eased move stops where it is (the way back is kept).
-    this.controls.addEventListener('start', () => (this.goal = null));
     // The wheel zooms towards the point under the pointer (the camera moves down the pointer's
     // ray), so a skeleton at the edge of the row can be brought close without panning to it.
     this.controls.zoomToCursor = true;
-    this.controls.addEventListener('start', () => (this.moved = true));
+    // The reader takes the camera: the page stops framing, an eased move stops where it is (the
+    // way back from a solo replay is kept).
+    this.controls.addEventListener('start', () => {
+      this.goal = null;
+      this.tracked = null;
+      if (this.home === 'row') this.home = null;
+    });
   }
 
-  /** The view's aspect changed: the row is framed again unless the reader has moved the camera. */
+  /** The view's aspect changed: a tracked framing follows it (the reader's own view stays). */
   setAspect(aspect: number): void {
     this.camera.aspect = aspect;
     this.camera.updateProjectionMatrix();
-    if (this.moved || this.following) return;
-    if (!this.home) this.frameAll();
-    else {
-      // A skeleton is framed alone (or the camera is on its way back): the way back frames the
-      // row at the new aspect.
-      const returning = this.goal === this.home;
-      this.home = this.wholeRow();
-      if (returning) this.goal = this.home;
-    }
+    if (this.tracked && !this.settling) this.placeTracked();
   }
 
-  /** A new row of skeletons: framed at once. */
+  /** A new row of skeletons: framed at once, at the height of standing skeletons. */
   setLayout(layout: RowLayout): void {
     this.layout = layout;
+    const xs = layout.offsets.map((o) => o.x);
+    const zs = layout.offsets.map((o) => o.z);
+    this.rowSeats = { minX: Math.min(...xs), maxX: Math.max(...xs), minZ: Math.min(...zs), maxZ: Math.max(...zs) };
+    this.framedTop = this.neededTop(0);
     this.frameAll();
   }
 
@@ -78,7 +129,8 @@ export class CameraRig {
   setFollowing(on: boolean): void {
     this.following = on;
     if (!on) return;
-    this.moved = true;
+    this.tracked = null;
+    this.goal = null;
   }
 
   get isFollowing(): boolean {
@@ -88,99 +140,158 @@ export class CameraRig {
   /** Back to the starting view: the whole row framed, not following. */
   resetView(): void {
     this.following = false;
-    this.moved = false;
     this.frameAll();
   }
 
   /**
-   * Places the camera so that the whole population, boxes and balloons included, fills the
-   * view: every corner of the row's bounding box is brought inside the frustum, from a fixed
-   * direction (a little above the row, looking down more when there are rows behind).
+   * Frames the whole population, boxes and balloons included, at once, and keeps framing it
+   * (as high as the skeletons reach) until the reader takes the camera: every corner of the
+   * row's bounding box is brought inside the frustum, from a fixed direction (a little above
+   * the row, looking down more when there are rows behind).
    */
   frameAll(): void {
     const layout = this.layout;
     if (!layout?.offsets.length) return;
     this.goal = null;
     this.home = null;
-    const view = this.wholeRow();
-    const distance = view.position.distanceTo(view.target);
-    this.camera.position.copy(view.position);
+    this.tracked = { seats: this.rowSeats, elevation: layout.elevation };
+    this.settling = false;
+    this.placeTracked();
+  }
+
+  /**
+   * Eases the camera to frame the skeleton on `seat` alone (its boxes, and as high as it
+   * reaches), at once with reduced motion; `returnHome` later goes back to the view it left.
+   */
+  frameSeat(seat: SeatOffset): void {
+    this.home ??= this.tracked ? 'row' : { position: this.camera.position.clone(), target: this.controls.target.clone() };
+    this.tracked = { seats: { minX: seat.x, maxX: seat.x, minZ: seat.z, maxZ: seat.z }, elevation: ROW_ELEVATION };
+    this.settling = true;
+    this.goal = null;
+  }
+
+  /** Eases back to the view frameSeat left, if any: the whole row (framed again) or the reader's own view. */
+  returnHome(): void {
+    const home = this.home;
+    this.home = null;
+    if (home === 'row' && this.layout) {
+      this.tracked = { seats: this.rowSeats, elevation: this.layout.elevation };
+      this.settling = true;
+    } else if (home && home !== 'row') {
+      this.tracked = null;
+      this.goal = home;
+    }
+  }
+
+  /** The camera is on the tracked framing at the height framed now. */
+  private placeTracked(): void {
+    if (!this.tracked) return;
+    this.framing(this.tracked, this.placement);
+    const distance = this.placement.position.distanceTo(this.placement.target);
+    this.camera.position.copy(this.placement.position);
     this.camera.near = Math.max(0.05, distance / 200);
     this.camera.far = distance * 6 + 50;
     this.camera.updateProjectionMatrix();
-    this.controls.target.copy(view.target);
-    this.controls.update();
+    this.controls.target.copy(this.placement.target);
+  }
+
+  /** The height (m) a framing must reach for skeletons whose highest point is at `highest` (m). */
+  private neededTop(highest: number): number {
+    const b = this.layout!.boxes;
+    // Never below the boxes and the balloons over standing heads.
+    return Math.max(b.head.max[1], highest) + ROOM_ABOVE;
   }
 
   /**
-   * Eases the camera to frame the skeleton on `seat` alone (its boxes, and as high as a burst
-   * can lift it), at once with reduced motion; `returnHome` later goes back to the view it left.
+   * The camera placement (from the tracked direction) at which the skeletons on its seats,
+   * boxes and balloons included, fill the view up to the height framed now; into `out`.
+   * Allocates nothing.
    */
-  frameSeat(seat: SeatOffset): void {
-    this.home ??= { position: this.camera.position.clone(), target: this.controls.target.clone() };
-    this.goal = this.framing([seat], 0.22);
-  }
-
-  /** Where frameAll puts the camera (the row's layout must be set). */
-  private wholeRow(): View {
-    return this.framing(this.layout!.offsets, this.layout!.rows > 1 ? 0.6 : 0.22);
-  }
-
-  /** Eases back to the view frameSeat left, if any. */
-  returnHome(): void {
-    this.goal = this.home;
-  }
-
-  /** The camera placement (from a fixed direction) at which the skeletons on `seats`, boxes and balloons included, fill the view. */
-  private framing(seats: readonly SeatOffset[], elevation: number): View {
-    const layout = this.layout!;
-    const xs = seats.map((o) => o.x);
-    const zs = seats.map((o) => o.z);
-    const b = layout.boxes;
-    const min = new THREE.Vector3(Math.min(...xs) + b.feet.min[0], 0, Math.min(...zs) + b.head.min[2]);
-    // Up to the highest any burst can lift a skeleton, and the balloons over standing heads.
-    const top = Math.max(BURST_CEILING, b.head.max[1] + 0.6);
-    const max = new THREE.Vector3(Math.max(...xs) + b.feet.max[0], top, Math.max(...zs) + b.feet.max[2] + 0.4);
-    const center = min.clone().add(max).multiplyScalar(0.5);
-    const direction = new THREE.Vector3(0, Math.sin(elevation), Math.cos(elevation));
+  private framing(tracked: Tracked, out: View): void {
+    const b = this.layout!.boxes;
+    const s = tracked.seats;
+    const minX = s.minX + b.feet.min[0];
+    const maxX = s.maxX + b.feet.max[0];
+    const minZ = s.minZ + b.head.min[2];
+    // The numbers sit in front of the feet boxes.
+    const maxZ = s.maxZ + b.feet.max[2] + 0.4;
+    const top = this.framedTop;
+    const center = out.target.set((minX + maxX) / 2, top / 2, (minZ + maxZ) / 2);
+    const elevation = tracked.elevation;
+    const direction = _direction.set(0, Math.sin(elevation), Math.cos(elevation));
+    const up = _up.set(0, Math.cos(elevation), -Math.sin(elevation));
     const tanV = Math.tan((this.camera.fov * Math.PI) / 360);
     const tanH = tanV * this.camera.aspect;
     // For each corner, the distance along `direction` at which it enters the frustum.
-    const up = new THREE.Vector3(0, Math.cos(elevation), -Math.sin(elevation));
-    const right = new THREE.Vector3(1, 0, 0);
     let distance = 0;
-    for (const x of [min.x, max.x]) {
-      for (const y of [min.y, max.y]) {
-        for (const z of [min.z, max.z]) {
-          const d = new THREE.Vector3(x, y, z).sub(center);
-          const along = d.dot(direction);
-          distance = Math.max(distance, along + Math.abs(d.dot(right)) / tanH, along + Math.abs(d.dot(up)) / tanV);
-        }
-      }
+    for (let k = 0; k < 8; k++) {
+      const d = this.corner(k, minX, maxX, top, minZ, maxZ).sub(center);
+      const along = d.dot(direction);
+      distance = Math.max(distance, along + Math.abs(d.dot(_right)) / tanH, along + Math.abs(d.dot(up)) / tanV);
     }
-    distance *= 1.04;
-    return { position: center.clone().addScaledVector(direction, distance), target: center };
+    distance *= FRAME_MARGIN;
+    // Where the width decides the distance, the picture has height to spare: most of it goes to
+    // the ground in front (SKY_SHARE of it above the highest point), not to a sky over nothing.
+    // A move along `up` changes no corner's depth: the room above and below is exact.
+    let roomAbove = Number.POSITIVE_INFINITY;
+    let roomBelow = Number.POSITIVE_INFINITY;
+    for (let k = 0; k < 8; k++) {
+      const d = this.corner(k, minX, maxX, top, minZ, maxZ).sub(center);
+      const edge = ((distance - d.dot(direction)) * tanV) / FRAME_MARGIN;
+      roomAbove = Math.min(roomAbove, edge - d.dot(up));
+      roomBelow = Math.min(roomBelow, edge + d.dot(up));
+    }
+    if (roomAbove > 0 && roomBelow > 0) center.addScaledVector(up, -(roomAbove - SKY_SHARE * (roomAbove + roomBelow)));
+    out.position.copy(center).addScaledVector(direction, distance);
+  }
+
+  /** Corner `k` (0 to 7) of the box from (minX, 0, minZ) to (maxX, top, maxZ), in scratch. */
+  private corner(k: number, minX: number, maxX: number, top: number, minZ: number, maxZ: number): THREE.Vector3 {
+    return _corner.set(k & 1 ? maxX : minX, k & 2 ? top : 0, k & 4 ? maxZ : minZ);
   }
 
   /**
-   * Once a frame, `wallSeconds` after the last: moves the view sideways (and back) with the
-   * followed head when following, eased unless motion is reduced, then updates the controls.
+   * Once a frame, `wallSeconds` after the last, with `highest` the highest point (m) of the
+   * skeletons shown: eases the framed height towards what they need and keeps the tracked
+   * framing on it (eased between framings, unless motion is reduced); or eases to a fixed view;
+   * or moves the view sideways with the followed head. Then updates the controls. Allocates
+   * nothing.
    */
-  update(wallSeconds: number, followed: THREE.Vector3 | undefined): void {
-    const goal = this.goal;
-    if (goal) {
-      const step = reducedMotion() ? 1 : 1 - Math.exp(-4 * wallSeconds);
+  update(wallSeconds: number, followed: THREE.Vector3 | undefined, highest: number): void {
+    const reduced = reducedMotion();
+    if (this.layout) {
+      const needed = this.neededTop(highest);
+      const rate = needed > this.framedTop ? RISE_RATE : FALL_RATE;
+      const step = reduced ? 1 : 1 - Math.exp(-rate * wallSeconds);
+      this.framedTop += (needed - this.framedTop) * step;
+      if (Math.abs(needed - this.framedTop) < ARRIVED) this.framedTop = needed;
+    }
+    const step = reduced ? 1 : 1 - Math.exp(-MOVE_RATE * wallSeconds);
+    const tracked = this.tracked;
+    if (tracked && this.settling) {
+      this.framing(tracked, this.placement);
+      this.camera.position.lerp(this.placement.position, step);
+      this.controls.target.lerp(this.placement.target, step);
+      if (
+        this.camera.position.distanceTo(this.placement.position) < ARRIVED &&
+        this.controls.target.distanceTo(this.placement.target) < ARRIVED
+      ) {
+        this.settling = false;
+        this.placeTracked();
+      }
+    } else if (tracked) {
+      this.placeTracked();
+    } else if (this.goal) {
+      const goal = this.goal;
       this.camera.position.lerp(goal.position, step);
       this.controls.target.lerp(goal.target, step);
       if (this.camera.position.distanceTo(goal.position) < ARRIVED && this.controls.target.distanceTo(goal.target) < ARRIVED) {
         this.camera.position.copy(goal.position);
         this.controls.target.copy(goal.target);
         this.goal = null;
-        if (goal === this.home) this.home = null;
       }
     } else if (this.following && followed && !this.home) {
       _goal.set(followed.x, 0.9, followed.z);
-      const step = reducedMotion() ? 1 : 1 - Math.exp(-4 * wallSeconds);
       const shift = _goal.sub(this.controls.target).multiplyScalar(step);
       this.controls.target.add(shift);
       this.camera.position.add(shift);

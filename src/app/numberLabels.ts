@@ -5,7 +5,7 @@ import * as THREE from 'three';
 
 /** Size (m) of one skeleton number on screen: it always faces the camera. */
 const LABEL_WIDTH = 0.5;
-const LABEL_HEIGHT = 0.25;
+export const LABEL_HEIGHT = 0.25;
 const LABEL_CELL = { width: 128, height: 64, columns: 8 };
 
 /**

@@ -7,14 +7,17 @@
  */
 import * as THREE from 'three';
 import type { BodyPose, BoneName, FitnessBoxes, PoseFrame } from '../core/body';
-import { BURST_CEILING, createFrameFitness, createPoseFrame, frameFitness, poseFrameFrom } from '../core/body';
+import { POSE_FLOATS, createFrameFitness, createPoseFrame, frameFitness, poseFrameFrom } from '../core/body';
 import { Balloons } from './balloons';
 import { CameraRig } from './camera';
 import { FEET_HOLD, FitnessBoxLines, HEAD_HOLD, HIPS_HOLD } from './fitnessBoxLines';
-import { disposeNumberLabels, numberLabels } from './numberLabels';
+import { LABEL_HEIGHT, disposeNumberLabels, numberLabels } from './numberLabels';
 import type { RowLayout } from './rowLayout';
 import { SPACING, layoutRow } from './rowLayout';
 import { SkeletonMeshes, SkeletonParts } from './skeletonMeshes';
+
+/** How far (m) a skeleton reaches above its highest body's centre: the head's radius. */
+const REACH_ABOVE_CENTRES = 0.1;
 
 /** Scratch for setPose (module level: drawing a pose allocates nothing). */
 const _frame = createPoseFrame();
@@ -29,6 +32,11 @@ interface Row {
   readonly labels: THREE.Mesh;
 }
 
+/** Where skeleton number labels sit: on the ground in front of the feet box's left corner. */
+function labelPosition(seat: { x: number; z: number }, boxes: FitnessBoxes): THREE.Vector3 {
+  return new THREE.Vector3(seat.x + boxes.feet.min[0] + 0.15, 0.15, seat.z + boxes.feet.max[2] + 0.2);
+}
+
 export class StandupView {
   readonly renderer: THREE.WebGLRenderer;
   readonly scene = new THREE.Scene();
@@ -39,6 +47,8 @@ export class StandupView {
   private row: Row | null = null;
   /** Head centre of every skeleton as last drawn (world frame), for the balloons and tests. */
   readonly heads: THREE.Vector3[] = [];
+  /** Highest point (m) of every skeleton as last drawn: the camera frames as high as the shown ones reach. */
+  private readonly tops: number[] = [];
   /** The one skeleton shown during a replay of it alone, or null: every skeleton shown. */
   private solo: number | null = null;
 
@@ -125,15 +135,15 @@ export class StandupView {
     const layout = layoutRow(count, this.rig.camera.aspect, boxes);
     const skeletons = new SkeletonMeshes(this.parts, count);
     const boxLines = new FitnessBoxLines(boxes, layout.offsets);
-    const labels = numberLabels(
-      layout.offsets.map((o) => new THREE.Vector3(o.x + boxes.feet.min[0] + 0.15, 0.15, o.z + boxes.feet.max[2] + 0.2)),
-    );
+    const labels = numberLabels(layout.offsets.map((o) => labelPosition(o, boxes)));
     const group = new THREE.Group();
     group.add(...skeletons.meshes, ...boxLines.lines, labels);
     this.scene.add(group);
     this.row = { layout, group, skeletons, boxes: boxLines, labels };
     this.heads.length = 0;
     for (const o of layout.offsets) this.heads.push(new THREE.Vector3(o.x, 1, o.z));
+    this.tops.length = 0;
+    for (let i = 0; i < count; i++) this.tops.push(0);
     const span = Math.max(6, layout.perRow * SPACING, layout.rows * layout.depth);
     const cam = this.sun.shadow.camera;
     cam.left = -span;
@@ -149,19 +159,59 @@ export class StandupView {
   }
 
   /**
-   * Where every skeleton's seat and the point BURST_CEILING above it fall in the view, in
-   * normalised device coordinates (x, y in [-1, 1] inside the frame), for automation: a thrown
-   * skeleton stays in the picture when every one is inside.
+   * Where every shown skeleton's seat and its highest point now (over its head) fall in the
+   * view, in normalised device coordinates (x, y in [-1, 1] inside the frame), for automation:
+   * a thrown skeleton stays in the picture when every one is inside.
    */
-  seatAndCeilingInView(): [number, number][] {
+  seatAndTopInView(): [number, number][] {
     const camera = this.rig.camera;
     camera.updateMatrixWorld();
-    return (this.row?.layout.offsets ?? []).flatMap((o) =>
-      [0, BURST_CEILING].map((y): [number, number] => {
-        const p = new THREE.Vector3(o.x, y, o.z).project(camera);
+    return (this.row?.layout.offsets ?? []).flatMap((o, i) => {
+      if (!this.isShown(i)) return [];
+      const head = this.heads[i]!;
+      return [
+        [o.x, 0, o.z],
+        [head.x, this.tops[i]!, head.z],
+      ].map(([x, y, z]): [number, number] => {
+        const p = new THREE.Vector3(x, y, z).project(camera);
         return [p.x, p.y];
-      }),
-    );
+      });
+    });
+  }
+
+  /**
+   * Where each row of skeletons falls in the view, for automation: the lowest and highest y
+   * (normalised device coordinates) of its boxes' corners and of its numbers, front row first.
+   */
+  rowExtentsInView(): { bottom: number; top: number }[] {
+    const row = this.row;
+    if (!row) return [];
+    const camera = this.rig.camera;
+    camera.updateMatrixWorld();
+    const { boxes, offsets, perRow, rows } = row.layout;
+    const up = new THREE.Vector3(0, 1, 0).applyQuaternion(camera.quaternion);
+    const extents: { bottom: number; top: number }[] = [];
+    for (let r = 0; r < rows; r++) {
+      let bottom = Number.POSITIVE_INFINITY;
+      let top = Number.NEGATIVE_INFINITY;
+      const add = (p: THREE.Vector3) => {
+        p.project(camera);
+        bottom = Math.min(bottom, p.y);
+        top = Math.max(top, p.y);
+      };
+      for (const o of offsets.slice(r * perRow, (r + 1) * perRow)) {
+        for (const box of [boxes.feet, boxes.hips, boxes.head])
+          for (let k = 0; k < 8; k++)
+            add(
+              new THREE.Vector3(o.x + (k & 1 ? box.max : box.min)[0], (k & 2 ? box.max : box.min)[1], o.z + (k & 4 ? box.max : box.min)[2]),
+            );
+        // The number faces the camera: its top and bottom edges are half its height along the camera's up.
+        const label = labelPosition(o, boxes);
+        for (const side of [-1, 1]) add(label.clone().addScaledVector(up, side * (LABEL_HEIGHT / 2)));
+      }
+      extents.push({ bottom, top });
+    }
+    return extents;
   }
 
   /** Draws skeleton `index` in the given body transforms (BODY_BONES order, or a map). */
@@ -182,6 +232,16 @@ export class StandupView {
     row.boxes.show(index, (f.feet === 0 ? FEET_HOLD : 0) | (f.hips === 0 ? HIPS_HOLD : 0) | (f.head === 0 ? HEAD_HOLD : 0));
     const head = f.headCenter;
     this.heads[index]!.set(head[0] + offset.x, head[1], head[2] + offset.z);
+    let highest = 0;
+    for (let o = 1; o < frame.length; o += POSE_FLOATS) highest = Math.max(highest, frame[o]!);
+    this.tops[index] = highest + REACH_ABOVE_CENTRES;
+  }
+
+  /** Highest point (m) of the skeletons shown, as last drawn. */
+  private highestShown(): number {
+    let highest = 0;
+    for (let i = 0; i < this.tops.length; i++) if (this.isShown(i)) highest = Math.max(highest, this.tops[i]!);
+    return highest;
   }
 
   /** Tints skeleton `index` (0-based), the one the export and replay panel acts on; null: none. */
@@ -197,6 +257,8 @@ export class StandupView {
   setSolo(index: number | null): void {
     this.solo = index;
     this.row?.boxes.setSolo(index);
+    // The numbers are one mesh: alone, the skeleton's number (in the status) is not needed.
+    if (this.row) this.row.labels.visible = index === null;
     const seat = index === null ? undefined : this.row?.layout.offsets[index];
     if (seat) this.rig.frameSeat(seat);
     else this.rig.returnHome();
@@ -249,7 +311,7 @@ export class StandupView {
   /** Draws a frame; `wallSeconds` since the last one (for the camera's easing). Allocates nothing. */
   render(wallSeconds = 0): void {
     this.balloons.place(this.heads, this.solo);
-    this.rig.update(wallSeconds, this.heads[this.balloons.bestSkeleton]);
+    this.rig.update(wallSeconds, this.heads[this.balloons.bestSkeleton], this.highestShown());
     this.renderer.render(this.scene, this.rig.camera);
   }
 }
