@@ -218,9 +218,9 @@ async function canvasIsDrawn(page: Page): Promise<boolean> {
   });
 }
 
-/** Every skeleton's seat and the highest a burst can lift it are inside the camera's frame. */
+/** Every skeleton's seat and its highest point now are inside the camera's frame. */
 async function expectRowInView(page: Page): Promise<void> {
-  const points = (await page.evaluate('window.standup.seatAndCeilingInView()')) as [number, number][];
+  const points = (await page.evaluate('window.standup.seatAndTopInView()')) as [number, number][];
   expect(points.length).toBeGreaterThan(0);
   for (const [x, y] of points) {
     expect(Math.abs(x)).toBeLessThanOrEqual(1);
@@ -399,6 +399,114 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(await inReplay).toEqual(marks[0]);
     await waitFor(page, "document.body.dataset.replay === undefined && document.body.dataset.activity === 'solved'");
     expect(await balloons()).toEqual(marks[2]);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('steps to the end of a generation and stays on its result: the status counts what the scene shows standing', async () => {
+    // Seed 3, 4 skeletons: 1 stands after generation 1, 3 after generation 2.
+    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&max-generations=3&speed=1`);
+    await waitFor(page, "document.body.dataset.activity === 'playing'");
+    await page.locator('#pause').click();
+    for (const generation of [1, 2]) {
+      await page.locator('#step').click();
+      await waitFor(page, `/^Paused on the result of generation ${generation} /.test(document.querySelector('#status').textContent)`);
+      // The next generation is simulated meanwhile; once it is, it still waits for Resume or Step.
+      await waitFor(page, `window.standup.simulatedGeneration() >= ${generation + 1}`);
+      const seen = (await page.evaluate(`new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve({
+        status: document.querySelector('#status').textContent, standing: Number(document.body.dataset.standing),
+        drawn: window.standup.drawnStanding(), playing: window.standup.playbackGeneration(), rows: window.standup.rows() }))))`)) as {
+        status: string;
+        standing: number;
+        drawn: number;
+        playing: number | null;
+        rows: Row[];
+      };
+      progress(`after step ${generation}: ${seen.status}; ${seen.drawn} drawn standing`);
+      const row = seen.rows[generation - 1]!;
+      expect(seen.rows).toHaveLength(generation);
+      expect(seen.status).toMatch(new RegExp(`^Paused on the result of generation ${generation} · .* ${row.standing}/4 standing`));
+      expect(seen.standing).toBe(row.fitness.filter((f) => f === 0).length);
+      expect(seen.drawn).toBe(seen.standing);
+      expect(seen.playing).toBeNull();
+    }
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('fast-forwards the stillness check with a label on the scene, the time shown simulated; the scene never moves', async () => {
+    // On a phone, where the status wraps most: its lines are kept, and the messages and labels
+    // sit over the scene, so the scene's top stays put whatever the text says.
+    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=2&max-generations=1&speed=1`, {
+      viewport: { width: 390, height: 844 },
+      initScript: `window.watch = { sceneTops: [], statuses: [], label: '', playStart: null, playEnd: null, shownEnd: '' };
+        const frame = () => {
+          const w = window.watch;
+          const canvas = document.querySelector('#scene canvas');
+          const status = document.querySelector('#status')?.textContent ?? '';
+          if (canvas && !['paused', 'solved'].includes(document.body.dataset.state)) {
+            const top = canvas.getBoundingClientRect().top;
+            if (!w.sceneTops.includes(top)) w.sceneTops.push(top);
+            if (w.statuses.at(-1) !== status) w.statuses.push(status);
+          }
+          const label = document.querySelector('#stillness-label');
+          if (label && !label.hidden) w.label = label.textContent;
+          const playing = document.body.dataset.activity === 'playing';
+          if (playing && w.playStart === null) w.playStart = performance.now();
+          if (!playing && w.playStart !== null && w.playEnd === null) {
+            w.playEnd = performance.now();
+            w.shownEnd = document.querySelector('#playback-time').textContent;
+          }
+          requestAnimationFrame(frame);
+        };
+        requestAnimationFrame(frame);`,
+    });
+    await waitFor(page, "['paused', 'solved'].includes(document.body.dataset.state) && window.watch.playEnd !== null");
+    const watch = (await page.evaluate('window.watch')) as {
+      sceneTops: number[];
+      statuses: string[];
+      label: string;
+      playStart: number;
+      playEnd: number;
+      shownEnd: string;
+    };
+    // The readout ends on the simulated time played: all of it, the still part included.
+    const [shown, duration] = /^([\d.]+) of ([\d.]+) s$/.exec(watch.shownEnd)!.slice(1).map(Number) as [number, number];
+    const wall = (watch.playEnd - watch.playStart) / 1000;
+    progress(`${duration} simulated s played in ${wall.toFixed(1)} wall s; label "${watch.label}"; ${watch.statuses.length} statuses`);
+    expect(shown).toBe(duration);
+    expect(watch.label).toBe('5 s stillness check ▸▸ 8×');
+    // In real time but for the 5 s of stillness, played at 8× (0.6 s): about 4.4 s less.
+    expect(wall).toBeLessThan(duration - 3);
+    expect(wall).toBeGreaterThan(duration - 5);
+    expect(watch.statuses.length).toBeGreaterThanOrEqual(4);
+    expect(watch.sceneTops).toHaveLength(1);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('replays a row in real time whatever the run’s speed, until it ends or is stopped', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=2&max-generations=1&speed=skip`);
+    await waitFor(page, "['paused', 'solved'].includes(document.body.dataset.state)");
+    const replay = async () => {
+      await page.locator('#table2 tbody tr[data-generation="1"]').click();
+      await waitFor(page, "document.body.dataset.replay === '1'");
+    };
+    await replay();
+    const start = (await page.evaluate('performance.now()')) as number;
+    await waitFor(page, 'document.body.dataset.replay === undefined');
+    const wall = ((await page.evaluate('performance.now()')) as number) - start;
+    const readout = (await page.locator('#playback-time').textContent()) ?? '';
+    const recorded = Number(/^replay [\d.]+ of ([\d.]+) s$/.exec(readout)?.[1]);
+    progress(`a replay of ${recorded} simulated s took ${(wall / 1000).toFixed(1)} wall s at speed=skip`);
+    // Real time, the stillness check at 8×, and a hold of 1 s at the end.
+    expect(wall / 1000).toBeGreaterThan(recorded - 5);
+    // Stopped: the run's view comes back at once.
+    await replay();
+    await page.locator('#stop-replay').click();
+    expect(await page.evaluate(() => document.body.dataset.replay)).toBeUndefined();
+    expect(await page.locator('#stop-replay').isHidden()).toBe(true);
+    expect(await page.locator('#status').textContent()).not.toMatch(/^Replaying/);
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -703,13 +811,52 @@ describe('the live demo', { timeout: 900_000 }, () => {
       return { scene: rect('#scene canvas'), panel: rect('#panel') };
     });
     expect(boxes.scene.width).toBeGreaterThan(380);
-    expect(boxes.scene.height).toBeGreaterThan(200);
+    expect(boxes.scene.height).toBeGreaterThanOrEqual(844 / 2);
     expect(boxes.panel.top).toBeGreaterThanOrEqual(boxes.scene.bottom);
     expect(boxes.panel.width).toBeGreaterThan(380);
     expect(await canvasIsDrawn(page)).toBe(true);
     await expectRowInView(page);
     expect(errors).toEqual([]);
     await page.context().close();
+  });
+
+  it('keeps rows of skeletons apart in the picture at the largest population, on a phone and a laptop; the chart a scroll away', async () => {
+    for (const [population, viewport] of [
+      [100, { width: 390, height: 844 }],
+      [20, { width: 1280, height: 800 }],
+    ] as const) {
+      const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=${population}&max-generations=1&speed=skip`, {
+        viewport,
+      });
+      // The row is laid out and framed before its first generation is simulated: no need to wait for it.
+      await waitFor(page, "document.body.dataset.activity === 'simulating'");
+      const seen = (await page.evaluate(`new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve({
+        rows: window.standup.rowExtentsInView(),
+        scene: document.querySelector('#scene canvas').getBoundingClientRect().height,
+        chartBottom: document.querySelector('#chart-figure').getBoundingClientRect().bottom + scrollY }))))`)) as {
+        rows: { bottom: number; top: number }[];
+        scene: number;
+        chartBottom: number;
+      };
+      progress(
+        `${population} skeletons at ${viewport.width}x${viewport.height}: ${seen.rows.length} rows, ` +
+          `gaps ${seen.rows
+            .slice(1)
+            .map((r, k) => (r.bottom - seen.rows[k]!.top).toFixed(3))
+            .join(' ')}`,
+      );
+      expect(seen.rows.length).toBeGreaterThan(1);
+      // Each row (its boxes and numbers) is above the one in front of it, all inside the frame.
+      for (const [k, row] of seen.rows.entries()) {
+        expect(row.bottom).toBeGreaterThanOrEqual(-1);
+        expect(row.top).toBeLessThanOrEqual(1);
+        if (k > 0) expect(row.bottom).toBeGreaterThan(seen.rows[k - 1]!.top);
+      }
+      expect(seen.scene).toBeGreaterThanOrEqual(viewport.height / 2);
+      expect(seen.chartBottom).toBeLessThanOrEqual(2 * viewport.height);
+      expect(errors).toEqual([]);
+      await page.context().close();
+    }
   });
 
   it('works from the keyboard: load a run, replay a Table 2 row, pick a skeleton from the list', async () => {
@@ -753,7 +900,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   it('applies playback speed live; refuses a bad run setting as typed; asks before a valid change drops the run', async () => {
     // In real time (the default speed): a generation plays for its simulated time, about 8.5 s
     // here. A small window draws faster frames in software WebGL, so 16× has more of them to show.
-    const { page, errors } = await openPage(browser, `${served.url}?seed=11&population=3&max-generations=4`, {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=11&population=3&max-generations=4&skip-still=0`, {
       viewport: { width: 800, height: 520 },
     });
     await startPlaybackMeter(page);
@@ -874,7 +1021,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('plays in slow motion: speed=0.25 from the URL says so and plays a quarter of real time; 0.5 from the toolbar', async () => {
-    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=2&max-generations=1&speed=0.25`);
+    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=2&max-generations=1&speed=0.25&skip-still=0`);
     expect(await page.locator('#speed').inputValue()).toBe('0.25');
     await waitFor(page, "document.body.dataset.activity === 'playing'");
     expect(await page.locator('#status').textContent()).toMatch(/^Playing generation 1 back at 0\.25×/);
