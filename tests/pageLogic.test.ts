@@ -3,7 +3,9 @@
  * sentences, reading and comparing settings, and export file names.
  */
 import { describe, expect, it } from 'vitest';
-import { MAX_PLAYED_GAP_SECONDS, Timeline, WallClock } from '../src/app/playbackClock';
+import { MAX_PLAYED_GAP_SECONDS, STILLNESS_CHECK_SPEED, Timeline, WallClock } from '../src/app/playbackClock';
+import { STILLNESS_SECONDS, stillPartOf } from '../src/app/replay';
+import type { PackedFrames } from '../src/core/body';
 import { describeActivity, stateOf } from '../src/app/pageState';
 import {
   changedRunSettings,
@@ -67,6 +69,38 @@ describe('the playback clock', () => {
     // No visibility event (a frozen page): a gap beyond the limit is not played either.
     playAt(60_250 + (MAX_PLAYED_GAP_SECONDS + 1) * 1000);
     expect(timeline.time).toBeCloseTo(0.75, 9);
+  });
+
+  it('plays the still part fast when asked, stopping once at its start', () => {
+    const still = { from: 4, until: 9 };
+    const timeline = new Timeline(9, still);
+    // A slow frame of 10 s reaches the still part: it stops at its start (its first pose is drawn).
+    expect(timeline.advance(10, 1, true)).toBe(false);
+    expect(timeline.time).toBe(4);
+    expect(timeline.inStillPart).toBe(true);
+    timeline.advance(0.25, 1, true);
+    expect(timeline.time).toBeCloseTo(4 + 0.25 * STILLNESS_CHECK_SPEED, 9);
+    // 5 s of stillness in 5 / 8 s of wall time.
+    expect(timeline.advance(5 / STILLNESS_CHECK_SPEED, 1, true)).toBe(true);
+    // Without the option, or at 8x and faster, the still part plays at the playback speed.
+    const plain = new Timeline(9, still);
+    plain.advance(6, 1, false);
+    expect(plain.time).toBe(6);
+    const fast = new Timeline(9, still);
+    fast.advance(0.75, 16, true);
+    expect(fast.time).toBe(9);
+  });
+
+  it('finds the still part of a generation: from the last skeleton’s rest to the longest recording’s end', () => {
+    const frames = (count: number) => ({ frameCount: count }) as PackedFrames;
+    const motions = new Map([
+      [0, frames(300)],
+      [1, frames(270)],
+    ]);
+    // 30 frames per second: 10 s and 9 s, both ending at rest: still from 5 s to 10 s.
+    expect(stillPartOf(motions, () => true, 1 / 30)).toEqual({ from: 10 - STILLNESS_SECONDS, until: 10 });
+    // One ended at the time cap still moving: nothing is still before its end.
+    expect(stillPartOf(motions, (i) => i === 1, 1 / 30)).toBeNull();
   });
 
   it('stops at the end of the timeline', () => {
