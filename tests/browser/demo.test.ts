@@ -405,9 +405,17 @@ describe('the live demo', { timeout: 900_000 }, () => {
 
   it('steps to the end of a generation and stays on its result: the status counts what the scene shows standing', async () => {
     // Seed 3, 4 skeletons: 1 stands after generation 1, 3 after generation 2.
-    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&max-generations=3&speed=1`);
-    await waitFor(page, "document.body.dataset.activity === 'playing'");
-    await page.locator('#pause').click();
+    // Paused in the first frame of generation 1's playback, by the page itself: a poll from here
+    // may come after a quick playback's end.
+    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&max-generations=3&speed=4`, {
+      initScript: `const pauseOnPlay = () => {
+          if (document.body.dataset.activity === 'playing') document.querySelector('#pause').click();
+          else requestAnimationFrame(pauseOnPlay);
+        };
+        requestAnimationFrame(pauseOnPlay);`,
+    });
+    await waitFor(page, "document.body.dataset.state === 'paused'");
+    expect(await page.locator('#status').textContent()).toMatch(/^Paused in the playback of generation 1 · /);
     for (const generation of [1, 2]) {
       await page.locator('#step').click();
       await waitFor(page, `/^Paused on the result of generation ${generation} /.test(document.querySelector('#status').textContent)`);
