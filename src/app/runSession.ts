@@ -220,11 +220,11 @@ export class RunSession implements RunFacts, FrameContent {
       if (result.solved) {
         ui.banner.hidden = false;
         ui.banner.textContent = `All ${n} skeletons stand after ${result.generations} generations!`;
-        status.set({ kind: 'solved' });
+        status.setRun({ kind: 'solved' });
       } else {
         ui.showMessage(`Generation limit reached: ${this.standing}/${n} standing.`);
         this.isPaused = true;
-        status.set({ kind: 'limit' });
+        status.setRun({ kind: 'limit' });
       }
     } catch (e) {
       if (this.disposed) return;

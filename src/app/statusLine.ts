@@ -74,6 +74,16 @@ export class StatusLine {
     if (this.ui.status.textContent !== text) this.ui.status.textContent = text;
   }
 
+  /**
+   * Says what the run does, unless a replay has the status: then the replay goes on saying what
+   * it does, and the run's activity is said when it ends (a run that ends meanwhile does not cut
+   * its replay's status short).
+   */
+  setRun(activity: Activity): void {
+    if (isReplay(this.current)) this.ofRun = activity;
+    else this.set(activity);
+  }
+
   /** Says the current activity again (after a pause, a resume or a new generation shown). */
   refresh(): void {
     this.set(this.current);
