@@ -153,6 +153,8 @@ export class RunSession implements RunFacts, FrameContent {
     this.playback?.done();
     this.intro?.done();
     this.replays.stop();
+    // The label belongs to the page: the next run's session starts with it hidden.
+    this.showStillnessLabel(null, 1);
   }
 
   /**
