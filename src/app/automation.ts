@@ -64,6 +64,7 @@ export function exposeForAutomation(source: AutomationSource): void {
     engineHeapBytes: () => evaluator.engineHeapBytes(),
     renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),
     camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray() }),
+    cameraSettled: () => view.cameraSettled,
     seatAndTopInView: () => view.seatAndTopInView(),
     rowExtentsInView: () => view.rowExtentsInView(),
     /** How many skeletons are drawn standing (all three of their boxes green). */

@@ -79,8 +79,9 @@ export class CameraRig {
   private tracked: Tracked | null = null;
   /** Easing to the tracked framing (a skeleton replayed alone, or back from it) rather than sitting on it. */
   private settling = false;
-  /** The height (m) framed, eased towards what the skeletons on screen need. */
+  /** The height (m) framed, eased towards what the skeletons on screen need (`neededTop` last frame). */
   private framedTop = 0;
+  private lastNeededTop = 0;
 
   /** A fixed view the camera eases to (the reader's own view, back from a solo replay), or null. */
   private goal: View | null = null;
@@ -183,6 +184,14 @@ export class CameraRig {
     }
   }
 
+  /**
+   * No eased move is under way: the framed height is the one the skeletons need and the camera
+   * is on its framing, or the reader's own view (for automation).
+   */
+  get settled(): boolean {
+    return !this.settling && !this.goal && this.framedTop === this.lastNeededTop;
+  }
+
   /** The camera is on the tracked framing at the height framed now. */
   private placeTracked(): void {
     if (!this.tracked) return;
@@ -261,6 +270,7 @@ export class CameraRig {
     const reduced = reducedMotion();
     if (this.layout) {
       const needed = this.neededTop(highest);
+      this.lastNeededTop = needed;
       const rate = needed > this.framedTop ? RISE_RATE : FALL_RATE;
       const step = reduced ? 1 : 1 - Math.exp(-rate * wallSeconds);
       this.framedTop += (needed - this.framedTop) * step;

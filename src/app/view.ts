@@ -115,6 +115,11 @@ export class StandupView {
     this.rig.resetView();
   }
 
+  /** The camera has no eased move under way (see CameraRig.settled; for automation). */
+  get cameraSettled(): boolean {
+    return this.rig.settled;
+  }
+
   /** Frames the whole population (see CameraRig.frameAll). */
   frameAll(): void {
     this.rig.frameAll();

@@ -1131,8 +1131,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
       viewport: { width: 1000, height: 900 },
     });
     await waitFor(page, "['paused', 'solved'].includes(document.body.dataset.state)");
-    // The run's end message or banner re-frames the row as the scene resizes: two frames later it has.
-    await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+    // The framed height eases to the final poses' for a moment after the run's end.
+    await waitFor(page, 'window.standup.cameraSettled()');
     type CameraState = { position: number[]; target: number[] };
     const before = (await page.evaluate('window.standup.camera()')) as CameraState;
     const seat = ((await page.evaluate('window.standup.seats()')) as { x: number; z: number }[])[5]!;
