@@ -54,6 +54,7 @@ export class StandupUi {
   readonly stepButton = $<HTMLButtonElement>('#step');
   readonly resetButton = $<HTMLButtonElement>('#reset');
   readonly speed = $<HTMLSelectElement>('#speed');
+  readonly skipStill = $<HTMLInputElement>('#skip-still');
   readonly picker = $<HTMLSelectElement>('#skeleton-picker');
   readonly genes = new GenePanel();
   readonly tbody = $<HTMLTableSectionElement>('#table2 tbody');
