@@ -3,7 +3,7 @@
  * Matrix Computations, section 8.5; the rotation formulas as in Numerical Recipes, section 11.1):
  * plane rotations zero the off-diagonal entries one pair (p, q) at a time, sweep after sweep,
  * until none is left. Slower than a tridiagonal QL for large n, but short, accurate to rounding
- * (the eigenvectors are orthogonal to machine precision) and fast enough for the 121 × 121
+ * (the eigenvectors are orthogonal to machine precision) and fast enough for the 162 × 162
  * covariance of CMA-ES once per generation. Pure and deterministic: the same matrix gives the
  * same result bit for bit.
  */
@@ -16,7 +16,7 @@ export interface SymmetricEigen {
   readonly vectors: Float64Array;
 }
 
-/** Sweeps before giving up; a symmetric matrix of order 121 needs about 10. */
+/** Sweeps before giving up; a symmetric matrix of order 121 to 162 needs about 10. */
 const MAX_SWEEPS = 100;
 /**
  * An off-diagonal entry with |a_pq| ≤ this · √|a_pp a_qq| is set to 0 instead of rotated: the
