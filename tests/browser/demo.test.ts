@@ -868,7 +868,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('works from the keyboard: load a run, replay a Table 2 row, pick a skeleton from the list', async () => {
-    const out = await savedRun(8, 3, 2);
+    const out = await savedRun(15, 3, 2);
     // The browser's own file chooser does not open for keyboard input in headless Chromium, so
     // the page's call that opens it is recorded instead; the file is then given to the input.
     const { page, errors } = await openPage(browser, `${served.url}?speed=2&population=2&max-generations=1`, {
