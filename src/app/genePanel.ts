@@ -4,7 +4,7 @@
  * timings and efforts in a sentence, and every motion gene with its interval.
  */
 import type { BurstSettings, FigureSegment, Genome, KeyPoseName, MotionGene } from '../core/body';
-import { KEY_POSES, MOTION_GENES, SEATED_POSE, impulseGeneCount, keyPoseSpecs, motionPlan, stickFigure, totalImpulse } from '../core/body';
+import { KEY_POSES, MOTION_GENES, impulseGeneCount, keyPoseSpecs, motionPlan, stickFigure, totalImpulse } from '../core/body';
 
 const SVG = 'http://www.w3.org/2000/svg';
 /** Side view: metres of the figure's box (forward z by height y) and its drawing size (px). */
@@ -82,7 +82,7 @@ export class GenePanel {
   show(generation: number, skeleton: number, picked: boolean, genome: Genome, burst: BurstSettings): void {
     const plan = motionPlan(genome, burst);
     const offset = impulseGeneCount(burst);
-    const specs = keyPoseSpecs(plan, SEATED_POSE.rootRotation);
+    const specs = keyPoseSpecs(plan);
     const who = picked ? 'picked' : 'the best';
     this.target.textContent = `Skeleton ${skeleton + 1} of generation ${generation} (${who}): the motion its genes decide.`;
     this.poses.replaceChildren(...KEY_POSES.map((name) => figureSvg(stickFigure(specs[name]), CAPTIONS[name])));

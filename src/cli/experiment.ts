@@ -237,8 +237,8 @@ function formatSummary(rows: readonly { readonly arm: Arm; readonly summary: Exp
   return [header, ...lines, note].join('\n');
 }
 
-const metres = (v: number | null) => (v === null ? '-' : `${(100 * v).toFixed(1)} cm`);
-const seconds = (v: number | null) => (v === null ? '-' : `${v.toFixed(2)} s`);
+const inCentimetres = (v: number | null) => (v === null ? '-' : `${(100 * v).toFixed(1)} cm`);
+const inSeconds = (v: number | null) => (v === null ? '-' : `${v.toFixed(2)} s`);
 
 /**
  * Motion diversity and naturalness over each strategy's best standers (one per seed whose last
@@ -253,10 +253,10 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
     [
       arm.label,
       m.standers,
-      `${metres(m.finalPoseMedianM)} [${metres(m.finalPoseMaxM)}]`,
-      metres(m.riseMedianM),
-      m.riseSecondsSpan === null ? '-' : `${seconds(m.riseSecondsMin)}-${seconds(m.riseSecondsMax)} (${seconds(m.riseSecondsSpan)})`,
-      seconds(m.airborneMedianSeconds),
+      `${inCentimetres(m.finalPoseMedianM)} [${inCentimetres(m.finalPoseMaxM)}]`,
+      inCentimetres(m.riseMedianM),
+      m.riseSecondsSpan === null ? '-' : `${inSeconds(m.riseSecondsMin)}-${inSeconds(m.riseSecondsMax)} (${inSeconds(m.riseSecondsSpan)})`,
+      inSeconds(m.airborneMedianSeconds),
       m.impulseMedianNs === null ? '-' : `${m.impulseMedianNs.toFixed(0)} N s`,
       m.staticStabilityShare === null ? '-' : percent(m.staticStabilityShare),
       m.peakMotorPowerBoundW === null ? '-' : `${(m.peakMotorPowerBoundW / 1000).toFixed(2)} kW`,

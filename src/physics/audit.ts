@@ -282,7 +282,6 @@ export function runProbe(
 function invariants(rapier: Rapier, start: StartState, genome: Genome, options: ProbeOptions) {
   const schedule = burstSchedule(genome, options.burst);
   const lastImpulseStep = schedule.length ? Math.round(schedule[schedule.length - 1]!.time / PHYSICS.dt) : 0;
-  let previousEnergy: number | null = null;
   let maxEnergyGainJ = 0;
   let maxJointSeparationM = 0;
   let maxLimitOvershootRad = 0;
@@ -302,13 +301,12 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
       const bodies = sw.readPose();
       const energy = mechanicalEnergy(sw);
       // Step `step` has just been taken; impulses fire before the step of their index.
-      if (previousEnergy !== null && step > lastImpulseStep + 1) maxEnergyGainJ = Math.max(maxEnergyGainJ, energy - previousEnergy);
-      previousEnergy = energy;
+      const previousEnergy = energies.at(-1);
+      if (previousEnergy !== undefined && step > lastImpulseStep + 1) maxEnergyGainJ = Math.max(maxEnergyGainJ, energy - previousEnergy);
       energies.push(energy);
       if (step > lastImpulseStep + windowSteps) {
         peakEnergyRateW = Math.max(peakEnergyRateW, (energy - energies[energies.length - 1 - windowSteps]!) / ENERGY_RATE_WINDOW);
       }
-      peakMotorPowerBoundW = sw.muscles.peakPowerBoundW;
       maxJointSeparationM = Math.max(maxJointSeparationM, largestJointSeparation(bodies));
       maxLimitOvershootRad = Math.max(maxLimitOvershootRad, largestLimitOvershoot(bodies));
       maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
@@ -316,6 +314,9 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
       peakHeightM = Math.max(peakHeightM, sw.state.highestPoint());
       if (reflexStartedAirborne === null && sw.muscles.reflexStarted) reflexStartedAirborne = !footNearBefore;
       footNearBefore = feetNearGround(bodies);
+    },
+    atEnd: (sw) => {
+      peakMotorPowerBoundW = sw.muscles.peakPowerBoundW;
     },
   });
   const report: InvariantsReport = {
@@ -363,6 +364,8 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
       if (liftedAt === null && hip > seatedHip + STABILITY_LIFT) liftedAt = step;
       if (stoodAt === null && sw.musclePhase === 'stand') stoodAt = step;
       if (liftedAt !== null && stoodAt === null && (step - liftedAt) % sampleSteps === 0) frozen.push(sw.snapshot());
+    },
+    atEnd: (sw) => {
       peakMotorPowerBoundW = sw.muscles.peakPowerBoundW;
     },
   });

@@ -308,36 +308,42 @@ export class MuscleModel {
     this.applyMotors();
   }
 
-  /** The effort (share of strength) and the blend towards the phase's key pose. */
-  private phaseBlend(): { effort: number; blend: number } {
+  /** Gather, crouch, rise and stand: tone towards the phase's key pose, plus balance from the crouch on. */
+  private drive(): void {
+    // The phase's share of strength, and how far its targets have blended from `from` to `to`.
     const t = this.timing;
     const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
+    let effort = 1;
+    let blend = 1;
+    let from = this.crouch;
+    let to = this.stance;
     switch (this.mode) {
       case 'gather':
-        return { effort: t!.gatherEffort, blend: smoothstep(inPhase / t!.gatherSeconds) };
+        effort = t!.gatherEffort;
+        blend = smoothstep(inPhase / t!.gatherSeconds);
+        from = this.blendFrom;
+        to = this.gather;
+        break;
       case 'crouch':
-        return { effort: t!.crouchEffort, blend: smoothstep(inPhase / t!.crouchSeconds) };
+        effort = t!.crouchEffort;
+        blend = smoothstep(inPhase / t!.crouchSeconds);
+        from = this.blendFrom;
+        to = this.crouch;
+        break;
       case 'rise':
-        return { effort: t!.riseEffort, blend: smoothstep(this.riseProgress) };
+        effort = t!.riseEffort;
+        blend = smoothstep(this.riseProgress);
+        break;
       default:
-        return { effort: 1, blend: 1 };
+        break;
     }
-  }
-
-  /** Gather, crouch, rise and stand: tone towards the phase's key pose, plus balance in the rise and stance. */
-  private drive(): void {
-    const { effort, blend } = this.phaseBlend();
-    const balancing = this.mode === 'crouch' || this.mode === 'rise' || this.mode === 'stand';
-    if (balancing) this.balanceError();
-    else this.error.fill(0);
+    if (this.mode === 'gather') this.error.fill(0);
+    else this.balanceError();
     const sagittal = this.error[0]!;
     const lateral = this.error[1]!;
     const b = PHYSICS.balance;
     for (let a = 0; a < this.anchor.length; a++) {
-      let target: number;
-      if (this.mode === 'gather') target = this.blendFrom[a]! * (1 - blend) + this.gather[a]! * blend;
-      else if (this.mode === 'crouch') target = this.blendFrom[a]! * (1 - blend) + this.crouch[a]! * blend;
-      else target = this.crouch[a]! * (1 - blend) + this.stance[a]! * blend;
+      let target = from[a]! * (1 - blend) + to[a]! * blend;
       switch (this.role[a] as BalanceRole) {
         case BalanceRole.AnkleSagittal:
           // Centre of mass ahead: plantar flex (x > 0) to push it back.

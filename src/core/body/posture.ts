@@ -10,6 +10,7 @@ import type { BoneName } from './bones';
 import { bone } from './bones';
 import { JOINTS } from './joints';
 import type { BodyPose, PoseSpec } from './poses';
+import { SEATED_POSE } from './poses';
 import { bodyOrigin, poseOnGround, transformPoint } from './kinematics';
 import type { KeyPoseName, MotionPlan } from './motion';
 
@@ -60,9 +61,9 @@ export function motionDistance(a: readonly Posture[], b: readonly Posture[]): nu
  * (the seated start's root rotation), the crouch with its pelvis tilted forward by its gene, the
  * stance upright. Joints the key pose leaves out stand at 0.
  */
-export function keyPoseSpecs(plan: MotionPlan, seatedRootRotation: Vec3): Record<KeyPoseName, PoseSpec> {
+export function keyPoseSpecs(plan: MotionPlan): Record<KeyPoseName, PoseSpec> {
   return {
-    gather: { rootRotation: seatedRootRotation, joints: plan.poses.gather },
+    gather: { rootRotation: SEATED_POSE.rootRotation, joints: plan.poses.gather },
     crouch: { rootRotation: [plan.crouchPelvisTilt, 0, 0], joints: plan.poses.crouch },
     stance: { rootRotation: [0, 0, 0], joints: plan.poses.stance },
   };
