@@ -13,7 +13,7 @@ import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
 import { firstRandomStander } from './standers';
 import type { HoldReport, InvariantsReport, PushDirection, PushReport, SeatedReport } from '../src/physics/audit';
-import { PUSH_DIRECTIONS, largestJointSeparation, runProbe } from '../src/physics/audit';
+import { PUSH_DIRECTIONS, largestJointSeparation, largestLimitOvershoot, runProbe } from '../src/physics/audit';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
 import {
   ARTICULATED_JOINTS,
@@ -118,6 +118,19 @@ describe('impacts behave and bursts lift rather than throw', () => {
     expect(largestJointSeparation(start.bodies)).toBeLessThan(1e-6);
     expect(largestJointSeparation(pose)).toBeCloseTo(0.03, 6);
   });
+
+  it('the limit overshoot names the joint axis and the end it passed', () => {
+    const knee = ARTICULATED_JOINTS.find((j) => j.name === 'L-Knee')!;
+    const shoulder = ARTICULATED_JOINTS.find((j) => j.name === 'R-Shoulder')!;
+    expect(largestLimitOvershoot(poseOnGround(STANDING_POSE)).rad).toBe(0);
+    const bent = poseOnGround({
+      rootRotation: [0, 0, 0],
+      joints: { 'L-Knee': [knee.limits[0]![0] - 0.05, 0, 0], 'R-Shoulder': [0, 0, shoulder.limits[2]![1] + 0.1] },
+    });
+    const worst = largestLimitOvershoot(bent);
+    expect(worst).toMatchObject({ joint: 'R-Shoulder', axis: 'z', end: 'max' });
+    expect(worst.rad).toBeCloseTo(0.1, 6);
+  });
 });
 
 describe('the get-up reflex needs the ground', () => {
@@ -205,6 +218,16 @@ describe('the solver spends precision where it is needed', () => {
     grounded.step();
     expect(grounded.world.numInternalPgsIterations).toBe(PHYSICS.solver.contact.pgsIterations);
     grounded.free();
+  });
+
+  it('few substeps of many iterations for a body standing on its stance', () => {
+    const standing = SkeletonWorld.create(rapier, STANDING_POSE);
+    standing.holdStanding();
+    standing.step();
+    expect(standing.musclePhase).toBe('stand');
+    expect(standing.world.numSolverIterations).toBe(PHYSICS.solver.standing.iterations);
+    expect(standing.world.numInternalPgsIterations).toBe(PHYSICS.solver.standing.pgsIterations);
+    standing.free();
   });
 });
 

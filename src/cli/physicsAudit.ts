@@ -143,6 +143,17 @@ runMain(USAGE, async () => {
   const [seated] = await probe<SeatedReport>('seated start', [noImpulseGenome(burst)], () => ({ kind: 'seated', seconds: SEATED_SECONDS }));
   close();
   const separations = evaluations.map((e) => e.maxJointSeparationM);
+  const worstLimitIndex = evaluations.reduce((w, e, i) => (e.maxLimitOvershootRad > evaluations[w]!.maxLimitOvershootRad ? i : w), 0);
+  const worstLimit = evaluations[worstLimitIndex]!;
+  /** Which genome evaluation i was: a random one, a seed's final skeleton or the strongest. */
+  const describeEvaluation = (i: number): string => {
+    if (i < randomGenomes.length) return `random genome ${i + 1} of genome seed ${genomeSeed}`;
+    if (i < randomGenomes.length + finalGenomes.length) {
+      const k = i - randomGenomes.length;
+      return `seed ${seeds[Math.floor(k / settings.populationSize)]}, final skeleton ${(k % settings.populationSize) + 1}`;
+    }
+    return 'every impulse at its upper bound';
+  };
   const hips = random.map((e) => e.peakHipHeightM);
   const reflexStarted = random.filter((e) => e.reflexStartedAirborne !== null);
   const figures = {
@@ -165,7 +176,9 @@ runMain(USAGE, async () => {
     maxEnergyGainJ: round(Math.max(0, ...evaluations.map((e) => e.maxEnergyGainJ)), 1),
     maxJointSeparationM: round(Math.max(0, ...separations), 4),
     p90JointSeparationM: round(quantile(separations, 0.9), 4),
-    maxLimitOvershootDeg: round((Math.max(0, ...evaluations.map((e) => e.maxLimitOvershootRad)) * 180) / Math.PI, 2),
+    maxLimitOvershootDeg: round((worstLimit.maxLimitOvershootRad * 180) / Math.PI, 2),
+    maxLimitOvershootAt: worstLimit.maxLimitOvershootAt && { ...worstLimit.maxLimitOvershootAt, genome: describeEvaluation(worstLimitIndex) },
+    limitOvershootsOver5Deg: evaluations.filter((e) => e.maxLimitOvershootRad > (5 * Math.PI) / 180).length,
     maxPenetrationM: round(Math.max(0, ...evaluations.map((e) => e.maxPenetrationM)), 4),
     peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },
     strongestBurstHipHeightM: round(strongestReport.peakHipHeightM, 3),
@@ -204,7 +217,10 @@ runMain(USAGE, async () => {
   console.log(
     `joint separation (each evaluation's largest): largest ${mm(figures.maxJointSeparationM)}, 90th percentile ${mm(figures.p90JointSeparationM)}`,
   );
-  console.log(`largest joint-limit overshoot: ${figures.maxLimitOvershootDeg}°`);
+  const at = figures.maxLimitOvershootAt;
+  console.log(
+    `largest joint-limit overshoot: ${figures.maxLimitOvershootDeg}°${at ? ` (${at.joint} ${at.axis} past its ${at.end}, ${at.phase}, at ${at.seconds.toFixed(2)} s, ${at.genome})` : ''}; evaluations past 5°: ${figures.limitOvershootsOver5Deg}`,
+  );
   console.log(`deepest ground penetration: ${mm(figures.maxPenetrationM)}`);
   console.log(
     `peak hip height of random genomes: median ${figures.peakHipHeightM.median} m, 95th percentile ${figures.peakHipHeightM.p95} m, max ${figures.peakHipHeightM.max} m; every impulse at its upper bound: ${figures.strongestBurstHipHeightM} m`,

@@ -10,7 +10,7 @@ import type { Rapier } from './rapier';
 import type { EvaluationResult, StartState } from './evaluate';
 import { evaluateGenome } from './evaluate';
 import { SkeletonWorld } from './skeletonWorld';
-import type { BodyPose, BoneName, BurstSettings, Genome } from '../core/body';
+import type { BodyPose, BoneName, BurstSettings, Genome, JointDef } from '../core/body';
 import {
   ARTICULATED_JOINTS,
   BODY_BONES,
@@ -62,9 +62,17 @@ export function largestJointSeparation(bodies: ReadonlyMap<BoneName, BodyPose>):
   return worst;
 }
 
-/** Largest angle (rad) by which any joint axis is beyond its limit (0 when all are within). */
-export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>): number {
-  let worst = 0;
+/** A joint axis beyond its limit: by how much (rad), which joint and axis, past which end. */
+export interface LimitOvershoot {
+  readonly rad: number;
+  readonly joint: JointDef['name'];
+  readonly axis: 'x' | 'y' | 'z';
+  readonly end: 'min' | 'max';
+}
+
+/** The joint axis furthest beyond its limit (rad 0 when all are within). */
+export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>): LimitOvershoot {
+  let worst: LimitOvershoot = { rad: 0, joint: ARTICULATED_JOINTS[0]!.name, axis: 'x', end: 'max' };
   for (const j of ARTICULATED_JOINTS) {
     const parent = bodies.get(j.parentBody!)!;
     const child = bodies.get(j.child)!;
@@ -72,7 +80,9 @@ export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>): 
     const axes = j.kind === 'hinge' ? 1 : 3;
     for (let a = 0; a < axes; a++) {
       const [min, max] = j.limits[a]!;
-      worst = Math.max(worst, min - angles[a]!, angles[a]! - max);
+      const axis = (['x', 'y', 'z'] as const)[a]!;
+      if (min - angles[a]! > worst.rad) worst = { rad: min - angles[a]!, joint: j.name, axis, end: 'min' };
+      if (angles[a]! - max > worst.rad) worst = { rad: angles[a]! - max, joint: j.name, axis, end: 'max' };
     }
   }
   return worst;
@@ -108,6 +118,8 @@ export interface InvariantsReport {
   readonly maxEnergyGainJ: number;
   readonly maxJointSeparationM: number;
   readonly maxLimitOvershootRad: number;
+  /** Where and when the largest overshoot happened (null: no axis ever passed its limit). */
+  readonly maxLimitOvershootAt: { readonly joint: string; readonly axis: string; readonly end: string; readonly phase: string; readonly seconds: number } | null;
   /** Deepest point of any collision shape below the ground (m, positive = inside). */
   readonly maxPenetrationM: number;
   /** Highest centre of the two hip bones (m). */
@@ -285,6 +297,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
   let maxEnergyGainJ = 0;
   let maxJointSeparationM = 0;
   let maxLimitOvershootRad = 0;
+  let maxLimitOvershootAt: InvariantsReport['maxLimitOvershootAt'] = null;
   let maxPenetrationM = 0;
   let peakHipHeightM = 0;
   let peakHeightM = 0;
@@ -308,7 +321,12 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
         peakEnergyRateW = Math.max(peakEnergyRateW, (energy - energies[energies.length - 1 - windowSteps]!) / ENERGY_RATE_WINDOW);
       }
       maxJointSeparationM = Math.max(maxJointSeparationM, largestJointSeparation(bodies));
-      maxLimitOvershootRad = Math.max(maxLimitOvershootRad, largestLimitOvershoot(bodies));
+      const overshoot = largestLimitOvershoot(bodies);
+      if (overshoot.rad > maxLimitOvershootRad) {
+        maxLimitOvershootRad = overshoot.rad;
+        const { joint, axis, end } = overshoot;
+        maxLimitOvershootAt = { joint, axis, end, phase: sw.muscles.phase, seconds: step * PHYSICS.dt };
+      }
       maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
       peakHipHeightM = Math.max(peakHipHeightM, sw.hipCenterHeight());
       peakHeightM = Math.max(peakHeightM, sw.state.highestPoint());
@@ -326,6 +344,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
     maxEnergyGainJ,
     maxJointSeparationM,
     maxLimitOvershootRad,
+    maxLimitOvershootAt,
     maxPenetrationM,
     peakHipHeightM,
     peakHeightM,

@@ -113,6 +113,17 @@ export class BodyState {
     return this.extremeShapeHeight(-1);
   }
 
+  /** Largest linear speed (m/s) of any body's centre of mass. */
+  fastestSpeed(): number {
+    const v = this.velocity;
+    let fastest = 0;
+    for (let o = 0; o < v.length; o += VELOCITY_FLOATS) {
+      const squared = v[o]! * v[o]! + v[o + 1]! * v[o + 1]! + v[o + 2]! * v[o + 2]!;
+      if (squared > fastest) fastest = squared;
+    }
+    return Math.sqrt(fastest);
+  }
+
   /** Height (m) of the highest point of every collision shape. */
   highestPoint(): number {
     return this.extremeShapeHeight(1);

@@ -22,13 +22,20 @@ export const PHYSICS = {
    * keep the joints together; on the ground the feet need many internal PGS iterations, or the
    * body creeps (a 70 kg body on 1.1 kg feet converges slowly). Balancing (tuck, rise, stand)
    * takes 24 substeps: at 16 two of 53 random standers' feet drifted 11 mm in a minute, at 24
-   * none more than 1 cm.
+   * none more than 1 cm. Standing still on the stance (the stand phase) needs the opposite:
+   * few substeps of many iterations. A quiet body's feet creep by what each substep's iterations
+   * leave unconverged (measured on 18 evolved standers over 60 s: 24 × 16 up to 23 mm, 6 × 128
+   * up to 1.4 mm, 2 × 384 up to 0.4 mm, at about 1.6 times the cost of a 24 × 16 step). Only
+   * while every body is slower than standingSpeed (m/s): a stander that topples at 4.5 m/s on 2
+   * substeps pulled its joints 49 mm apart when it hit the ground (24 × 16: 39 mm at most).
    */
   solver: {
     airborneClearance: 0.05,
     airborne: { iterations: 8, pgsIterations: 2 },
     contact: { iterations: 16, pgsIterations: 16 },
     balancing: { iterations: 24, pgsIterations: 16 },
+    standing: { iterations: 2, pgsIterations: 384 },
+    standingSpeed: 0.3,
   },
   /**
    * Rapier's normalised contact prediction distance (its default is 0.02): contacts are created

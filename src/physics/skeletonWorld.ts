@@ -219,11 +219,14 @@ export class SkeletonWorld {
   }
 
   /**
-   * In flight the joints need few iterations; on the ground the contacts need more; balancing
-   * on the feet needs the most, or the feet creep (docs/model.md, "Solver").
+   * In flight the joints need few iterations; on the ground the contacts need more; crouching
+   * and rising need many substeps; standing still needs many iterations in few substeps, or the
+   * feet creep (docs/model.md, "Solver").
    */
   private solverPrecision(): SolverPrecision {
     const solver = PHYSICS.solver;
+    // Few substeps hold a quiet stance; a body that stumbles or falls from it needs many.
+    if (this.muscles.phase === 'stand' && this.state.fastestSpeed() < solver.standingSpeed) return solver.standing;
     // The reflex's tone drives every joint hard: even a body that hops keeps the full precision.
     if (this.muscles.reflexStarted) return solver.balancing;
     return this.state.lowestPoint() > solver.airborneClearance ? solver.airborne : solver.contact;

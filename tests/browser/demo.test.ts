@@ -397,6 +397,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     const inReplay = balloonsOnceInPage(page, "document.body.dataset.replay === '1'");
     await page.locator('#table2 tbody tr[data-generation="1"]').click();
     expect(await inReplay).toEqual(marks[0]);
+    await page.locator('#stop-replay').click();
     await waitFor(page, "document.body.dataset.replay === undefined && document.body.dataset.activity === 'solved'");
     expect(await balloons()).toEqual(marks[2]);
     expect(errors).toEqual([]);
@@ -714,9 +715,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(await fresh.locator('#messages').textContent()).toContain('Loaded run.json: generation 2, continuing.');
     expect(await fresh.locator('input[name=seed]').inputValue()).toBe('6');
     // Replay generation 1 of the loaded run: re-simulated and played back, then the poses return.
-    // In real time, which the speed setting changes live: a replay then lasts seconds, long
-    // enough for every poll to see it.
-    await fresh.locator('#speed').selectOption('1');
+    // A replay plays in real time (seconds: long enough for every poll to see it); this test
+    // stops each one once checked, the replay test above plays one to its end.
     await fresh.locator('#table2 tbody tr[data-generation="1"]').click();
     await waitFor(fresh, "document.body.dataset.replay === '1'");
     // The re-simulation gives back every skeleton's Ψ of that generation, exactly.
@@ -726,6 +726,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
       skeleton: null,
       fitness: { 1: saved.history[0]!.fitness[0], 2: saved.history[0]!.fitness[1], 3: saved.history[0]!.fitness[2] },
     });
+    await fresh.locator('#stop-replay').click();
     await waitFor(fresh, 'document.body.dataset.replay === undefined');
     expect(await rows(fresh)).toEqual(table);
     // Skeleton 3 of that generation alone: the others are hidden while it plays.
@@ -738,6 +739,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
       true,
     ]);
     expect(await lastReplay()).toEqual({ generation: 1, skeleton: 2, fitness: { 3: saved.history[0]!.fitness[2] } });
+    await fresh.locator('#stop-replay').click();
     await waitFor(fresh, 'document.body.dataset.replay === undefined');
     expect(await fresh.evaluate(() => (window as unknown as { standup: { shown: () => boolean[] } }).standup.shown())).toEqual([
       true,
@@ -894,6 +896,9 @@ describe('the live demo', { timeout: 900_000 }, () => {
     await row.focus();
     await page.keyboard.press('Enter');
     await waitFor(page, "document.body.dataset.replay === '1'");
+    // The scene's Stop button ends it from the keyboard too.
+    await page.locator('#stop-replay').focus();
+    await page.keyboard.press('Enter');
     await waitFor(page, 'document.body.dataset.replay === undefined');
     // The skeleton list picks, as a click in the scene does.
     await page.locator('#skeleton-picker').selectOption('2');
@@ -1159,6 +1164,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     const balloons = (await page.evaluate('window.standup.balloons()')) as Record<'best' | 'worst', number[] | null>;
     const over = (await page.evaluate('window.standup.balloonSkeletons()')) as Record<'best' | 'worst', number | null>;
     for (const which of ['best', 'worst'] as const) if (over[which] !== 6) expect(balloons[which]).toBeNull();
+    await page.locator('#stop-replay').click();
     await waitFor(page, 'document.body.dataset.replay === undefined');
     expect(await page.evaluate('window.standup.boxesDrawn()')).toEqual([true, true, true, true, true, true]);
     // Back where it was, eased: looking at the middle of the row again (the eased move ends on it
