@@ -177,7 +177,10 @@ runMain(USAGE, async () => {
     maxJointSeparationM: round(Math.max(0, ...separations), 4),
     p90JointSeparationM: round(quantile(separations, 0.9), 4),
     maxLimitOvershootDeg: round((worstLimit.maxLimitOvershootRad * 180) / Math.PI, 2),
-    maxLimitOvershootAt: worstLimit.maxLimitOvershootAt && { ...worstLimit.maxLimitOvershootAt, genome: describeEvaluation(worstLimitIndex) },
+    maxLimitOvershootAt: worstLimit.maxLimitOvershootAt && {
+      ...worstLimit.maxLimitOvershootAt,
+      genome: describeEvaluation(worstLimitIndex),
+    },
     limitOvershootsOver5Deg: evaluations.filter((e) => e.maxLimitOvershootRad > (5 * Math.PI) / 180).length,
     maxPenetrationM: round(Math.max(0, ...evaluations.map((e) => e.maxPenetrationM)), 4),
     peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },

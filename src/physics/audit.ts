@@ -119,7 +119,13 @@ export interface InvariantsReport {
   readonly maxJointSeparationM: number;
   readonly maxLimitOvershootRad: number;
   /** Where and when the largest overshoot happened (null: no axis ever passed its limit). */
-  readonly maxLimitOvershootAt: { readonly joint: string; readonly axis: string; readonly end: string; readonly phase: string; readonly seconds: number } | null;
+  readonly maxLimitOvershootAt: {
+    readonly joint: string;
+    readonly axis: string;
+    readonly end: string;
+    readonly phase: string;
+    readonly seconds: number;
+  } | null;
   /** Deepest point of any collision shape below the ground (m, positive = inside). */
   readonly maxPenetrationM: number;
   /** Highest centre of the two hip bones (m). */
