@@ -503,6 +503,17 @@ describe('the live demo', { timeout: 900_000 }, () => {
     };
     await replay();
     const start = (await page.evaluate('performance.now()')) as number;
+    // The Stop button stays put while the label and the banner come and go over the scene (shown
+    // here by hand for a moment: the still part lasts well under a second of a replay).
+    const stopBox = async () => page.locator('#stop-replay').boundingBox();
+    const before = await stopBox();
+    const toggle = (shown: boolean) =>
+      page.evaluate((shown) => {
+        for (const id of ['stillness-label', 'banner']) (document.getElementById(id) as HTMLElement).hidden = !shown;
+      }, shown);
+    await toggle(true);
+    expect(await stopBox()).toEqual(before);
+    await toggle(false);
     await waitFor(page, 'document.body.dataset.replay === undefined');
     const wall = ((await page.evaluate('performance.now()')) as number) - start;
     const readout = (await page.locator('#playback-time').textContent()) ?? '';
