@@ -10,6 +10,7 @@ import type { Rapier } from './rapier';
 import type { EvaluationResult, StartState } from './evaluate';
 import { evaluateGenome } from './evaluate';
 import { SkeletonWorld } from './skeletonWorld';
+import type { MusclePhase } from './skeletonWorld';
 import type { BodyPose, BoneName, BurstSettings, Genome, JointDef } from '../core/body';
 import {
   ARTICULATED_JOINTS,
@@ -119,13 +120,7 @@ export interface InvariantsReport {
   readonly maxJointSeparationM: number;
   readonly maxLimitOvershootRad: number;
   /** Where and when the largest overshoot happened (null: no axis ever passed its limit). */
-  readonly maxLimitOvershootAt: {
-    readonly joint: string;
-    readonly axis: string;
-    readonly end: string;
-    readonly phase: string;
-    readonly seconds: number;
-  } | null;
+  readonly maxLimitOvershootAt: (Omit<LimitOvershoot, 'rad'> & { readonly phase: MusclePhase; readonly seconds: number }) | null;
   /** Deepest point of any collision shape below the ground (m, positive = inside). */
   readonly maxPenetrationM: number;
   /** Highest centre of the two hip bones (m). */

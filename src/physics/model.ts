@@ -20,7 +20,7 @@ export const PHYSICS = {
    * Solver precision, chosen every step from what the body is doing (docs/model.md, "Solver"): in flight
    * (every collision shape more than airborneClearance m above the ground) a few iterations
    * keep the joints together; on the ground the feet need many internal PGS iterations, or the
-   * body creeps (a 70 kg body on 1.1 kg feet converges slowly). Balancing (tuck, rise, stand)
+   * body creeps (a 70 kg body on 1.1 kg feet converges slowly). Balancing (crouch and rise)
    * takes 24 substeps: at 16 two of 53 random standers' feet drifted 11 mm in a minute, at 24
    * none more than 1 cm. Standing still on the stance (the stand phase) needs the opposite:
    * few substeps of many iterations. A quiet body's feet creep by what each substep's iterations
