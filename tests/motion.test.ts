@@ -6,6 +6,7 @@ import {
   REFERENCE_MOTION,
   SQUAT_POSE,
   STANDING_POSE,
+  bodyOrigin,
   decodeMotion,
   geneBounds,
   genomeLength,
@@ -17,6 +18,10 @@ import {
   postureOf,
   randomGenome,
   referenceMotionGenes,
+  riseBlends,
+  smoothstep,
+  soleCorners,
+  transformPoint,
 } from '../src/core/body';
 import type { JointName, JointTargets } from '../src/core/body';
 import { Rng } from '../src/core/search';
@@ -50,7 +55,18 @@ describe('motion genes', () => {
     // The crouch's hips follow from the knees, ankles and the pelvis tilt; the gather's are genes.
     expect(MOTION_GENES.some((g) => g.name === 'gather.L-Hip.x')).toBe(true);
     expect(MOTION_GENES.some((g) => g.name === 'crouch.pelvisTilt')).toBe(true);
-    for (const name of ['stance.width', 'stance.knee', 'stance.hip', 'stance.lean', 'rise.seconds', 'rise.effort', 'gather.start']) {
+    for (const name of [
+      'stance.L-width',
+      'stance.R-width',
+      'stance.L-foot',
+      'stance.R-foot',
+      'stance.knee',
+      'stance.lean',
+      'rise.trunkLag',
+      'rise.seconds',
+      'rise.effort',
+      'gather.start',
+    ]) {
       expect(MOTION_GENES.some((g) => g.name === name)).toBe(true);
     }
   });
@@ -88,23 +104,80 @@ describe('motion genes', () => {
     ).toBe(true);
   });
 
-  it('let left and right differ and derive the stance legs from width, knee and hip flexion', () => {
+  it('let left and right differ and derive the stance legs from width, knee flexion and the feet', () => {
     const genes = referenceMotionGenes();
     const at = (name: string) => MOTION_GENES.findIndex((g) => g.name === name);
     genes[at('crouch.L-Knee.x')] = 2.0;
     genes[at('crouch.R-Knee.x')] = 1.6;
-    genes[at('stance.width')] = 0.1;
+    genes[at('stance.L-width')] = 0.1;
+    genes[at('stance.R-width')] = 0.05;
     genes[at('stance.knee')] = 0.3;
-    genes[at('stance.hip')] = -0.1;
     const plan = decodeMotion(genes, 0);
     expect(plan.poses.crouch['L-Knee']![0]).toBe(2.0);
     expect(plan.poses.crouch['R-Knee']![0]).toBe(1.6);
     // Hip flexion = knee flexion − dorsiflexion + pelvis tilt (negative angles flex the hip).
     expect(plan.poses.crouch['L-Hip']![0]).toBeCloseTo(-(2.0 - 0.5 + 0.4), 12);
-    expect(plan.poses.stance['L-Hip']).toEqual([-0.1, 0, 0.1]);
-    expect(plan.poses.stance['R-Hip']).toEqual([-0.1, 0, -0.1]);
-    expect(plan.poses.stance['L-Ankle']![0]).toBeCloseTo(-0.2, 12);
-    expect(plan.poses.stance['R-Ankle']![2]).toBeCloseTo(0.1, 12);
+    // Ankles under the hips: the more abducted leg flexes its knee by the gene, the other as
+    // much more as brings its ankle to the same height; the thighs tilt forward by about half
+    // the knee's flexion (thigh and shank are nearly as long), the ankles dorsiflex by the shank's tilt.
+    const stance = plan.poses.stance;
+    expect(stance['L-Knee']![0]).toBeCloseTo(0.3, 12);
+    expect(stance['R-Knee']![0]).toBeGreaterThan(0.3);
+    for (const side of ['L', 'R'] as const) {
+      expect(stance[`${side}-Hip`]![0]).toBeCloseTo(-stance[`${side}-Knee`]![0] / 2, 1);
+      expect(stance[`${side}-Ankle`]![0]).toBeCloseTo(-stance[`${side}-Hip`]![0] - stance[`${side}-Knee`]![0], 12);
+    }
+    expect(plan.poses.stance['L-Hip']![2]).toBe(0.1);
+    expect(plan.poses.stance['R-Hip']![2]).toBe(-0.05);
+    expect(plan.poses.stance['R-Ankle']![2]).toBeCloseTo(0.05, 12);
+  });
+
+  it('place each foot where its genes say, both ankles at one height and both soles flat', () => {
+    const at = (name: string) => MOTION_GENES.findIndex((g) => g.name === name);
+    const place = (bodies: ReturnType<typeof poseBodies>, joint: JointName) => {
+      const j = JOINTS.find((d) => d.name === joint)!;
+      return transformPoint(bodies.get(j.parentBody!)!, bodyOrigin(j.parentBody!), j.anchor);
+    };
+    for (const [left, right, knee, leftWidth, rightWidth] of [
+      [-0.12, 0.08, 0.05, 0, 0.1],
+      [0.08, -0.12, 0.35, 0.1, 0],
+      [0, -0.05, 0.2, 0.05, 0.05],
+      [0.05, 0.05, 0.1, 0, 0],
+    ] as const) {
+      const genes = referenceMotionGenes();
+      genes[at('stance.L-foot')] = left;
+      genes[at('stance.R-foot')] = right;
+      genes[at('stance.knee')] = knee;
+      genes[at('stance.L-width')] = leftWidth;
+      genes[at('stance.R-width')] = rightWidth;
+      const plan = decodeMotion(genes, 0);
+      const bodies = poseBodies({ rootRotation: [0, 0, 0], joints: plan.poses.stance }, [0, 1, 0]);
+      const label = `feet ${left}, ${right}, knee ${knee}`;
+      const ankles = (['L', 'R'] as const).map((side) => place(bodies, `${side}-Ankle`));
+      const hips = (['L', 'R'] as const).map((side) => place(bodies, `${side}-Hip`));
+      expect(Math.abs(ankles[0]![1] - ankles[1]![1]), label).toBeLessThan(1e-9);
+      expect(ankles[0]![2] - hips[0]![2], label).toBeCloseTo(left, 9);
+      expect(ankles[1]![2] - hips[1]![2], label).toBeCloseTo(right, 9);
+      // Flat within a millimetre (abduction and flexion do not quite commute at the ankle).
+      const soles = (['L', 'R'] as const).flatMap((side) =>
+        soleCorners(side).map((c) => transformPoint(bodies.get(`${side}-Foot`)!, bodyOrigin(`${side}-Foot`), c)[1]),
+      );
+      expect(Math.max(...soles) - Math.min(...soles), label).toBeLessThan(0.001);
+      // The straighter leg flexes its knee by the gene, the other more.
+      const knees = [plan.poses.stance['L-Knee']![0], plan.poses.stance['R-Knee']![0]];
+      expect(Math.min(...knees), label).toBeCloseTo(knee, 12);
+    }
+  });
+
+  it('order the rise: the trunk follows the legs by the lag, or leads them, and both arrive together', () => {
+    expect(riseBlends(0.5, 0)).toEqual({ legs: 0.5, trunk: 0.5, rest: 0.5 });
+    const legsFirst = riseBlends(0.3, 0.4);
+    expect(legsFirst.trunk).toBe(0);
+    expect(legsFirst.legs).toBeCloseTo(smoothstep(0.5), 12);
+    const trunkFirst = riseBlends(0.3, -0.4);
+    expect(trunkFirst.legs).toBe(0);
+    expect(trunkFirst.trunk).toBeCloseTo(smoothstep(0.5), 12);
+    for (const lag of [-0.4, 0.25, 0.4]) expect(riseBlends(1, lag)).toEqual({ legs: 1, trunk: 1, rest: 1 });
   });
 });
 

@@ -19,7 +19,15 @@ const CAPTIONS: Record<KeyPoseName, string> = {
 function formatGene(gene: MotionGene, value: number): string {
   if (gene.unit === 'rad') return `${((value * 180) / Math.PI).toFixed(0)}°`;
   if (gene.unit === 's') return `${value.toFixed(2)} s`;
+  if (gene.unit === 'm') return `${Math.round(value * 100)} cm`;
   return `${Math.round(value * 100)} %`;
+}
+
+/** The rise's order in words (MotionTiming.riseTrunkLag: a share of the rise). */
+function riseOrder(lag: number): string {
+  const share = Math.round(Math.abs(lag) * 100);
+  if (share === 0) return 'legs and trunk together';
+  return lag > 0 ? `the trunk ${share} % of it after the legs` : `the trunk ${share} % of it before the legs`;
 }
 
 function figureSvg(segments: readonly FigureSegment[], caption: string): HTMLElement {
@@ -92,7 +100,7 @@ export class GenePanel {
     this.timing.textContent =
       `Gathers from ${s(t.gatherStart)} over ${s(t.gatherSeconds)} at ${pct(t.gatherEffort)} of its strength; ` +
       `once its weight is over a foot, crouches in ${s(t.crouchSeconds)} at ${pct(t.crouchEffort)}, holds it at least ${s(t.crouchHold)}; ` +
-      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}. Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.`;
+      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag)}. Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.`;
     this.rows.replaceChildren(
       ...MOTION_GENES.map((gene, i) => {
         const value = genome[offset + i]!;

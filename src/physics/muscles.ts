@@ -26,7 +26,7 @@
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { PHYSICS } from './model';
 import type { BoneName, JointDef, MotionPlan, MotionTiming, Vec3 } from '../core/body';
-import { ARTICULATED_JOINTS, POSE_FLOATS, bodyOrigin, bone, soleCorners, sub } from '../core/body';
+import { ARTICULATED_JOINTS, POSE_FLOATS, bodyOrigin, bone, riseBlends, smoothstep, soleCorners, sub } from '../core/body';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
 export type MusclePhase = 'brace' | 'gather' | 'crouch' | 'rise' | 'stand' | 'fallen';
@@ -46,18 +46,19 @@ enum BalanceRole {
   HipLateral,
 }
 
+/** The joints the rise's order moves together (riseBlends). */
+enum RiseGroup {
+  Rest,
+  Legs,
+  Trunk,
+}
+
 function axisCount(def: JointDef): number {
   return def.kind === 'hinge' ? 1 : 3;
 }
 
 function localPoint(body: BoneName, referencePoint: Vec3): Vec3 {
   return sub(referencePoint, bodyOrigin(body));
-}
-
-/** x² (3 − 2x) for x clamped to [0, 1]: a blend that starts and ends at rest. */
-function smoothstep(x: number): number {
-  const c = x < 0 ? 0 : x > 1 ? 1 : x;
-  return c * c * (3 - 2 * c);
 }
 
 /**
@@ -127,6 +128,8 @@ export class MuscleModel {
   /** Joint name and axis of each motor axis, to read key poses into. */
   private readonly axisJoints: readonly { readonly name: JointDef['name']; readonly axis: number }[];
   private readonly role: Uint8Array;
+  /** Which of the rise's blends an axis follows (RiseGroup, see riseBlends). */
+  private readonly riseGroup: Uint8Array;
   private readonly anchor: Float64Array;
   /** This step's motor settings before the power governor: target, stiffness, damping, cap (N m). */
   private readonly pending: Float64Array;
@@ -182,6 +185,9 @@ export class MuscleModel {
       if (a.axis === 2) return ankle ? BalanceRole.AnkleLateral : hip ? BalanceRole.HipLateral : BalanceRole.None;
       return BalanceRole.None;
     });
+    this.riseGroup = Uint8Array.from(axes, (a) =>
+      /Knee|Ankle/.test(a.def.name) ? RiseGroup.Legs : /Hip|Spine|Neck/.test(a.def.name) ? RiseGroup.Trunk : RiseGroup.Rest,
+    );
     this.anchor = new Float64Array(n);
     this.pending = new Float64Array(n * 4);
     this.shortening = new Float64Array(n);
@@ -342,8 +348,12 @@ export class MuscleModel {
     const sagittal = this.error[0]!;
     const lateral = this.error[1]!;
     const b = PHYSICS.balance;
+    // In the rise, the legs and the trunk blend in the order the genes give.
+    const rise = this.mode === 'rise' ? riseBlends(this.riseProgress, t!.riseTrunkLag) : null;
     for (let a = 0; a < this.anchor.length; a++) {
-      let target = from[a]! * (1 - blend) + to[a]! * blend;
+      const group = this.riseGroup[a] as RiseGroup;
+      const w = rise === null ? blend : group === RiseGroup.Legs ? rise.legs : group === RiseGroup.Trunk ? rise.trunk : rise.rest;
+      let target = from[a]! * (1 - w) + to[a]! * w;
       switch (this.role[a] as BalanceRole) {
         case BalanceRole.AnkleSagittal:
           // Centre of mass ahead: plantar flex (x > 0) to push it back.

@@ -1285,7 +1285,9 @@ describe('what evolution decided', () => {
     }
     expect(first.rows).toBe(MOTION_GENES.length);
     expect(first.values).toEqual(motionGenes(best - 1));
-    expect(first.timing).toMatch(/^Gathers from \d\.\d\d s over .* rises over \d\.\d\d s at \d+ %\. Bursts: \d+ N s in all\.$/);
+    expect(first.timing).toMatch(
+      /^Gathers from \d\.\d\d s over .* rises over \d\.\d\d s at \d+ %, (legs and trunk together|the trunk \d+ % of it (after|before) the legs)\. Bursts: \d+ N s in all\.$/,
+    );
 
     const other = best === 1 ? 2 : 1;
     await page.evaluate((k) => (window as unknown as { standup: { pick: (i: number) => void } }).standup.pick(k), other - 1);

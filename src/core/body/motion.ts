@@ -20,6 +20,7 @@
  */
 import type { Vec3 } from './math';
 import type { JointName } from './joints';
+import { JOINTS } from './joints';
 
 /** The key poses of the get-up, in the order the motion reaches them. */
 export const KEY_POSES = ['gather', 'crouch', 'stance'] as const;
@@ -28,7 +29,7 @@ export type KeyPoseName = (typeof KEY_POSES)[number];
 /** Joint targets of one key pose (rad, joint conventions of joints.ts); missing axes are 0. */
 export type JointTargets = Partial<Record<JointName, Vec3>>;
 
-export type MotionGeneUnit = 'rad' | 's' | 'share';
+export type MotionGeneUnit = 'rad' | 's' | 'share' | 'm';
 
 /** One motion gene: what it decides, its interval and why. */
 export interface MotionGene {
@@ -57,6 +58,11 @@ export interface MotionTiming {
   /** s the targets take to blend from the crouch to the stance (smoothstep). */
   readonly riseSeconds: number;
   readonly riseEffort: number;
+  /**
+   * The order of the rise, as a share of its time (−0.1 to 0.5, see riseBlends): positive, the
+   * trunk (hips and spine) starts later than the legs (knees and ankles); negative, earlier.
+   */
+  readonly riseTrunkLag: number;
 }
 
 /** What the motion genes of one genome decide, decoded (see decodeMotion). */
@@ -118,17 +124,24 @@ const CROUCH_TILT: MotionGene = { name: 'crouch.pelvisTilt', label: 'pelvis tilt
 const HIP_FLEXION_LIMIT = -2.45;
 
 /**
- * The stance: standing, in the ranges a person stands in. Width is each hip's abduction (0 to
- * 6°: feet from hip width to about 17 cm further apart; 11° felled all three standers tried);
- * knees from straight to 20°; hips from 3° extended to 20° flexed; the trunk from upright to 17°
- * forward (the head stays in B3); the arms hanging, forward to 57° or back to 17°, abducted up
- * to 23°, elbows straight to 69°.
+ * The stance: standing, in the ranges a person stands in, each leg its own (a person rarely
+ * stands symmetric). Each foot's place: its ankle from 15 cm behind to 10 cm ahead of its hip (in
+ * quiet standing the ankle is a few cm behind the body's centre of mass, and the sole reaches
+ * about 15 cm ahead of the ankle and 5 cm behind it: further ahead, the body falls backward), so
+ * that one foot may stand up to 25 cm ahead of the other (a staggered stance); its width, the
+ * hip's abduction (0 to 6°: up to about 9 cm out from hip width; 11° on both felled all three
+ * standers tried). The straighter knee from straight to 20°, the other taking what its foot's
+ * place needs (see stanceLegs); the trunk from 6° back to
+ * 20° forward (the head stays in B3); the arms hanging, forward to 57° or back to 17°, abducted
+ * up to 23°, elbows straight to 69°.
  */
+const STANCE_LEGS: readonly MotionGene[] = SIDES.flatMap((side): MotionGene[] => [
+  { name: `stance.${side}-width`, label: `${side} stance width (hip abduction)`, unit: 'rad', min: 0, max: 0.1 },
+  { name: `stance.${side}-foot`, label: `${side} ankle ahead of the hip`, unit: 'm', min: -0.15, max: 0.1 },
+]);
 const STANCE_SHARED: readonly MotionGene[] = [
-  { name: 'stance.width', label: 'stance width (hip abduction)', unit: 'rad', min: 0, max: 0.1 },
-  { name: 'stance.knee', label: 'knee flexion', unit: 'rad', min: 0, max: 0.35 },
-  { name: 'stance.hip', label: 'hip flexion (negative)', unit: 'rad', min: -0.35, max: 0.05 },
-  { name: 'stance.lean', label: 'trunk lean', unit: 'rad', min: 0, max: 0.3 },
+  { name: 'stance.knee', label: 'knee flexion (the straighter leg)', unit: 'rad', min: 0, max: 0.35 },
+  { name: 'stance.lean', label: 'trunk lean', unit: 'rad', min: -0.1, max: 0.35 },
 ];
 const STANCE_ARM_GENES: readonly AxisGene[] = [
   ['Shoulder', 0, -1.0, 0.3, 'shoulder flexion (negative)'],
@@ -141,10 +154,18 @@ const STANCE_ARM_GENES: readonly AxisGene[] = [
  * 0.3 s; a gather that starts earlier curls the body up before it is lifted, and it lands back on
  * its seat: a seated body scores better than a fallen one, a trap the search climbs into) and
  * takes 0.1-1 s; the crouch is reached in 0.05-0.5 s and held 0.1-1 s; the rise takes 0.8-3 s
- * (people rise from a squat in about 1-2 s). Efforts are shares of the joints' isometric
- * strength: the gather's 0.45-0.7 (less lets the lifted body sag back onto its seat, measured:
- * 7 of 80 random genomes seated against 4; more throws the lifted body about), the crouch's and the
- * rise's at least 0.5 (less cannot carry the body up), at most 0.9 (all of it extends the legs
+ * (people rise from a squat in about 1-2 s). The rise's order: people rise from a squat legs
+ * first (the knees extend while the trunk stays folded forward, then the hips straighten) or
+ * trunk first (upright, the knees extending last), and everything between (sit-to-stand
+ * strategies, Schenkman et al. 1990, "Whole-body movements during rising to standing from
+ * sitting", Phys. Ther. 70:638-648). The lag shifts one group's blend by a share of the rise:
+ * the trunk up to 10 % ahead of the legs, or up to 50 % behind them. A trunk that straightens
+ * first over knees still deeply bent carries the centre of mass behind the feet: of 92 random
+ * genomes that reached the rise with lags from −0.4 to 0.4, 1 of 31 with the trunk 10-40 % ahead
+ * stood, 4 of 30 with lags within 10 %, 9 of 31 with the trunk 10-40 % behind (measured).
+ * Efforts are shares of the joints' isometric strength: the gather's 0.45-0.7 (less lets the
+ * lifted body sag back onto its seat, measured: 7 of 80 random genomes seated against 4; more
+ * throws the lifted body about), the crouch's and the rise's at least 0.5 (less cannot carry the body up), at most 0.9 (all of it extends the legs
  * so fast that the body jumps; docs/model.md, "Muscles").
  */
 const TIMING_GENES: readonly MotionGene[] = [
@@ -156,6 +177,7 @@ const TIMING_GENES: readonly MotionGene[] = [
   { name: 'crouch.effort', label: 'crouch effort', unit: 'share', min: 0.5, max: 0.9 },
   { name: 'rise.seconds', label: 'rise takes', unit: 's', min: 0.8, max: 3 },
   { name: 'rise.effort', label: 'rise effort', unit: 'share', min: 0.5, max: 0.9 },
+  { name: 'rise.trunkLag', label: 'trunk rises after the legs by', unit: 'share', min: -0.1, max: 0.5 },
 ];
 
 const SPINE_JOINTS = new Set(['Spine2', 'Spine3', 'Neck']);
@@ -177,6 +199,7 @@ export const MOTION_GENES: readonly MotionGene[] = [
   ...axisGenes('gather', GATHER_GENES),
   ...axisGenes('crouch', CROUCH_GENES),
   CROUCH_TILT,
+  ...STANCE_LEGS,
   ...STANCE_SHARED,
   ...axisGenes('stance', STANCE_ARM_GENES),
   ...TIMING_GENES,
@@ -212,6 +235,72 @@ function sideSign(joint: string, axis: number): number {
   return axis === 2 && joint.startsWith('R-') ? -1 : 1;
 }
 
+/** Thigh and shank lengths (m): hip to knee and knee to ankle in the reference pose. */
+const anchorHeight = (name: JointName) => JOINTS.find((j) => j.name === name)!.anchor[1];
+const THIGH = anchorHeight('L-Hip') - anchorHeight('L-Knee');
+const SHANK = anchorHeight('L-Knee') - anchorHeight('L-Ankle');
+
+/** One leg of the stance (rad, joint conventions of joints.ts). */
+interface StanceLeg {
+  readonly hipFlexion: number;
+  readonly knee: number;
+  readonly ankle: number;
+}
+
+/**
+ * The stance's legs from each ankle's place ahead of its hip (m), each hip's abduction and the
+ * knee flexion `knee` of the straighter leg, by two-link inverse kinematics in the leg's plane:
+ * both ankles at one height, the one at which the leg that reaches least (the one stepping
+ * furthest, or the more abducted) flexes its knee by `knee`, the other leg flexing more, so that
+ * any two feet stand flat with the pelvis level;
+ * each thigh tilts forward by the angle of its ankle plus the angle the knee's bend opens between
+ * thigh and hip-ankle line, and each ankle dorsiflexes by its shank's tilt so that the sole lies flat.
+ */
+function stanceLegs(ahead: readonly [number, number], abduction: readonly [number, number], knee: number): StanceLeg[] {
+  const full = THIGH + SHANK;
+  // Hip to ankle with the knee flexed by `knee` (law of cosines); each leg flexed so would hold its
+  // ankle this far below the hip at its place; the pelvis stands at the higher of the two.
+  const hipToAnkle = Math.sqrt(THIGH * THIGH + SHANK * SHANK + 2 * THIGH * SHANK * Math.cos(knee));
+  const drop = Math.min(...ahead.map((d, i) => Math.sqrt(Math.max(0, hipToAnkle * hipToAnkle - d * d)) * Math.cos(abduction[i]!)));
+  return ahead.map((d, i) => {
+    const inPlane = drop / Math.cos(abduction[i]!);
+    const reach = Math.min(full, Math.hypot(d, inPlane));
+    const clampCos = (c: number) => Math.max(-1, Math.min(1, c));
+    const flexion = Math.PI - Math.acos(clampCos((THIGH * THIGH + SHANK * SHANK - reach * reach) / (2 * THIGH * SHANK)));
+    const thighForward =
+      Math.atan2(d, inPlane) + Math.acos(clampCos((THIGH * THIGH + reach * reach - SHANK * SHANK) / (2 * THIGH * reach)));
+    return { hipFlexion: -thighForward, knee: flexion, ankle: thighForward - flexion };
+  });
+}
+
+/** How far the rise's targets have blended from the crouch to the stance (0 to 1), per group of joints. */
+export interface RiseBlends {
+  /** Knees and ankles. */
+  readonly legs: number;
+  /** Hips and spine. */
+  readonly trunk: number;
+  /** Every other joint (the arms). */
+  readonly rest: number;
+}
+
+/**
+ * The rise's blends at `progress` (0 to 1 of its time): the arms follow a smoothstep over the
+ * whole rise; of the legs and the trunk, the one that leads blends over the first 1 − |lag| of
+ * it, the other over the last 1 − |lag| (lag > 0: the trunk follows the legs).
+ */
+export function riseBlends(progress: number, lag: number): RiseBlends {
+  const span = 1 - Math.abs(lag);
+  const lead = smoothstep(progress / span);
+  const follow = smoothstep((progress - Math.abs(lag)) / span);
+  return lag >= 0 ? { legs: lead, trunk: follow, rest: smoothstep(progress) } : { legs: follow, trunk: lead, rest: smoothstep(progress) };
+}
+
+/** x² (3 − 2x) for x clamped to [0, 1]: a blend that starts and ends at rest. */
+export function smoothstep(x: number): number {
+  const c = x < 0 ? 0 : x > 1 ? 1 : x;
+  return c * c * (3 - 2 * c);
+}
+
 /** What the motion genes (genes[offset...]) decide. */
 export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPlan {
   const value = (name: string) => genes[offset + geneIndex(name)]!;
@@ -220,9 +309,6 @@ export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPl
     const at = axisOf(gene);
     if (at) setAxis(poses[at.pose], at.joint, at.axis, sideSign(at.joint, at.axis) * genes[offset + i]!);
   });
-  // The stance's legs: abduction `width` on each hip (the soles kept level by the ankles), the
-  // knees flexed by `knee`, the hips by `hip`, and the ankles dorsiflexed by what keeps the
-  // shanks' tilt over flat feet (shank tilt forward = knee - hip flexion, see joints.ts).
   const tilt = value('crouch.pelvisTilt');
   for (const side of SIDES) {
     const legs = poses.crouch;
@@ -230,18 +316,18 @@ export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPl
     const ankle = legs[`${side}-Ankle`]![0];
     setAxis(legs, `${side}-Hip`, 0, Math.max(HIP_FLEXION_LIMIT, -(knee + ankle + tilt)));
   }
-  const width = value('stance.width');
-  const knee = value('stance.knee');
-  const hip = value('stance.hip');
   const stance = poses.stance;
-  for (const side of SIDES) {
+  const perSide = (gene: string) => SIDES.map((side) => value(`stance.${side}-${gene}`)) as [number, number];
+  const abduction = perSide('width');
+  const legs = stanceLegs(perSide('foot'), abduction, value('stance.knee'));
+  SIDES.forEach((side, i) => {
     const s = side === 'L' ? 1 : -1;
-    setAxis(stance, `${side}-Hip`, 0, hip);
-    setAxis(stance, `${side}-Hip`, 2, s * width);
-    setAxis(stance, `${side}-Knee`, 0, knee);
-    setAxis(stance, `${side}-Ankle`, 0, 0 - knee - hip);
-    setAxis(stance, `${side}-Ankle`, 2, 0 - s * width);
-  }
+    setAxis(stance, `${side}-Hip`, 0, legs[i]!.hipFlexion);
+    setAxis(stance, `${side}-Hip`, 2, s * abduction[i]!);
+    setAxis(stance, `${side}-Knee`, 0, legs[i]!.knee);
+    setAxis(stance, `${side}-Ankle`, 0, legs[i]!.ankle);
+    setAxis(stance, `${side}-Ankle`, 2, 0 - s * abduction[i]!);
+  });
   setAxis(stance, 'Spine2', 0, value('stance.lean'));
   const timing: MotionTiming = {
     gatherStart: value('gather.start'),
@@ -252,6 +338,7 @@ export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPl
     crouchEffort: value('crouch.effort'),
     riseSeconds: value('rise.seconds'),
     riseEffort: value('rise.effort'),
+    riseTrunkLag: value('rise.trunkLag'),
   };
   return { timing, poses, crouchPelvisTilt: tilt };
 }

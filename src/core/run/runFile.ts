@@ -14,17 +14,25 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 2;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 3;
 
 /**
- * Why a file of format 1 is refused rather than converted: its genomes are the impulses of Eq. 1
- * alone, evaluated under the one fixed get-up script of earlier versions. This version's genome
- * adds the motion genes (key poses, stance, timings, efforts; src/core/body/motion.ts) and its
- * muscles weaken with speed, so no choice of motion genes replays a format-1 run as it was.
+ * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
+ * Eq. 1 alone, evaluated under the one fixed get-up script of earlier versions: no choice of
+ * motion genes replays it, and its muscles did not weaken with speed. Format 2 holds a stance of
+ * one hip flexion and one width for both legs and a rise without an order (src/core/body/motion.ts
+ * now places each foot and evolves the order): its genomes could be mapped onto the new genes,
+ * but the checkpoint of an evolution strategy (CMA-ES's covariance over every gene) could not,
+ * and a run that cannot be continued as it was is not the same run.
  */
-const FORMAT_1_REFUSAL =
-  'version 1 holds impulse-only genomes from before the motion genes (key poses, stance, timings); ' +
-  'this version evolves the motion too and cannot replay or continue it: start a new run with the same settings';
+const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
+  1:
+    'version 1 holds impulse-only genomes from before the motion genes (key poses, stance, timings); ' +
+    'this version evolves the motion too and cannot replay or continue it: start a new run with the same settings',
+  2:
+    'version 2 holds genomes whose stance has one hip flexion and one width for both legs and whose rise has no order; ' +
+    'this version places each foot and orders the rise, and cannot continue it as it was: start a new run with the same settings',
+};
 
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
 export { SchemaError as RunFileError };
@@ -119,7 +127,8 @@ export function validateRunFile(value: Json): RunResult {
   if (o.formatVersion === undefined) fail('formatVersion', 'missing: this is not a stand-up run file');
   const version = num(o.formatVersion, 'formatVersion');
   if (version > RUN_FORMAT_VERSION) fail('formatVersion', `version ${version} is newer than this program reads (${RUN_FORMAT_VERSION})`);
-  if (version === 1) fail('formatVersion', FORMAT_1_REFUSAL);
+  const refusal = EARLIER_FORMAT_REFUSALS[version];
+  if (refusal) fail('formatVersion', refusal);
   if (version !== RUN_FORMAT_VERSION) fail('formatVersion', `unknown version ${version}`);
   // Absent in files saved before the build was recorded: they were all made with LEGACY_ENGINE.
   const engine: EngineBuild = o.engine === undefined ? LEGACY_ENGINE : engineOf(o.engine);
