@@ -377,9 +377,9 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('puts the balloons over the best and worst of the generation on screen: in its playback and in a replay', async () => {
-    // Seed 3, 4 skeletons (as `npm run evolve` gives it): generation 1's best and worst are skeletons
-    // 2 and 1, generation 2's 1 and 3, and generation 3 stands: a balloon of another generation shows.
-    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&speed=1`);
+    // Seed 14, 4 skeletons (as `npm run evolve` gives it): generation 1's best is skeleton 4,
+    // generation 2's skeleton 1, and generation 3 stands: a balloon of another generation shows.
+    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&speed=1`);
     progress('waiting for the playback of generation 2');
     const inPlayback = await balloonsOnceInPage(page, 'window.standup.playbackGeneration() === 2');
     await waitFor(page, "document.body.dataset.state === 'solved'");
@@ -1191,8 +1191,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('says a loaded solved run is solved, not continuing', async () => {
-    // Seed 3 with 4 skeletons: all stand after 3 generations.
-    const out = await savedRun(3, 4, 3);
+    // Seed 4 with 4 skeletons: all stand after 3 generations.
+    const out = await savedRun(4, 4, 3);
     const saved = parseRunFile(readFileSync(out, 'utf8'));
     expect(saved.solved).toBe(true);
     const { page, errors } = await openPage(browser, `${served.url}?population=2&max-generations=1&speed=skip`);
