@@ -25,7 +25,7 @@
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { PHYSICS } from './model';
-import type { BoneName, JointDef, MotionPlan, MotionTiming, Vec3 } from '../core/body';
+import type { BoneName, JointDef, MotionPlan, MotionTiming, RiseBlends, Vec3 } from '../core/body';
 import { ARTICULATED_JOINTS, POSE_FLOATS, bodyOrigin, bone, riseBlends, smoothstep, soleCorners, sub } from '../core/body';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
@@ -323,6 +323,7 @@ export class MuscleModel {
     let blend = 1;
     let from = this.crouch;
     let to = this.stance;
+    let rise: RiseBlends | null = null;
     switch (this.mode) {
       case 'gather':
         effort = t!.gatherEffort;
@@ -338,7 +339,8 @@ export class MuscleModel {
         break;
       case 'rise':
         effort = t!.riseEffort;
-        blend = smoothstep(this.riseProgress);
+        // The legs and the trunk blend in the order the genes give, the arms over the whole rise.
+        rise = riseBlends(this.riseProgress, t!.riseTrunkLag);
         break;
       default:
         break;
@@ -348,8 +350,6 @@ export class MuscleModel {
     const sagittal = this.error[0]!;
     const lateral = this.error[1]!;
     const b = PHYSICS.balance;
-    // In the rise, the legs and the trunk blend in the order the genes give.
-    const rise = this.mode === 'rise' ? riseBlends(this.riseProgress, t!.riseTrunkLag) : null;
     for (let a = 0; a < this.anchor.length; a++) {
       const group = this.riseGroup[a] as RiseGroup;
       const w = rise === null ? blend : group === RiseGroup.Legs ? rise.legs : group === RiseGroup.Trunk ? rise.trunk : rise.rest;

@@ -240,6 +240,9 @@ const anchorHeight = (name: JointName) => JOINTS.find((j) => j.name === name)!.a
 const THIGH = anchorHeight('L-Hip') - anchorHeight('L-Knee');
 const SHANK = anchorHeight('L-Knee') - anchorHeight('L-Ankle');
 
+/** A cosine from a law-of-cosines quotient, kept in [−1, 1] against rounding. */
+const clampCos = (c: number) => Math.max(-1, Math.min(1, c));
+
 /** One leg of the stance (rad, joint conventions of joints.ts). */
 interface StanceLeg {
   readonly hipFlexion: number;
@@ -265,7 +268,6 @@ function stanceLegs(ahead: readonly [number, number], abduction: readonly [numbe
   return ahead.map((d, i) => {
     const inPlane = drop / Math.cos(abduction[i]!);
     const reach = Math.min(full, Math.hypot(d, inPlane));
-    const clampCos = (c: number) => Math.max(-1, Math.min(1, c));
     const flexion = Math.PI - Math.acos(clampCos((THIGH * THIGH + SHANK * SHANK - reach * reach) / (2 * THIGH * SHANK)));
     const thighForward =
       Math.atan2(d, inPlane) + Math.acos(clampCos((THIGH * THIGH + reach * reach - SHANK * SHANK) / (2 * THIGH * reach)));
