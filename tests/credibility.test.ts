@@ -111,12 +111,36 @@ describe('impacts behave and bursts lift rather than throw', () => {
     }
   });
 
+  it('a body that falls 1.5 m onto its chest keeps its joints within 2.5 cm (fast steps taken in halves)', () => {
+    // Tilted 69° forward, one arm raised: the chest reaches the ground at about 5 m/s. Taken in
+    // one step each, such a landing stopped the chest while the limbs went on (40 mm here).
+    const placed = poseOnGround({ rootRotation: [1.2, 0, 0], joints: { 'L-Shoulder': [-1.5, 0, 0], 'R-Shoulder': [-0.5, 0, -0.3] } });
+    const lifted = new Map<BoneName, BodyPose>();
+    for (const [name, p] of placed)
+      lifted.set(name, { position: [p.position[0], p.position[1] + 1.5, p.position[2]], rotation: p.rotation });
+    const sw = SkeletonWorld.create(rapier, lifted);
+    let fastest = 0;
+    let worst = 0;
+    for (let s = 0; s < 120; s++) {
+      sw.step();
+      fastest = Math.max(fastest, sw.state.fastestSpeed());
+      worst = Math.max(worst, largestJointSeparation(sw.readPose()).m);
+    }
+    const halved = (sw.stepsAt.get(PHYSICS.solver.contactImpact) ?? 0) + (sw.stepsAt.get(PHYSICS.solver.balancingImpact) ?? 0);
+    sw.free();
+    expect(fastest).toBeGreaterThan(5);
+    expect(halved).toBeGreaterThan(0);
+    expect(worst).toBeLessThan(0.025);
+  });
+
   it('the joint-separation measure sees a joint pulled apart (it can fail)', () => {
     const pose = new Map(start.bodies);
     const head = pose.get('Head')!;
     pose.set('Head', { position: [head.position[0], head.position[1] + 0.03, head.position[2]], rotation: head.rotation });
-    expect(largestJointSeparation(start.bodies)).toBeLessThan(1e-6);
-    expect(largestJointSeparation(pose)).toBeCloseTo(0.03, 6);
+    expect(largestJointSeparation(start.bodies).m).toBeLessThan(1e-6);
+    const separated = largestJointSeparation(pose);
+    expect(separated.m).toBeCloseTo(0.03, 6);
+    expect(separated.joint).toBe('Neck');
   });
 
   it('the limit overshoot names the joint axis and the end it passed', () => {

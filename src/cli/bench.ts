@@ -92,9 +92,7 @@ runMain(USAGE, async () => {
     // A fresh seated start for every evaluation's worth of steps, as the evaluator restores one.
     for (let done = 0; done < count; done += perEvaluation) {
       const sw = SkeletonWorld.restore(rapier, start.snapshot);
-      sw.world.numSolverIterations = precision.iterations;
-      sw.world.numInternalPgsIterations = precision.pgsIterations;
-      for (let s = done; s < Math.min(count, done + perEvaluation); s++) sw.world.step();
+      for (let s = done; s < Math.min(count, done + perEvaluation); s++) sw.stepEngine(precision);
       bareSteps += Math.min(count, done + perEvaluation) - done;
       sw.free();
     }

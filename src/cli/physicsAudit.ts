@@ -143,7 +143,11 @@ runMain(USAGE, async () => {
   const [seated] = await probe<SeatedReport>('seated start', [noImpulseGenome(burst)], () => ({ kind: 'seated', seconds: SEATED_SECONDS }));
   close();
   const separations = evaluations.map((e) => e.maxJointSeparationM);
-  const worstLimitIndex = evaluations.reduce((w, e, i) => (e.maxLimitOvershootRad > evaluations[w]!.maxLimitOvershootRad ? i : w), 0);
+  const worstIndex = (figure: (e: InvariantsReport) => number) =>
+    evaluations.reduce((w, e, i) => (figure(e) > figure(evaluations[w]!) ? i : w), 0);
+  const worstSeparationIndex = worstIndex((e) => e.maxJointSeparationM);
+  const worstSeparation = evaluations[worstSeparationIndex]!;
+  const worstLimitIndex = worstIndex((e) => e.maxLimitOvershootRad);
   const worstLimit = evaluations[worstLimitIndex]!;
   /** Which genome evaluation i was: a random one, a seed's final skeleton or the strongest. */
   const describeEvaluation = (i: number): string => {
@@ -176,6 +180,11 @@ runMain(USAGE, async () => {
     maxEnergyGainJ: round(Math.max(0, ...evaluations.map((e) => e.maxEnergyGainJ)), 1),
     maxJointSeparationM: round(Math.max(0, ...separations), 4),
     p90JointSeparationM: round(quantile(separations, 0.9), 4),
+    maxJointSeparationAt: worstSeparation.maxJointSeparationAt && {
+      ...worstSeparation.maxJointSeparationAt,
+      genome: describeEvaluation(worstSeparationIndex),
+    },
+    jointSeparationsOver5Cm: separations.filter((m) => m > 0.05).length,
     maxLimitOvershootDeg: round((worstLimit.maxLimitOvershootRad * 180) / Math.PI, 2),
     maxLimitOvershootAt: worstLimit.maxLimitOvershootAt && {
       ...worstLimit.maxLimitOvershootAt,
@@ -202,6 +211,8 @@ runMain(USAGE, async () => {
     return;
   }
   const mm = (m: number) => `${(m * 1000).toFixed(1)} mm`;
+  const where = (at: { joint: string; phase: string; seconds: number; genome: string } | null) =>
+    at ? ` (${at.joint}, ${at.phase}, at ${at.seconds.toFixed(2)} s, ${at.genome})` : '';
   console.log(
     `\nphysics audit (${engine}): ${genomeCount} uniform random genomes (genome seed ${genomeSeed}) and the last generation of seeds ${figures.seeds ?? 'none'}`,
   );
@@ -218,7 +229,7 @@ runMain(USAGE, async () => {
     `peak mechanical power of the muscles: at most ${figures.peakMotorPowerBoundW} W (the governor's bound, Σ cap × shortening speed), at least ${figures.peakEnergyRateW} W (energy gained over ${ENERGY_RATE_WINDOW} s after the last impulse); a person's peak: ${figures.personPeakPowerW} W (Sayers et al. 1999, 40 cm jump)`,
   );
   console.log(
-    `joint separation (each evaluation's largest): largest ${mm(figures.maxJointSeparationM)}, 90th percentile ${mm(figures.p90JointSeparationM)}`,
+    `joint separation (each evaluation's largest): largest ${mm(figures.maxJointSeparationM)}${where(figures.maxJointSeparationAt)}, 90th percentile ${mm(figures.p90JointSeparationM)}; evaluations past 5 cm: ${figures.jointSeparationsOver5Cm}`,
   );
   const at = figures.maxLimitOvershootAt;
   console.log(

@@ -52,15 +52,28 @@ export function mechanicalEnergy(sw: SkeletonWorld): number {
   return energy;
 }
 
-/** Largest distance (m) between the two anchors of any joint (0 when every joint holds exactly). */
-export function largestJointSeparation(bodies: ReadonlyMap<BoneName, BodyPose>): number {
-  let worst = 0;
+/** The joint whose two anchors are furthest apart, and by how much (m). */
+export interface JointSeparation {
+  readonly m: number;
+  readonly joint: JointDef['name'];
+}
+
+/** The largest distance (m) between the two anchors of any joint (0 when every joint holds exactly). */
+export function largestJointSeparation(bodies: ReadonlyMap<BoneName, BodyPose>): JointSeparation {
+  let worst: JointSeparation = { m: 0, joint: ARTICULATED_JOINTS[0]!.name };
   for (const j of ARTICULATED_JOINTS) {
     const onParent = transformPoint(bodies.get(j.parentBody!)!, bodyOrigin(j.parentBody!), j.anchor);
     const onChild = transformPoint(bodies.get(j.child)!, bodyOrigin(j.child), j.anchor);
-    worst = Math.max(worst, distance(onParent, onChild));
+    const m = distance(onParent, onChild);
+    if (m > worst.m) worst = { m, joint: j.name };
   }
   return worst;
+}
+
+/** When and in which phase an invariant's worst value happened. */
+interface WhenInEvaluation {
+  readonly phase: MusclePhase;
+  readonly seconds: number;
 }
 
 /** A joint axis beyond its limit: by how much (rad), which joint and axis, past which end. */
@@ -118,9 +131,11 @@ export interface InvariantsReport {
   /** Largest one-step gain of mechanical energy after the last impulse (J). */
   readonly maxEnergyGainJ: number;
   readonly maxJointSeparationM: number;
+  /** Where and when the largest separation happened (null: every joint held exactly). */
+  readonly maxJointSeparationAt: (Omit<JointSeparation, 'm'> & WhenInEvaluation) | null;
   readonly maxLimitOvershootRad: number;
   /** Where and when the largest overshoot happened (null: no axis ever passed its limit). */
-  readonly maxLimitOvershootAt: (Omit<LimitOvershoot, 'rad'> & { readonly phase: MusclePhase; readonly seconds: number }) | null;
+  readonly maxLimitOvershootAt: (Omit<LimitOvershoot, 'rad'> & WhenInEvaluation) | null;
   /** Deepest point of any collision shape below the ground (m, positive = inside). */
   readonly maxPenetrationM: number;
   /** Highest centre of the two hip bones (m). */
@@ -297,6 +312,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
   const lastImpulseStep = schedule.length ? Math.round(schedule[schedule.length - 1]!.time / PHYSICS.dt) : 0;
   let maxEnergyGainJ = 0;
   let maxJointSeparationM = 0;
+  let maxJointSeparationAt: InvariantsReport['maxJointSeparationAt'] = null;
   let maxLimitOvershootRad = 0;
   let maxLimitOvershootAt: InvariantsReport['maxLimitOvershootAt'] = null;
   let maxPenetrationM = 0;
@@ -321,7 +337,11 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
       if (step > lastImpulseStep + windowSteps) {
         peakEnergyRateW = Math.max(peakEnergyRateW, (energy - energies[energies.length - 1 - windowSteps]!) / ENERGY_RATE_WINDOW);
       }
-      maxJointSeparationM = Math.max(maxJointSeparationM, largestJointSeparation(bodies));
+      const separation = largestJointSeparation(bodies);
+      if (separation.m > maxJointSeparationM) {
+        maxJointSeparationM = separation.m;
+        maxJointSeparationAt = { joint: separation.joint, phase: sw.muscles.phase, seconds: step * PHYSICS.dt };
+      }
       const overshoot = largestLimitOvershoot(bodies);
       if (overshoot.rad > maxLimitOvershootRad) {
         maxLimitOvershootRad = overshoot.rad;
@@ -344,6 +364,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
     status: result.status,
     maxEnergyGainJ,
     maxJointSeparationM,
+    maxJointSeparationAt,
     maxLimitOvershootRad,
     maxLimitOvershootAt,
     maxPenetrationM,

@@ -28,14 +28,21 @@ export const PHYSICS = {
    * up to 1.4 mm, 2 × 384 up to 0.4 mm, at about 1.6 times the cost of a 24 × 16 step). Only
    * while every body is slower than standingSpeed (m/s): a stander that topples at 4.5 m/s on 2
    * substeps pulled its joints 49 mm apart when it hit the ground (24 × 16: 39 mm at most).
+   * A body with any part faster than impactSpeed (m/s), while the reflex drives or on the ground otherwise, is stepped as two half
+   * steps (halfSteps), each with its own collision detection and half the substeps: a trunk that
+   * hit the ground at 4-5 m/s stopped while the limbs joined to it went on for one step (joints
+   * 74 mm apart, the same at 64 × 32 in one step; 0 in two half steps).
    */
   solver: {
     airborneClearance: 0.05,
-    airborne: { iterations: 8, pgsIterations: 2 },
-    contact: { iterations: 16, pgsIterations: 16 },
-    balancing: { iterations: 24, pgsIterations: 16 },
-    standing: { iterations: 2, pgsIterations: 384 },
+    airborne: { iterations: 8, pgsIterations: 2, halfSteps: 1 },
+    contact: { iterations: 16, pgsIterations: 16, halfSteps: 1 },
+    balancing: { iterations: 24, pgsIterations: 16, halfSteps: 1 },
+    standing: { iterations: 2, pgsIterations: 384, halfSteps: 1 },
     standingSpeed: 0.3,
+    impactSpeed: 2,
+    contactImpact: { iterations: 8, pgsIterations: 16, halfSteps: 2 },
+    balancingImpact: { iterations: 12, pgsIterations: 16, halfSteps: 2 },
   },
   /**
    * Rapier's normalised contact prediction distance (its default is 0.02): contacts are created

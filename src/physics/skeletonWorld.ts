@@ -44,8 +44,12 @@ export type { MusclePhase };
 
 /** The solver settings of a step (docs/model.md, "Solver"). */
 export interface SolverPrecision {
+  /** Substeps of each engine step (Rapier's numSolverIterations). */
   readonly iterations: number;
+  /** Iterations of each substep (Rapier's numInternalPgsIterations). */
   readonly pgsIterations: number;
+  /** Engine steps the fixed step is taken in (1, or 2 half steps each with its own collision detection). */
+  readonly halfSteps: number;
 }
 
 export class SkeletonWorld {
@@ -204,32 +208,48 @@ export class SkeletonWorld {
   /** Advances one fixed step: the muscle model, the solver's precision, the engine, the new state. */
   step(): void {
     this.muscles.update();
-    this.setPrecision(this.solverPrecision());
-    this.world.step();
-    this.state.read();
-    this.stepCount++;
+    this.advance(this.solverPrecision());
   }
 
   /** Advances one fixed step with the motors as they are (no muscle update), at the balancing precision. */
   stepFrozen(): void {
-    this.setPrecision(PHYSICS.solver.balancing);
-    this.world.step();
+    this.advance(PHYSICS.solver.balancing);
+  }
+
+  private advance(precision: SolverPrecision): void {
+    this.stepEngine(precision);
     this.state.read();
     this.stepCount++;
+  }
+
+  /** The engine alone, one fixed step at `precision` (the benchmark's bare loop calls it without the rest). */
+  stepEngine(precision: SolverPrecision): void {
+    this.setPrecision(precision);
+    if (precision.halfSteps === 1) {
+      this.world.step();
+      return;
+    }
+    this.world.timestep = PHYSICS.dt / precision.halfSteps;
+    for (let h = 0; h < precision.halfSteps; h++) this.world.step();
+    this.world.timestep = PHYSICS.dt;
   }
 
   /**
    * In flight the joints need few iterations; on the ground the contacts need more; crouching
    * and rising need many substeps; standing still needs many iterations in few substeps, or the
-   * feet creep (docs/model.md, "Solver").
+   * feet creep; a fast body on the ground needs two collision detections per step, or a part that
+   * hits the ground stops while the parts joined to it go on (docs/model.md, "Solver").
    */
   private solverPrecision(): SolverPrecision {
     const solver = PHYSICS.solver;
     // Few substeps hold a quiet stance; a body that stumbles or falls from it needs many.
-    if (this.muscles.phase === 'stand' && this.state.fastestSpeed() < solver.standingSpeed) return solver.standing;
+    const speed = this.state.fastestSpeed();
+    if (this.muscles.phase === 'stand' && speed < solver.standingSpeed) return solver.standing;
+    const impact = speed > solver.impactSpeed;
     // The reflex's tone drives every joint hard: even a body that hops keeps the full precision.
-    if (this.muscles.reflexStarted) return solver.balancing;
-    return this.state.lowestPoint() > solver.airborneClearance ? solver.airborne : solver.contact;
+    if (this.muscles.reflexStarted) return impact ? solver.balancingImpact : solver.balancing;
+    if (this.state.lowestPoint() > solver.airborneClearance) return solver.airborne;
+    return impact ? solver.contactImpact : solver.contact;
   }
 
   private setPrecision(p: SolverPrecision): void {
