@@ -8,13 +8,15 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
 import type { StartState } from '../src/physics/evaluate';
-import { RestWindow } from '../src/physics/evaluate';
+import { RestWindow, evaluateGenome } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
 import { firstRandomStander } from './standers';
 import type { HoldReport, InvariantsReport, PushDirection, PushReport, SeatedReport } from '../src/physics/audit';
 import { PUSH_DIRECTIONS, largestJointSeparation, largestLimitOvershoot, runProbe } from '../src/physics/audit';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
+import type { WorldSnapshot } from '../src/physics/skeletonWorld';
+import type { MuscleSnapshot } from '../src/physics/muscles';
 import {
   ARTICULATED_JOINTS,
   BODY_BONES,
@@ -223,6 +225,43 @@ describe('muscles', () => {
     }
     expect(sw.state.lowestPoint()).toBeCloseTo(lowestPoint(pose), 12);
     sw.free();
+  });
+});
+
+describe('a get-up saved part way', () => {
+  it('resumes as the run went on, and paused there keeps its phase while the reflex balances', () => {
+    let saved: { world: WorldSnapshot; muscles: MuscleSnapshot; step: number } | null = null;
+    const later = new Map<number, Float64Array>();
+    evaluateGenome(rapier, start, stander, {
+      ...options,
+      observer: (step, sw) => {
+        if (saved === null && sw.musclePhase === 'rise') saved = { world: sw.snapshot(), muscles: sw.muscles.save(), step };
+        if (saved !== null && step === saved.step + 60) later.set(60, Float64Array.from(sw.state.pose));
+      },
+    });
+    expect(saved).not.toBeNull();
+    const point = saved!;
+    const resumed = SkeletonWorld.restoreFrozen(rapier, point.world);
+    resumed.muscles.resume(point.muscles, false);
+    const paused = SkeletonWorld.restorePaused(rapier, point.world, point.muscles);
+    for (let s = 0; s < 60; s++) {
+      resumed.step();
+      paused.step();
+    }
+    // The same motion, to the last bits of the engine's floats (the first of them differs 7 steps on: measured).
+    const original = later.get(60)!;
+    const apart = Math.max(...Array.from(original, (v, k) => Math.abs(v - resumed.state.pose[k]!)));
+    expect(apart).toBeLessThan(1e-5);
+    // Three seconds on, the rise (at most 3 s long) has ended unless it is paused.
+    for (let s = 60; s < 180; s++) {
+      resumed.step();
+      paused.step();
+    }
+    expect(resumed.musclePhase).toBe('stand');
+    expect(paused.musclePhase).toBe('rise');
+    expect(paused.hipCenterHeight()).toBeGreaterThan(PHYSICS.fallenHipHeight);
+    resumed.free();
+    paused.free();
   });
 });
 

@@ -213,6 +213,7 @@ describe('motion diversity', () => {
     risePostures: [final, final],
     stabilityPoints: 4,
     stablePoints: seed,
+    pausedStablePoints: seed + 1,
     peakMotorPowerBoundW: 1000 * seed,
   });
 
@@ -226,6 +227,7 @@ describe('motion diversity', () => {
     expect(d.riseSecondsSpan).toBeCloseTo(1.3, 12);
     expect(d.airborneMedianSeconds).toBeCloseTo(0.2, 12);
     expect(d.staticStabilityShare).toBeCloseTo(6 / 12, 12);
+    expect(d.pausedStabilityShare).toBeCloseTo(9 / 12, 12);
     expect(d.peakMotorPowerBoundW).toBe(3000);
   });
 
@@ -235,5 +237,6 @@ describe('motion diversity', () => {
     expect(d.finalPoseMedianM).toBeNull();
     expect(d.riseSecondsSpan).toBeNull();
     expect(d.staticStabilityShare).toBeNull();
+    expect(d.pausedStabilityShare).toBeNull();
   });
 });

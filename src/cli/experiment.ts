@@ -244,11 +244,11 @@ const inSeconds = (v: number | null) => (v === null ? '-' : `${v.toFixed(2)} s`)
  * Motion diversity and naturalness over each strategy's best standers (one per seed whose last
  * generation has one): how far apart their final postures and rises are, how long their rises
  * take, how long they are in the air and what impulse they receive, and how much of their get-up
- * is statically stable (docs/model.md, "Motion genes").
+ * is statically stable, frozen and paused (docs/model.md, "Motion genes").
  */
 function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly motion: MotionDiversity }[]): string {
   const header =
-    'strategy | standers | final pose: median [max] | rise: median | rise takes: min-max (span) | airborne: median | impulse: median | statically stable | motor power bound: max';
+    'strategy | standers | final pose: median [max] | rise: median | rise takes: min-max (span) | airborne: median | impulse: median | statically stable: frozen, paused | motor power bound: max';
   const lines = rows.map(({ arm, motion: m }) =>
     [
       arm.label,
@@ -258,7 +258,7 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
       m.riseSecondsSpan === null ? '-' : `${inSeconds(m.riseSecondsMin)}-${inSeconds(m.riseSecondsMax)} (${inSeconds(m.riseSecondsSpan)})`,
       inSeconds(m.airborneMedianSeconds),
       m.impulseMedianNs === null ? '-' : `${m.impulseMedianNs.toFixed(0)} N s`,
-      m.staticStabilityShare === null ? '-' : percent(m.staticStabilityShare),
+      m.staticStabilityShare === null ? '-' : `${percent(m.staticStabilityShare)}, ${percent(m.pausedStabilityShare!)}`,
       m.peakMotorPowerBoundW === null ? '-' : `${(m.peakMotorPowerBoundW / 1000).toFixed(2)} kW`,
     ].join(' | '),
   );
@@ -266,7 +266,8 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
     'Motion diversity over the best stander of each seed: pairwise RMS distance of the trunk, head and leg joints relative to the pelvis ' +
     '(heading frame, arms left out) at the end, and over 1.5 s of the rise from where the hip centre first passes 0.5 m; ' +
     'airborne: time with no part touching the ground; statically stable: share of the points every 0.25 s of the get-up at which ' +
-    'frozen muscle targets hold the body still for 3 s.';
+    'frozen muscle targets hold the body still for 3 s (frozen), and at which the motion paused there, its key poses held and the ' +
+    'balance reflex on, does (paused).';
   return [header, ...lines, note].join('\n');
 }
 

@@ -8,9 +8,10 @@
  */
 import type { Rapier } from './rapier';
 import type { EvaluationResult, StartState } from './evaluate';
-import { evaluateGenome } from './evaluate';
+import { RestWindow, evaluateGenome } from './evaluate';
 import { SkeletonWorld } from './skeletonWorld';
-import type { MusclePhase } from './skeletonWorld';
+import type { MusclePhase, WorldSnapshot } from './skeletonWorld';
+import type { MuscleSnapshot } from './muscles';
 import type { BodyPose, BoneName, BurstSettings, Genome, JointDef } from '../core/body';
 import {
   ARTICULATED_JOINTS,
@@ -178,6 +179,16 @@ export const STABILITY_SAMPLE_SECONDS = 0.25;
 export const STABILITY_LIFT = 0.05;
 export const STABILITY_HOLD_SECONDS = 3;
 export const STABILITY_DRIFT = 0.05;
+/**
+ * The paused motion (after Tao et al.'s get-ups that "can be paused part way"): at the same points
+ * the key-pose blends stop and the balance reflex goes on. A body paused while it moves coasts
+ * before it stops (0.5-1.7 m/s mid-rise, measured), so the point counts if within
+ * STABILITY_HOLD_SECONDS the body comes to rest (over the last PAUSE_REST_SECONDS no body moves
+ * more than the rest rule's restLinear) with its hip centre within PAUSE_HIP_DROP m of where it
+ * was paused: held where the pause caught it, not collapsed to the floor.
+ */
+export const PAUSE_REST_SECONDS = 1;
+export const PAUSE_HIP_DROP = 0.1;
 
 /** What a genome's motion was like, for the experiment's motion diversity and naturalness figures. */
 export interface MotionReport {
@@ -196,6 +207,8 @@ export interface MotionReport {
   /** Points checked for static stability and how many of them held still. */
   readonly stabilityPoints: number;
   readonly stablePoints: number;
+  /** How many of the same points held still with the motion paused and the balance reflex on. */
+  readonly pausedStablePoints: number;
   readonly peakMotorPowerBoundW: number;
 }
 
@@ -391,7 +404,7 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
   let peakMotorPowerBoundW = 0;
   const hips: number[] = [];
   const risePostures: number[][] = [];
-  const frozen: ReturnType<SkeletonWorld['snapshot']>[] = [];
+  const frozen: { readonly world: WorldSnapshot; readonly muscles: MuscleSnapshot }[] = [];
   const result = evaluateGenome(rapier, start, genome, {
     ...options,
     observer: (step, sw) => {
@@ -404,7 +417,9 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
       }
       if (liftedAt === null && hip > seatedHip + STABILITY_LIFT) liftedAt = step;
       if (stoodAt === null && sw.musclePhase === 'stand') stoodAt = step;
-      if (liftedAt !== null && stoodAt === null && (step - liftedAt) % sampleSteps === 0) frozen.push(sw.snapshot());
+      if (liftedAt !== null && stoodAt === null && (step - liftedAt) % sampleSteps === 0) {
+        frozen.push({ world: sw.snapshot(), muscles: sw.muscles.save() });
+      }
     },
     atEnd: (sw) => {
       peakMotorPowerBoundW = sw.muscles.peakPowerBoundW;
@@ -416,7 +431,8 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
     const end = hips.findIndex((h, i) => i + 1 >= alignedAt! && Math.abs(h - final) < RISE_END_TOLERANCE);
     if (end >= 0) riseSeconds = (end + 1 - alignedAt) * dt;
   }
-  const stablePoints = frozen.filter((snapshot) => holdsStill(rapier, snapshot)).length;
+  const stablePoints = frozen.filter((point) => holdsStill(SkeletonWorld.restoreFrozen(rapier, point.world))).length;
+  const pausedStablePoints = frozen.filter((point) => holdsPaused(SkeletonWorld.restorePaused(rapier, point.world, point.muscles))).length;
   const report: MotionReport = {
     kind: 'motion',
     fitness: result.fitness,
@@ -427,14 +443,14 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
     risePostures: risePostures.length > riseSamples ? risePostures : [],
     stabilityPoints: frozen.length,
     stablePoints,
+    pausedStablePoints,
     peakMotorPowerBoundW,
   };
   return { result, report };
 }
 
-/** Whether a body frozen in the snapshot's muscle targets holds still for STABILITY_HOLD_SECONDS. */
-function holdsStill(rapier: Rapier, snapshot: ReturnType<SkeletonWorld['snapshot']>): boolean {
-  const sw = SkeletonWorld.restoreFrozen(rapier, snapshot);
+/** Whether a restored body, its muscle targets frozen, holds still for STABILITY_HOLD_SECONDS. Frees the world. */
+function holdsStill(sw: SkeletonWorld): boolean {
   try {
     const before = sw.readPose();
     const steps = Math.round(STABILITY_HOLD_SECONDS / PHYSICS.dt);
@@ -444,6 +460,25 @@ function holdsStill(rapier: Rapier, snapshot: ReturnType<SkeletonWorld['snapshot
     }
     const after = sw.readPose();
     return BODY_BONES.every((name) => distance(before.get(name)!.position, after.get(name)!.position) <= STABILITY_DRIFT);
+  } finally {
+    sw.free();
+  }
+}
+
+/** Whether a body whose motion is paused (the reflex on) comes to rest where the pause caught it (PAUSE_REST_SECONDS). Frees the world. */
+function holdsPaused(sw: SkeletonWorld): boolean {
+  try {
+    const pausedHip = sw.hipCenterHeight();
+    const steps = Math.round(STABILITY_HOLD_SECONDS / PHYSICS.dt);
+    const restFrom = steps - Math.round(PAUSE_REST_SECONDS / PHYSICS.dt);
+    let rest: RestWindow | null = null;
+    for (let i = 0; i < steps; i++) {
+      sw.step();
+      if (sw.hipCenterHeight() < PHYSICS.fallenHipHeight) return false;
+      if (i + 1 === restFrom) rest = new RestWindow(sw.state.pose);
+      else if (rest !== null && !rest.holds(sw.state.pose)) return false;
+    }
+    return pausedHip - sw.hipCenterHeight() <= PAUSE_HIP_DROP;
   } finally {
     sw.free();
   }

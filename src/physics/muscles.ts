@@ -94,7 +94,27 @@ const SOLES = [soleCorners('L').map((c) => localPoint('L-Foot', c)), soleCorners
 /** Middle of each sole in its foot body's frame: what balance keeps the centre of mass over. */
 const SOLE_MIDDLES = SOLES.map((corners) => corners.reduce<Vec3>((m, c) => [m[0] + c[0] / 4, m[1] + c[1] / 4, m[2] + c[2] / 4], [0, 0, 0]));
 
+/** A muscle model's motion state at one step, to continue it in a restored world (see MuscleModel.resume). */
+export interface MuscleSnapshot {
+  readonly mode: MusclePhase;
+  readonly phaseStartStep: number;
+  readonly step: number;
+  readonly riseProgress: number;
+  readonly timing: MotionTiming | null;
+  /** The gather, crouch and stance targets, the blend's start and the holds' anchors, axis by axis. */
+  readonly targets: Float64Array;
+  /** The joint angles the last update read (the next one's previous angles, for the joints' rates). */
+  readonly angles: Float64Array;
+  /** The motor settings last sent to the engine (what a snapshot of this step's world holds). */
+  readonly configured: Float64Array;
+}
+
 export class MuscleModel {
+  /**
+   * Paused: the phases and the key-pose blends stay where they are, while the balance reflex and
+   * the holds go on acting (the paused-motion check, docs/model.md, "Motion genes").
+   */
+  private paused = false;
   private mode: MusclePhase = 'brace';
   private phaseStartStep = 0;
   private step = 0;
@@ -229,6 +249,51 @@ export class MuscleModel {
     this.drive();
   }
 
+  /** This model's motion state now (the restored world of a snapshot taken at this step can resume it). */
+  save(): MuscleSnapshot {
+    const n = this.anchor.length;
+    const targets = new Float64Array(n * 5);
+    this.motionTargets().forEach((a, k) => {
+      targets.set(a, k * n);
+    });
+    const { mode, phaseStartStep, step, riseProgress, timing } = this;
+    return {
+      mode,
+      phaseStartStep,
+      step,
+      riseProgress,
+      timing,
+      targets,
+      angles: Float64Array.from(this.angles),
+      configured: Float64Array.from(this.configured),
+    };
+  }
+
+  /**
+   * Continues the motion saved in `saved` (in the world restored from a snapshot of the same step),
+   * paused there if `paused`: no phase ends and no blend moves on, the reflex keeps balancing.
+   */
+  resume(saved: MuscleSnapshot, paused: boolean): void {
+    this.mode = saved.mode;
+    this.phaseStartStep = saved.phaseStartStep;
+    this.step = saved.step;
+    this.riseProgress = saved.riseProgress;
+    this.timing = saved.timing;
+    const n = this.anchor.length;
+    this.motionTargets().forEach((a, k) => {
+      a.set(saved.targets.subarray(k * n, (k + 1) * n));
+    });
+    this.angles.set(saved.angles);
+    // The restored engine's motors are the snapshot's, i.e. what was last sent: the cache carries over.
+    this.configured.set(saved.configured);
+    this.paused = paused;
+  }
+
+  /** The per-axis arrays a MuscleSnapshot's `targets` holds, in its order. */
+  private motionTargets(): Float64Array[] {
+    return [this.gather, this.crouch, this.stance, this.blendFrom, this.anchor];
+  }
+
   /** Height (m) of the centre of the two hip bones. */
   hipHeight(): number {
     return this.state.heightOf(PELVIS, HIP_CENTRE[0], HIP_CENTRE[1], HIP_CENTRE[2]);
@@ -242,6 +307,11 @@ export class MuscleModel {
     const hip = this.hipHeight();
     const timing = this.timing;
     const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
+    if (this.paused) {
+      if (this.mode === 'brace' || this.mode === 'fallen') this.hold();
+      else this.drive();
+      return;
+    }
     switch (this.mode) {
       case 'brace':
       case 'gather':

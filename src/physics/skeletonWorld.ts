@@ -10,7 +10,7 @@ import { PHYSICS } from './model';
 import type { BodyPose, BoneDef, BoneName, MotionPlan, PoseSpec, Vec3 } from '../core/body';
 import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, sub } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
-import type { MusclePhase } from './muscles';
+import type { MusclePhase, MuscleSnapshot } from './muscles';
 import { MuscleModel } from './muscles';
 
 type World = RAPIER_NS.World;
@@ -161,6 +161,17 @@ export class SkeletonWorld {
    */
   static restoreFrozen(rapier: Rapier, snapshot: WorldSnapshot): SkeletonWorld {
     return SkeletonWorld.restoreWorld(rapier, snapshot, false);
+  }
+
+  /**
+   * A world identical to the one the snapshot was taken of, its muscles continuing the motion
+   * saved at the same step, paused: stepped with step, the key-pose blends stay where they were
+   * and the balance reflex goes on (the paused-motion check, docs/model.md, "Motion genes").
+   */
+  static restorePaused(rapier: Rapier, snapshot: WorldSnapshot, muscles: MuscleSnapshot): SkeletonWorld {
+    const sw = SkeletonWorld.restoreWorld(rapier, snapshot, false);
+    sw.muscles.resume(muscles, true);
+    return sw;
   }
 
   private static restoreWorld(rapier: Rapier, snapshot: WorldSnapshot, configureMuscles: boolean): SkeletonWorld {

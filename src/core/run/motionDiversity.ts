@@ -17,6 +17,8 @@ export interface StanderMotion {
   readonly risePostures: readonly Posture[];
   readonly stabilityPoints: number;
   readonly stablePoints: number;
+  /** Of the same points, how many held still with the motion paused and the balance reflex on. */
+  readonly pausedStablePoints: number;
   readonly peakMotorPowerBoundW: number;
 }
 
@@ -37,6 +39,8 @@ export interface MotionDiversity {
   readonly impulseMedianNs: number | null;
   /** Share of the get-up points, over all standers, at which frozen muscle targets hold the body still. */
   readonly staticStabilityShare: number | null;
+  /** The share of the same points at which the paused motion (key poses held, reflex on) holds the body still. */
+  readonly pausedStabilityShare: number | null;
   /** Highest motor power bound over the standers' evaluations (W). */
   readonly peakMotorPowerBoundW: number | null;
 }
@@ -56,6 +60,7 @@ export function motionDiversity(standers: readonly StanderMotion[]): MotionDiver
   const durations = standers.flatMap((s) => (s.riseSeconds === null ? [] : [s.riseSeconds]));
   const points = standers.reduce((sum, s) => sum + s.stabilityPoints, 0);
   const stable = standers.reduce((sum, s) => sum + s.stablePoints, 0);
+  const pausedStable = standers.reduce((sum, s) => sum + s.pausedStablePoints, 0);
   return {
     standers: standers.length,
     finalPoseMedianM: medianOrNull(finals),
@@ -67,6 +72,7 @@ export function motionDiversity(standers: readonly StanderMotion[]): MotionDiver
     airborneMedianSeconds: medianOrNull(standers.map((s) => s.airborneSeconds)),
     impulseMedianNs: medianOrNull(standers.map((s) => s.totalImpulseNs)),
     staticStabilityShare: points ? stable / points : null,
+    pausedStabilityShare: points ? pausedStable / points : null,
     peakMotorPowerBoundW: standers.length ? Math.max(...standers.map((s) => s.peakMotorPowerBoundW)) : null,
   };
 }
