@@ -232,10 +232,14 @@ describe('a get-up saved part way', () => {
   it('resumes as the run went on, and paused there keeps its phase while the reflex balances', () => {
     let saved: { world: WorldSnapshot; muscles: MuscleSnapshot; step: number } | null = null;
     const later = new Map<number, Float64Array>();
+    let pausedHip = 0;
     evaluateGenome(rapier, start, stander, {
       ...options,
       observer: (step, sw) => {
-        if (saved === null && sw.musclePhase === 'rise') saved = { world: sw.snapshot(), muscles: sw.muscles.save(), step };
+        if (saved === null && sw.musclePhase === 'rise') {
+          saved = { world: sw.snapshot(), muscles: sw.muscles.save(), step };
+          pausedHip = sw.hipCenterHeight();
+        }
         if (saved !== null && step === saved.step + 60) later.set(60, Float64Array.from(sw.state.pose));
       },
     });
@@ -248,7 +252,9 @@ describe('a get-up saved part way', () => {
       resumed.step();
       paused.step();
     }
-    // The same motion, to the last bits of the engine's floats (the first of them differs 7 steps on: measured).
+    // The same motion, but not bit for bit: a restored world's floats part from the running one's in
+    // their last bit 7 steps on (measured; the muscle model's state is all carried over), so the
+    // bound is far below anything the eye or the rest rule (1 cm) sees.
     const original = later.get(60)!;
     const apart = Math.max(...Array.from(original, (v, k) => Math.abs(v - resumed.state.pose[k]!)));
     expect(apart).toBeLessThan(1e-5);
@@ -259,7 +265,9 @@ describe('a get-up saved part way', () => {
     }
     expect(resumed.musclePhase).toBe('stand');
     expect(paused.musclePhase).toBe('rise');
-    expect(paused.hipCenterHeight()).toBeGreaterThan(PHYSICS.fallenHipHeight);
+    // Paused at the rise's start, the reflex holds the crouch: at rest, its hips where they were.
+    expect(paused.state.fastestSpeed()).toBeLessThan(0.01);
+    expect(Math.abs(paused.hipCenterHeight() - pausedHip)).toBeLessThan(0.1);
     resumed.free();
     paused.free();
   });

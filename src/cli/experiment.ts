@@ -266,8 +266,8 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
     'Motion diversity over the best stander of each seed: pairwise RMS distance of the trunk, head and leg joints relative to the pelvis ' +
     '(heading frame, arms left out) at the end, and over 1.5 s of the rise from where the hip centre first passes 0.5 m; ' +
     'airborne: time with no part touching the ground; statically stable: share of the points every 0.25 s of the get-up at which ' +
-    'frozen muscle targets hold the body still for 3 s (frozen), and at which the motion paused there, its key poses held and the ' +
-    'balance reflex on, does (paused).';
+    'frozen muscle targets hold the body still for 3 s (frozen), and at which the motion paused there (its key poses held, from the ' +
+    'crouch on the balance reflex balancing) comes to rest within 3 s, its hips less than 10 cm lower (paused).';
   return [header, ...lines, note].join('\n');
 }
 

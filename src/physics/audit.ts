@@ -181,11 +181,12 @@ export const STABILITY_HOLD_SECONDS = 3;
 export const STABILITY_DRIFT = 0.05;
 /**
  * The paused motion (after Tao et al.'s get-ups that "can be paused part way"): at the same points
- * the key-pose blends stop and the balance reflex goes on. A body paused while it moves coasts
- * before it stops (0.5-1.7 m/s mid-rise, measured), so the point counts if within
- * STABILITY_HOLD_SECONDS the body comes to rest (over the last PAUSE_REST_SECONDS no body moves
- * more than the rest rule's restLinear) with its hip centre within PAUSE_HIP_DROP m of where it
- * was paused: held where the pause caught it, not collapsed to the floor.
+ * the phase and its key-pose blends stop, and the muscles go on as in that phase (from the crouch
+ * on, the balance reflex balancing). A body paused while it moves coasts before it stops (0.5-1.7
+ * m/s mid-rise, measured), so the point counts if within STABILITY_HOLD_SECONDS the body comes to
+ * rest (over the last PAUSE_REST_SECONDS no body moves or turns more than the rest rule's
+ * restLinear and restAngular), its hip centre never below the fallen height and at the end at
+ * most PAUSE_HIP_DROP m lower than where it was paused: not collapsed towards the floor.
  */
 export const PAUSE_REST_SECONDS = 1;
 export const PAUSE_HIP_DROP = 0.1;
@@ -207,7 +208,7 @@ export interface MotionReport {
   /** Points checked for static stability and how many of them held still. */
   readonly stabilityPoints: number;
   readonly stablePoints: number;
-  /** How many of the same points held still with the motion paused and the balance reflex on. */
+  /** How many of the same points came to rest with the motion paused there (from the crouch on, the reflex balancing). */
   readonly pausedStablePoints: number;
   readonly peakMotorPowerBoundW: number;
 }
@@ -465,7 +466,7 @@ function holdsStill(sw: SkeletonWorld): boolean {
   }
 }
 
-/** Whether a body whose motion is paused (the reflex on) comes to rest where the pause caught it (PAUSE_REST_SECONDS). Frees the world. */
+/** Whether a body whose motion is paused comes to rest where the pause caught it (see PAUSE_REST_SECONDS). Frees the world. */
 function holdsPaused(sw: SkeletonWorld): boolean {
   try {
     const pausedHip = sw.hipCenterHeight();

@@ -31,7 +31,7 @@ export const PHYSICS = {
    * A body with any part faster than impactSpeed (m/s), while the reflex drives or on the ground otherwise, is stepped as two half
    * steps (halfSteps), each with its own collision detection and half the substeps: a trunk that
    * hit the ground at 4-5 m/s stopped while the limbs joined to it went on for one step (joints
-   * 74 mm apart, the same at 64 × 32 in one step; 0 in two half steps).
+   * 74 mm apart, 75 mm at 64 × 32 in one step; 0 in two half steps).
    */
   solver: {
     airborneClearance: 0.05,

@@ -111,8 +111,9 @@ export interface MuscleSnapshot {
 
 export class MuscleModel {
   /**
-   * Paused: the phases and the key-pose blends stay where they are, while the balance reflex and
-   * the holds go on acting (the paused-motion check, docs/model.md, "Motion genes").
+   * Paused: the phases and the key-pose blends stay where they are, while the muscles go on as in
+   * that phase: the balance reflex from the crouch on, the holds in the brace (the paused-motion
+   * check, docs/model.md, "Motion genes").
    */
   private paused = false;
   private mode: MusclePhase = 'brace';

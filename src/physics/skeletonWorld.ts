@@ -166,7 +166,7 @@ export class SkeletonWorld {
   /**
    * A world identical to the one the snapshot was taken of, its muscles continuing the motion
    * saved at the same step, paused: stepped with step, the key-pose blends stay where they were
-   * and the balance reflex goes on (the paused-motion check, docs/model.md, "Motion genes").
+   * and the muscles go on as in that phase, the balance reflex from the crouch on (the paused-motion check, docs/model.md, "Motion genes").
    */
   static restorePaused(rapier: Rapier, snapshot: WorldSnapshot, muscles: MuscleSnapshot): SkeletonWorld {
     const sw = SkeletonWorld.restoreWorld(rapier, snapshot, false);
@@ -241,8 +241,11 @@ export class SkeletonWorld {
       return;
     }
     this.world.timestep = PHYSICS.dt / precision.halfSteps;
-    for (let h = 0; h < precision.halfSteps; h++) this.world.step();
-    this.world.timestep = PHYSICS.dt;
+    try {
+      for (let h = 0; h < precision.halfSteps; h++) this.world.step();
+    } finally {
+      this.world.timestep = PHYSICS.dt;
+    }
   }
 
   /**

@@ -17,7 +17,7 @@ export interface StanderMotion {
   readonly risePostures: readonly Posture[];
   readonly stabilityPoints: number;
   readonly stablePoints: number;
-  /** Of the same points, how many held still with the motion paused and the balance reflex on. */
+  /** Of the same points, how many came to rest with the motion paused there (from the crouch on, the reflex balancing). */
   readonly pausedStablePoints: number;
   readonly peakMotorPowerBoundW: number;
 }
@@ -39,7 +39,7 @@ export interface MotionDiversity {
   readonly impulseMedianNs: number | null;
   /** Share of the get-up points, over all standers, at which frozen muscle targets hold the body still. */
   readonly staticStabilityShare: number | null;
-  /** The share of the same points at which the paused motion (key poses held, reflex on) holds the body still. */
+  /** The share of the same points at which the paused motion (key poses held, the reflex from the crouch on) comes to rest. */
   readonly pausedStabilityShare: number | null;
   /** Highest motor power bound over the standers' evaluations (W). */
   readonly peakMotorPowerBoundW: number | null;
