@@ -272,7 +272,8 @@ export class MuscleModel {
 
   /**
    * Continues the motion saved in `saved` (in the world restored from a snapshot of the same step),
-   * paused there if `paused`: no phase ends and no blend moves on, the reflex keeps balancing.
+   * paused there if `paused`: no phase ends and no blend moves on, the muscles go on as in that
+   * phase (from the crouch on, the balance reflex balancing).
    */
   resume(saved: MuscleSnapshot, paused: boolean): void {
     this.mode = saved.mode;
@@ -305,14 +306,18 @@ export class MuscleModel {
     this.previousAngles.set(this.angles);
     this.readAngles();
     this.state.centreOfMass(this.com);
+    // Paused, the phase and its blends stay where they are; the muscles go on as in that phase.
+    if (!this.paused) this.advancePhase();
+    if (this.mode === 'brace' || this.mode === 'fallen') this.hold();
+    else this.drive();
+    if (!this.paused) this.step++;
+  }
+
+  /** The phase's triggers and the rise's progress, from the state read for this step. */
+  private advancePhase(): void {
     const hip = this.hipHeight();
     const timing = this.timing;
     const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
-    if (this.paused) {
-      if (this.mode === 'brace' || this.mode === 'fallen') this.hold();
-      else this.drive();
-      return;
-    }
     switch (this.mode) {
       case 'brace':
       case 'gather':
@@ -342,9 +347,6 @@ export class MuscleModel {
       case 'fallen':
         break;
     }
-    if (this.mode === 'brace' || this.mode === 'fallen') this.hold();
-    else this.drive();
-    this.step++;
   }
 
   private enter(phase: MusclePhase): void {
