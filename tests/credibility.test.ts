@@ -22,11 +22,16 @@ import {
   BODY_BONES,
   BURST_CEILING,
   DEFAULT_BURST,
+  MOTION_GENES,
   POSE_FLOATS,
   SQUAT_POSE,
+  STANCE_COM_REACH,
   STANDING_POSE,
   decodeMotion,
   fitnessPoints,
+  impulseGeneCount,
+  motionPlan,
+  stanceComAhead,
   referenceMotionGenes,
   jointAxisAngles,
   lowestPoint,
@@ -83,6 +88,22 @@ describe('standing lasts', () => {
       expect((report as PushReport).fitness).toBeGreaterThan(1);
     },
   );
+
+  it('a stance whose genes put the weight over the toes stands on feet moved under it and survives a 20 N s push from behind', () => {
+    // The first random stander of seed 2 stands with its centre of mass behind the soles' middle;
+    // its stance genes are set to both feet 15 cm behind the hips and the trunk 20° forward.
+    const leaning = [...firstRandomStander(rapier, start, 2)];
+    const at = (name: string) => impulseGeneCount(DEFAULT_BURST) + MOTION_GENES.findIndex((g) => g.name === name);
+    leaning[at('stance.L-foot')] = -0.15;
+    leaning[at('stance.R-foot')] = -0.15;
+    leaning[at('stance.lean')] = 0.35;
+    const plan = motionPlan(leaning, DEFAULT_BURST);
+    expect(plan.stanceFootShift).toBeGreaterThan(0.05);
+    expect(stanceComAhead(plan.poses.stance)).toBeCloseTo(STANCE_COM_REACH, 4);
+    const { report } = runProbe(rapier, start, leaning, options, { kind: 'push', impulse: 20, direction: 'forward', settle: 3, after: 10 });
+    expect((report as PushReport).fitnessBefore).toBe(0);
+    expect((report as PushReport).fitness).toBe(0);
+  });
 });
 
 describe('the seated start rests', () => {
@@ -253,11 +274,13 @@ describe('a get-up saved part way', () => {
       paused.step();
     }
     // The same motion, but not bit for bit: a restored world's floats part from the running one's in
-    // their last bit 7 steps on (measured; the muscle model's state is all carried over), so the
-    // bound is far below anything the eye or the rest rule (1 cm) sees.
+    // their last bit 7 steps on (measured; the muscle model's state is all carried over), and a
+    // rise amplifies that: 1 s on, 0.01 mm for one stander, 0.11 mm for another (measured). The
+    // bound is far below anything the eye or the rest rule (1 cm) sees; a rise resumed without
+    // its muscle state is 28 cm off by then (measured).
     const original = later.get(60)!;
     const apart = Math.max(...Array.from(original, (v, k) => Math.abs(v - resumed.state.pose[k]!)));
-    expect(apart).toBeLessThan(1e-5);
+    expect(apart).toBeLessThan(1e-3);
     // Three seconds on, the rise (at most 3 s long) has ended unless it is paused.
     for (let s = 60; s < 180; s++) {
       resumed.step();

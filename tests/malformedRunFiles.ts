@@ -26,7 +26,7 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     make: () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }),
     message: /formatVersion: missing: this is not a stand-up run file/,
   },
-  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 4)), message: /formatVersion: version 4 is newer/ },
+  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 5)), message: /formatVersion: version 5 is newer/ },
   {
     name: 'a file of format 1 (impulse-only genomes)',
     make: editRunFile((o) => (o.formatVersion = 1)),
@@ -36,6 +36,11 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     name: 'a file of format 2 (one stance for both legs)',
     make: editRunFile((o) => (o.formatVersion = 2)),
     message: /formatVersion: version 2 holds genomes whose stance has one hip flexion .* start a new run/,
+  },
+  {
+    name: 'a file of format 3 (stances over the toes)',
+    make: editRunFile((o) => (o.formatVersion = 3)),
+    message: /formatVersion: version 3 holds stances that could stand with the weight over the toes.* start a new run/,
   },
   {
     name: 'an engine build this program does not have',

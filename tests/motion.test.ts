@@ -5,6 +5,7 @@ import {
   MOTION_GENES,
   REFERENCE_MOTION,
   SQUAT_POSE,
+  STANCE_COM_REACH,
   STANDING_POSE,
   bodyOrigin,
   decodeMotion,
@@ -21,6 +22,7 @@ import {
   riseBlends,
   smoothstep,
   soleCorners,
+  stanceComAhead,
   transformPoint,
 } from '../src/core/body';
 import type { JointName, JointTargets } from '../src/core/body';
@@ -156,8 +158,8 @@ describe('motion genes', () => {
       const ankles = (['L', 'R'] as const).map((side) => place(bodies, `${side}-Ankle`));
       const hips = (['L', 'R'] as const).map((side) => place(bodies, `${side}-Hip`));
       expect(Math.abs(ankles[0]![1] - ankles[1]![1]), label).toBeLessThan(1e-9);
-      expect(ankles[0]![2] - hips[0]![2], label).toBeCloseTo(left, 9);
-      expect(ankles[1]![2] - hips[1]![2], label).toBeCloseTo(right, 9);
+      expect(ankles[0]![2] - hips[0]![2], label).toBeCloseTo(left + plan.stanceFootShift, 9);
+      expect(ankles[1]![2] - hips[1]![2], label).toBeCloseTo(right + plan.stanceFootShift, 9);
       // Flat within a millimetre (abduction and flexion do not quite commute at the ankle).
       const soles = (['L', 'R'] as const).flatMap((side) =>
         soleCorners(side).map((c) => transformPoint(bodies.get(`${side}-Foot`)!, bodyOrigin(`${side}-Foot`), c)[1]),
@@ -167,6 +169,40 @@ describe('motion genes', () => {
       const knees = [plan.poses.stance['L-Knee']![0], plan.poses.stance['R-Knee']![0]];
       expect(Math.min(...knees), label).toBeCloseTo(knee, 12);
     }
+  });
+
+  it('move both feet forward under a centre of mass the stance genes put over the toes, and only then', () => {
+    const at = (name: string) => MOTION_GENES.findIndex((g) => g.name === name);
+    const stanceWith = (feet: number, lean: number) => {
+      const genes = referenceMotionGenes();
+      genes[at('stance.L-foot')] = feet;
+      genes[at('stance.R-foot')] = feet;
+      genes[at('stance.lean')] = lean;
+      return decodeMotion(genes, 0);
+    };
+    // Feet 15 cm behind the hips, the trunk 20° forward: the weight over the toes.
+    const forward = stanceWith(-0.15, 0.35);
+    expect(forward.stanceFootShift).toBeGreaterThan(0.05);
+    expect(stanceComAhead(forward.poses.stance)).toBeCloseTo(STANCE_COM_REACH, 4);
+    // Feet under the hips, upright, or 10 cm ahead with the trunk 6° back: nothing moves.
+    for (const [feet, lean] of [
+      [0, 0],
+      [0.1, -0.1],
+    ] as const) {
+      const plan = stanceWith(feet, lean);
+      expect(plan.stanceFootShift).toBe(0);
+      expect(stanceComAhead(plan.poses.stance)).toBeLessThan(0);
+    }
+    const rng = new Rng(11);
+    let moved = 0;
+    for (let n = 0; n < 200; n++) {
+      const plan = motionPlan(randomGenome(rng, DEFAULT_BURST), DEFAULT_BURST);
+      if (plan.stanceFootShift !== 0) moved++;
+      expect(stanceComAhead(plan.poses.stance)).toBeLessThan(STANCE_COM_REACH + 1e-4);
+    }
+    // The bound moves some random stances, not most of them.
+    expect(moved).toBeGreaterThan(0);
+    expect(moved).toBeLessThan(100);
   });
 
   it('order the rise: the trunk follows the legs by the lag, or leads them, and both arrive together', () => {

@@ -23,6 +23,12 @@ function formatGene(gene: MotionGene, value: number): string {
   return `${Math.round(value * 100)} %`;
 }
 
+/** The stance's derived foot shift in words (MotionPlan.stanceFootShift, m), or nothing when there is none. */
+function stanceShift(shift: number): string {
+  if (shift <= 0) return '';
+  return ` Its stance put the weight over the toes, so both feet stand ${(shift * 100).toFixed(1)} cm further forward than their genes say.`;
+}
+
 /** The rise's order in words (MotionTiming.riseTrunkLag: a share of the rise). */
 function riseOrder(lag: number): string {
   const share = Math.round(Math.abs(lag) * 100);
@@ -100,7 +106,7 @@ export class GenePanel {
     this.timing.textContent =
       `Gathers from ${s(t.gatherStart)} over ${s(t.gatherSeconds)} at ${pct(t.gatherEffort)} of its strength; ` +
       `once its weight is over a foot, crouches in ${s(t.crouchSeconds)} at ${pct(t.crouchEffort)}, holds it at least ${s(t.crouchHold)}; ` +
-      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag)}. Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.`;
+      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag)}.${stanceShift(plan.stanceFootShift)} Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.`;
     this.rows.replaceChildren(
       ...MOTION_GENES.map((gene, i) => {
         const value = genome[offset + i]!;

@@ -405,10 +405,10 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('steps to the end of a generation and stays on its result: the status counts what the scene shows standing', async () => {
-    // Seed 3, 4 skeletons: 1 stands after generation 1, 3 after generation 2.
+    // Seed 14, 4 skeletons: 1 stands after generation 1, 3 after generation 2.
     // Paused in the first frame of generation 1's playback, by the page itself: a poll from here
     // may come after a quick playback's end.
-    const { page, errors } = await openPage(browser, `${served.url}?seed=3&population=4&max-generations=3&speed=4`, {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&max-generations=3&speed=4`, {
       initScript: `const pauseOnPlay = () => {
           if (document.body.dataset.activity === 'playing') document.querySelector('#pause').click();
           else requestAnimationFrame(pauseOnPlay);
@@ -1286,7 +1286,7 @@ describe('what evolution decided', () => {
     expect(first.rows).toBe(MOTION_GENES.length);
     expect(first.values).toEqual(motionGenes(best - 1));
     expect(first.timing).toMatch(
-      /^Gathers from \d\.\d\d s over .* rises over \d\.\d\d s at \d+ %, (legs and trunk together|the trunk \d+ % of it (after|before) the legs)\. Bursts: \d+ N s in all\.$/,
+      /^Gathers from \d\.\d\d s over .* rises over \d\.\d\d s at \d+ %, (legs and trunk together|the trunk \d+ % of it (after|before) the legs)\.( Its stance put the weight over the toes, so both feet stand \d+\.\d cm further forward than their genes say\.)? Bursts: \d+ N s in all\.$/,
     );
 
     const other = best === 1 ? 2 : 1;

@@ -21,6 +21,8 @@
 import type { Vec3 } from './math';
 import type { JointName } from './joints';
 import { JOINTS } from './joints';
+import { BONES, TOTAL_MASS } from './bones';
+import { bodyOrigin, boneWorldPoint, poseOnGround, soleCorners, transformPoint } from './kinematics';
 
 /** The key poses of the get-up, in the order the motion reaches them. */
 export const KEY_POSES = ['gather', 'crouch', 'stance'] as const;
@@ -59,7 +61,7 @@ export interface MotionTiming {
   readonly riseSeconds: number;
   readonly riseEffort: number;
   /**
-   * The order of the rise, as a share of its time (−0.1 to 0.5, see riseBlends): positive, the
+   * The order of the rise, as a share of its time (−0.1 to 0.6, see riseBlends): positive, the
    * trunk (hips and spine) starts later than the legs (knees and ankles); negative, earlier.
    */
   readonly riseTrunkLag: number;
@@ -71,6 +73,11 @@ export interface MotionPlan {
   readonly poses: Readonly<Record<KeyPoseName, JointTargets>>;
   /** Forward tilt (rad) of the pelvis the crouch's hips are derived for (what a drawing of the crouch stands on). */
   readonly crouchPelvisTilt: number;
+  /**
+   * How far (m) both feet were moved ahead of the places their genes give, so that the stance's
+   * centre of mass stands at most STANCE_COM_REACH ahead of the soles' middle (0 or more).
+   */
+  readonly stanceFootShift: number;
 }
 
 type Side = 'L' | 'R';
@@ -159,10 +166,14 @@ const STANCE_ARM_GENES: readonly AxisGene[] = [
  * trunk first (upright, the knees extending last), and everything between (sit-to-stand
  * strategies, Schenkman et al. 1990, "Whole-body movements during rising to standing from
  * sitting", Phys. Ther. 70:638-648). The lag shifts one group's blend by a share of the rise:
- * the trunk up to 10 % ahead of the legs, or up to 50 % behind them. A trunk that straightens
+ * the trunk up to 10 % ahead of the legs, or up to 60 % behind them (a stoop: the legs straight,
+ * the trunk still folded, then straightening). A trunk that straightens
  * first over knees still deeply bent carries the centre of mass behind the feet: of 92 random
  * genomes that reached the rise with lags from −0.4 to 0.4, 1 of 31 with the trunk 10-40 % ahead
- * stood, 4 of 30 with lags within 10 %, 9 of 31 with the trunk 10-40 % behind (measured).
+ * stood, 4 of 30 with lags within 10 %, 9 of 31 with the trunk 10-40 % behind (measured). Up
+ * to 50 % behind, the best standers of 20 seeds rose 14.7 cm apart, under the 15 cm the issue
+ * asks; up to 60 %, 15.4 cm; up to 70 %, about 16 cm, but two of the 20 seeds needed more than
+ * 50 generations (docs/figures.md, "The stance's margin").
  * Efforts are shares of the joints' isometric strength: the gather's 0.45-0.7 (less lets the
  * lifted body sag back onto its seat, measured: 7 of 80 random genomes seated against 4; more
  * throws the lifted body about), the crouch's and the rise's at least 0.5 (less cannot carry the body up), at most 0.9 (all of it extends the legs
@@ -177,7 +188,7 @@ const TIMING_GENES: readonly MotionGene[] = [
   { name: 'crouch.effort', label: 'crouch effort', unit: 'share', min: 0.5, max: 0.9 },
   { name: 'rise.seconds', label: 'rise takes', unit: 's', min: 0.8, max: 3 },
   { name: 'rise.effort', label: 'rise effort', unit: 'share', min: 0.5, max: 0.9 },
-  { name: 'rise.trunkLag', label: 'trunk rises after the legs by', unit: 'share', min: -0.1, max: 0.5 },
+  { name: 'rise.trunkLag', label: 'trunk rises after the legs by', unit: 'share', min: -0.1, max: 0.6 },
 ];
 
 const SPINE_JOINTS = new Set(['Spine2', 'Spine3', 'Neck']);
@@ -303,6 +314,40 @@ export function smoothstep(x: number): number {
   return c * c * (3 - 2 * c);
 }
 
+/**
+ * How far (m) the stance's centre of mass may stand ahead of the middle of the soles.
+ * The genes' foot places and trunk lean, taken together, can put the weight over the toes: two
+ * evolved stances with it 7.5 and 9.6 cm ahead of the soles' middle (both ankles 9-15 cm behind
+ * the hips, the trunk 9° and 20° forward) fell to a 20 N s push from behind, those at 1.7-6.5 cm
+ * held it (measured with the physics audit's push probe). A 20 N s push gives the body about
+ * 0.3 m/s, which carries the centre of mass about 9 cm further (its velocity times √(h/g), the
+ * capture point, h about 1 m); the toes are about 12 cm ahead of the soles' middle. In quiet
+ * standing a person's centre of mass is a few cm ahead of the ankles (Winter 1995, "Human
+ * balance and posture control during standing and walking", Gait & Posture 3:193-214), about
+ * over the soles' middle.
+ */
+export const STANCE_COM_REACH = 0.04;
+/** Fixed-point steps of the stance's foot shift (see decodeMotion). */
+const STANCE_COM_STEPS = 6;
+
+/**
+ * How far (m) the centre of mass of a stance (each bone's mass at its centre) stands ahead of the
+ * middle of its two soles, the pose upright on the ground (what the balance reflex keeps the
+ * centre of mass over, src/physics/muscles.ts).
+ */
+export function stanceComAhead(joints: JointTargets): number {
+  const bodies = poseOnGround({ rootRotation: [0, 0, 0], joints });
+  let com = 0;
+  for (const b of BONES) com += b.mass * boneWorldPoint(b.name, bodies)[2];
+  com /= TOTAL_MASS;
+  let soles = 0;
+  for (const side of SIDES) {
+    const foot = `${side}-Foot` as const;
+    for (const corner of soleCorners(side)) soles += transformPoint(bodies.get(foot)!, bodyOrigin(foot), corner)[2] / 8;
+  }
+  return com - soles;
+}
+
 /** What the motion genes (genes[offset...]) decide. */
 export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPlan {
   const value = (name: string) => genes[offset + geneIndex(name)]!;
@@ -318,19 +363,33 @@ export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPl
     const ankle = legs[`${side}-Ankle`]![0];
     setAxis(legs, `${side}-Hip`, 0, Math.max(HIP_FLEXION_LIMIT, -(knee + ankle + tilt)));
   }
-  const stance = poses.stance;
   const perSide = (gene: string) => SIDES.map((side) => value(`stance.${side}-${gene}`)) as [number, number];
   const abduction = perSide('width');
-  const legs = stanceLegs(perSide('foot'), abduction, value('stance.knee'));
-  SIDES.forEach((side, i) => {
-    const s = side === 'L' ? 1 : -1;
-    setAxis(stance, `${side}-Hip`, 0, legs[i]!.hipFlexion);
-    setAxis(stance, `${side}-Hip`, 2, s * abduction[i]!);
-    setAxis(stance, `${side}-Knee`, 0, legs[i]!.knee);
-    setAxis(stance, `${side}-Ankle`, 0, legs[i]!.ankle);
-    setAxis(stance, `${side}-Ankle`, 2, 0 - s * abduction[i]!);
-  });
-  setAxis(stance, 'Spine2', 0, value('stance.lean'));
+  const ahead = perSide('foot');
+  const setLegs = (shift: number) => {
+    const legs = stanceLegs([ahead[0] + shift, ahead[1] + shift], abduction, value('stance.knee'));
+    SIDES.forEach((side, i) => {
+      const s = side === 'L' ? 1 : -1;
+      setAxis(poses.stance, `${side}-Hip`, 0, legs[i]!.hipFlexion);
+      setAxis(poses.stance, `${side}-Hip`, 2, s * abduction[i]!);
+      setAxis(poses.stance, `${side}-Knee`, 0, legs[i]!.knee);
+      setAxis(poses.stance, `${side}-Ankle`, 0, legs[i]!.ankle);
+      setAxis(poses.stance, `${side}-Ankle`, 2, 0 - s * abduction[i]!);
+    });
+  };
+  setAxis(poses.stance, 'Spine2', 0, value('stance.lean'));
+  setLegs(0);
+  // The feet move forward together under a centre of mass the stance's genes put over the toes
+  // (see STANCE_COM_REACH); the shift changes where the legs' mass is, so it is found by a few
+  // fixed-point steps (each leaves about a fifth of the error, measured).
+  let shift = 0;
+  for (let i = 0; i < STANCE_COM_STEPS; i++) {
+    const comAhead = stanceComAhead(poses.stance);
+    const excess = comAhead - STANCE_COM_REACH;
+    if (excess <= 0) break;
+    shift += excess;
+    setLegs(shift);
+  }
   const timing: MotionTiming = {
     gatherStart: value('gather.start'),
     gatherSeconds: value('gather.seconds'),
@@ -342,5 +401,5 @@ export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPl
     riseEffort: value('rise.effort'),
     riseTrunkLag: value('rise.trunkLag'),
   };
-  return { timing, poses, crouchPelvisTilt: tilt };
+  return { timing, poses, crouchPelvisTilt: tilt, stanceFootShift: shift };
 }

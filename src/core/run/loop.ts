@@ -67,7 +67,7 @@ export interface FinalSkeleton {
 
 export interface RunResult {
   /** 2: genomes with motion genes (1: impulses only, refused by parseRunFile). */
-  readonly formatVersion: 3;
+  readonly formatVersion: 4;
   /** The engine build that simulated the run (LEGACY_ENGINE for a file saved before this was recorded). */
   readonly engine: EngineBuild;
   readonly seed: number;
@@ -204,7 +204,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
   function snapshot(isSolved: boolean): RunResult {
     const last = outcomes as EvaluationOutcome[];
     return {
-      formatVersion: 3,
+      formatVersion: 4,
       engine: evaluator.engine,
       seed: settings.seed,
       populationSize: settings.populationSize,

@@ -14,7 +14,7 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 3;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 4;
 
 /**
  * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
@@ -23,7 +23,10 @@ export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 3;
  * one hip flexion and one width for both legs and a rise without an order (src/core/body/motion.ts
  * now places each foot and evolves the order): its genomes could be mapped onto the new genes,
  * but the checkpoint of an evolution strategy (CMA-ES's covariance over every gene) could not,
- * and a run that cannot be continued as it was is not the same run.
+ * and a run that cannot be continued as it was is not the same run. Format 3's genes are today's,
+ * but its stances could stand with the weight over the toes, which the stance now moves the feet
+ * under (STANCE_COM_REACH in motion.ts): about a fifth of random genomes (214 of 1000) decode to other stances, so
+ * neither its standers nor its checkpoint mean what they meant.
  */
 const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
   1:
@@ -32,6 +35,9 @@ const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
   2:
     'version 2 holds genomes whose stance has one hip flexion and one width for both legs and whose rise has no order; ' +
     'this version places each foot and orders the rise, and cannot continue it as it was: start a new run with the same settings',
+  3:
+    'version 3 holds stances that could stand with the weight over the toes; this version moves such feet forward, ' +
+    'so about a fifth of random genomes now decode to other stances and it cannot be replayed or continued as it was: start a new run with the same settings',
 };
 
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
