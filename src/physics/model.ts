@@ -98,9 +98,17 @@ export const PHYSICS = {
    * times its velocity, minus the middle of the soles, in the pelvis's heading frame (m). Gains
    * (rad per m of error) move the targets of the ankles (ankle strategy, sagittal and lateral),
    * of the hips sideways (the legs tilt as a parallelogram under a level pelvis) and of the hips
-   * forward (hip strategy).
+   * forward (hip strategy). Standing (once the rise is complete), the ankle's sagittal correction
+   * is at most ankleSagittalMax (rad) either way: a correction the sole cannot carry tips the
+   * foot onto its toes by about that angle (the heel lifting about 18 cm × it, the toes' reach
+   * ahead of the ankle), and a body on its toes has no ankle strategy left. Uncapped, a 20 N s
+   * push from behind lifted the heels 12-14 cm and felled one of four evolved standers (a
+   * staggered stance 21 cm long); at 0.15 rad the heels lift 2.8 cm and all four recover (0.3
+   * rad: 6.5 cm, all four). While rising, the corrections are not capped: capped at 0.15 or
+   * 0.3 rad from the crouch on, two of the four fell before standing (measured with the physics
+   * audit's push probe).
    */
-  balance: { velocityLead: 0.4, ankleSagittal: 5, ankleLateral: 4, hipLateral: 4, hipSagittal: -2 },
+  balance: { velocityLead: 0.4, ankleSagittal: 5, ankleSagittalMax: 0.15, ankleLateral: 4, hipLateral: 4, hipSagittal: -2 },
   /** Once the reflex has started, a hip centre below this height (m) means fallen: it ends. */
   fallenHipHeight: 0.25,
   /** Tone damping as a fraction of its stiffness (s). */

@@ -429,8 +429,12 @@ export class MuscleModel {
       let target = from[a]! * (1 - w) + to[a]! * w;
       switch (this.role[a] as BalanceRole) {
         case BalanceRole.AnkleSagittal:
-          // Centre of mass ahead: plantar flex (x > 0) to push it back.
-          target += b.ankleSagittal * sagittal;
+          // Centre of mass ahead: plantar flex (x > 0) to push it back; standing, not so far that
+          // the body tips onto its toes (PHYSICS.balance.ankleSagittalMax).
+          target +=
+            this.mode === 'stand'
+              ? Math.max(-b.ankleSagittalMax, Math.min(b.ankleSagittalMax, b.ankleSagittal * sagittal))
+              : b.ankleSagittal * sagittal;
           break;
         case BalanceRole.AnkleLateral:
           // Centre of mass to the left (+x): tilt the shanks back to the right (z < 0).
