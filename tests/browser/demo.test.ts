@@ -718,7 +718,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
       expect(await page.locator('#messages').textContent()).toContain(`${name} was not loaded`);
       expect(await rows(page)).toEqual(table);
     }
-    const { page: fresh } = await openPage(browser, `${served.url}?speed=skip`);
+    // The still part played at its own pace, so that each replay lasts 5 s more than its motion.
+    const { page: fresh } = await openPage(browser, `${served.url}?speed=skip&skip-still=0`);
     await fresh.setInputFiles('#load-run', { name: 'run.json', mimeType: 'application/json', buffer: Buffer.from(text) });
     await waitFor(fresh, "document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro'");
     expect(await rows(fresh)).toEqual(table);
@@ -727,30 +728,37 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(await fresh.locator('input[name=seed]').inputValue()).toBe('6');
     // Replay generation 1 of the loaded run: re-simulated and played back, then the poses return.
     // A replay plays in real time (seconds: long enough for every poll to see it); this test
-    // stops each one once checked, the replay test above plays one to its end.
+    // stops each one in the same call that reads it, so that a slow machine cannot let it end
+    // first; the replay test above plays one to its end.
     await fresh.locator('#table2 tbody tr[data-generation="1"]').click();
     await waitFor(fresh, "document.body.dataset.replay === '1'");
     // The re-simulation gives back every skeleton's Ψ of that generation, exactly.
-    const lastReplay = () => fresh.evaluate(() => (window as unknown as { standup: { lastReplay: () => unknown } }).standup.lastReplay());
-    expect(await lastReplay()).toEqual({
+    const readAndStop = () =>
+      fresh.evaluate(() => {
+        const playing = document.body.dataset.replay;
+        const standup = (window as unknown as { standup: { lastReplay: () => unknown; shown: () => boolean[] } }).standup;
+        const last = standup.lastReplay();
+        const shown = standup.shown();
+        (document.querySelector('#stop-replay') as HTMLButtonElement).click();
+        return { playing, last, shown };
+      });
+    const first = await readAndStop();
+    expect(first.playing).toBe('1');
+    expect(first.last).toEqual({
       generation: 1,
       skeleton: null,
       fitness: { 1: saved.history[0]!.fitness[0], 2: saved.history[0]!.fitness[1], 3: saved.history[0]!.fitness[2] },
     });
-    await fresh.locator('#stop-replay').click();
     await waitFor(fresh, 'document.body.dataset.replay === undefined');
     expect(await rows(fresh)).toEqual(table);
     // Skeleton 3 of that generation alone: the others are hidden while it plays.
     await fresh.evaluate(() => (window as unknown as { standup: { pick: (i: number) => void } }).standup.pick(2));
     await fresh.locator('#replay-skeleton').click();
     await waitFor(fresh, "document.body.dataset.replay === '1:3'");
-    expect(await fresh.evaluate(() => (window as unknown as { standup: { shown: () => boolean[] } }).standup.shown())).toEqual([
-      false,
-      false,
-      true,
-    ]);
-    expect(await lastReplay()).toEqual({ generation: 1, skeleton: 2, fitness: { 3: saved.history[0]!.fitness[2] } });
-    await fresh.locator('#stop-replay').click();
+    const alone = await readAndStop();
+    expect(alone.playing).toBe('1:3');
+    expect(alone.shown).toEqual([false, false, true]);
+    expect(alone.last).toEqual({ generation: 1, skeleton: 2, fitness: { 3: saved.history[0]!.fitness[2] } });
     await waitFor(fresh, 'document.body.dataset.replay === undefined');
     expect(await fresh.evaluate(() => (window as unknown as { standup: { shown: () => boolean[] } }).standup.shown())).toEqual([
       true,
@@ -822,7 +830,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('lays the page out for a phone: the scene first, at full width, the panel below it', async () => {
-    const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=4&max-generations=1&speed=skip`, {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&max-generations=1&speed=skip`, {
       viewport: { width: 390, height: 844 },
       deviceScaleFactor: 2,
     });
@@ -1191,8 +1199,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('says a loaded solved run is solved, not continuing', async () => {
-    // Seed 4 with 4 skeletons: all stand after 3 generations.
-    const out = await savedRun(4, 4, 3);
+    // Seed 14 with 4 skeletons: all stand after 3 generations.
+    const out = await savedRun(14, 4, 3);
     const saved = parseRunFile(readFileSync(out, 'utf8'));
     expect(saved.solved).toBe(true);
     const { page, errors } = await openPage(browser, `${served.url}?population=2&max-generations=1&speed=skip`);
