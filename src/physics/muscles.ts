@@ -423,18 +423,19 @@ export class MuscleModel {
     const sagittal = this.error[0]!;
     const lateral = this.error[1]!;
     const b = PHYSICS.balance;
+    // Centre of mass ahead: plantar flex (x > 0) to push it back; standing, not so far that the
+    // body tips onto its toes (PHYSICS.balance.ankleSagittalMax). One correction for both ankles.
+    const ankleSagittal =
+      this.mode === 'stand'
+        ? Math.max(-b.ankleSagittalMax, Math.min(b.ankleSagittalMax, b.ankleSagittal * sagittal))
+        : b.ankleSagittal * sagittal;
     for (let a = 0; a < this.anchor.length; a++) {
       const group = this.riseGroup[a] as RiseGroup;
       const w = rise === null ? blend : group === RiseGroup.Legs ? rise.legs : group === RiseGroup.Trunk ? rise.trunk : rise.rest;
       let target = from[a]! * (1 - w) + to[a]! * w;
       switch (this.role[a] as BalanceRole) {
         case BalanceRole.AnkleSagittal:
-          // Centre of mass ahead: plantar flex (x > 0) to push it back; standing, not so far that
-          // the body tips onto its toes (PHYSICS.balance.ankleSagittalMax).
-          target +=
-            this.mode === 'stand'
-              ? Math.max(-b.ankleSagittalMax, Math.min(b.ankleSagittalMax, b.ankleSagittal * sagittal))
-              : b.ankleSagittal * sagittal;
+          target += ankleSagittal;
           break;
         case BalanceRole.AnkleLateral:
           // Centre of mass to the left (+x): tilt the shanks back to the right (z < 0).

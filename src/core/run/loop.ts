@@ -66,7 +66,7 @@ export interface FinalSkeleton {
 }
 
 export interface RunResult {
-  /** 2: genomes with motion genes (1: impulses only, refused by parseRunFile). */
+  /** 4 (earlier formats are refused by parseRunFile, which says why: runFile.ts). */
   readonly formatVersion: 4;
   /** The engine build that simulated the run (LEGACY_ENGINE for a file saved before this was recorded). */
   readonly engine: EngineBuild;

@@ -25,8 +25,8 @@ export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 4;
  * but the checkpoint of an evolution strategy (CMA-ES's covariance over every gene) could not,
  * and a run that cannot be continued as it was is not the same run. Format 3's genes are today's,
  * but its stances could stand with the weight over the toes, which the stance now moves the feet
- * under (STANCE_COM_REACH in motion.ts): about a fifth of random genomes (214 of 1000) decode to other stances, so
- * neither its standers nor its checkpoint mean what they meant.
+ * under (STANCE_COM_REACH in motion.ts): about a fifth of random genomes (214 of 1000) decode
+ * to other stances, so neither its standers nor its checkpoint mean what they meant.
  */
 const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
   1:
