@@ -1,6 +1,6 @@
 /**
- * The camera: orbit controls, the framing of the whole population (as high as the skeletons
- * reach at the moment, eased), following the best skeleton, framing a skeleton replayed alone
+ * The camera: orbit controls, the framing of the whole population (as high and as far as the
+ * skeletons reach at the moment, eased), following the best skeleton, framing a skeleton replayed alone
  * (and back) and going back to the starting view.
  */
 import * as THREE from 'three';
@@ -22,6 +22,7 @@ const _corner = new THREE.Vector3();
 const _direction = new THREE.Vector3();
 const _up = new THREE.Vector3();
 const _right = new THREE.Vector3(1, 0, 0);
+const _ground: HorizontalReach = { minX: 0, maxX: 0, minZ: 0, maxZ: 0 };
 
 /** A camera placement: where it is and the point it looks at. */
 interface View {
@@ -37,7 +38,15 @@ interface SeatBounds {
   readonly maxZ: number;
 }
 
-/** What the page's camera frames, every frame, as high as the skeletons reach. */
+/** How far (world frame, m) the skeletons shown reach on the ground: their outermost bodies. */
+export interface HorizontalReach {
+  minX: number;
+  maxX: number;
+  minZ: number;
+  maxZ: number;
+}
+
+/** What the page's camera frames, every frame, as high and as far as the skeletons reach. */
 interface Tracked {
   readonly seats: SeatBounds;
   readonly elevation: number;
@@ -52,8 +61,8 @@ const ARRIVED = 1e-3;
  */
 const ROOM_ABOVE = 0.6;
 /**
- * Rates (1/s) at which the framed height eases to the height the skeletons need: up fast, so a
- * thrown skeleton stays in the picture, down slowly, so the view settles without a jump.
+ * Rates (1/s) at which the framed height and overhang ease to what the skeletons need: out fast,
+ * so a thrown skeleton stays in the picture, back slowly, so the view settles without a jump.
  */
 const RISE_RATE = 6;
 const FALL_RATE = 1.2;
@@ -63,6 +72,17 @@ const FRAME_MARGIN = 1.04;
 const SKY_SHARE = 0.3;
 /** Rate (1/s) of the eased moves between framings (to a skeleton replayed alone, and back). */
 const MOVE_RATE = 4;
+
+/**
+ * A framed extent (m) eased `wallSeconds` towards what is `needed`: out fast, so a thrown or
+ * falling skeleton stays in the picture, back slowly, so the view settles without a jump; at
+ * once with reduced motion, and put on it once within ARRIVED.
+ */
+function eased(framed: number, needed: number, wallSeconds: number, reduced: boolean): number {
+  const rate = needed > framed ? RISE_RATE : FALL_RATE;
+  const next = framed + (needed - framed) * (reduced ? 1 : 1 - Math.exp(-rate * wallSeconds));
+  return Math.abs(needed - next) < ARRIVED ? needed : next;
+}
 
 export class CameraRig {
   readonly camera = new THREE.PerspectiveCamera(40, 1, 0.05, 300);
@@ -82,6 +102,13 @@ export class CameraRig {
   /** The height (m) framed, eased towards what the skeletons on screen need (`neededTop` last frame). */
   private framedTop = 0;
   private lastNeededTop = 0;
+  /**
+   * How far (m) the framing reaches past the seats' boxes, to the left, right, back and front,
+   * eased towards what the skeletons on screen need (`neededOverhang` last frame): a skeleton
+   * fallen beyond its boxes stays in the picture.
+   */
+  private readonly framedOverhang = [0, 0, 0, 0];
+  private readonly lastNeededOverhang = [0, 0, 0, 0];
 
   /** A fixed view the camera eases to (the reader's own view, back from a solo replay), or null. */
   private goal: View | null = null;
@@ -123,6 +150,8 @@ export class CameraRig {
     const zs = layout.offsets.map((o) => o.z);
     this.rowSeats = { minX: Math.min(...xs), maxX: Math.max(...xs), minZ: Math.min(...zs), maxZ: Math.max(...zs) };
     this.framedTop = this.neededTop(0);
+    this.framedOverhang.fill(0);
+    this.lastNeededOverhang.fill(0);
     this.frameAll();
   }
 
@@ -189,7 +218,12 @@ export class CameraRig {
    * is on its framing, or the reader's own view (for automation).
    */
   get settled(): boolean {
-    return !this.settling && !this.goal && this.framedTop === this.lastNeededTop;
+    return (
+      !this.settling &&
+      !this.goal &&
+      this.framedTop === this.lastNeededTop &&
+      this.framedOverhang.every((m, side) => m === this.lastNeededOverhang[side])
+    );
   }
 
   /** The camera is on the tracked framing at the height framed now. */
@@ -211,19 +245,29 @@ export class CameraRig {
     return Math.max(b.head.max[1], highest) + ROOM_ABOVE;
   }
 
-  /**
-   * The camera placement (from the tracked direction) at which the skeletons on its seats,
-   * boxes and balloons included, fill the view up to the height framed now; into `out`.
-   * Allocates nothing.
-   */
-  private framing(tracked: Tracked, out: View): void {
+  /** The ground a framing of `tracked` takes in before any overhang (world frame, m), into `out`. */
+  private seatsGround(tracked: Tracked, out: HorizontalReach): HorizontalReach {
     const b = this.layout!.boxes;
     const s = tracked.seats;
-    const minX = s.minX + b.feet.min[0];
-    const maxX = s.maxX + b.feet.max[0];
-    const minZ = s.minZ + b.head.min[2];
+    out.minX = s.minX + b.feet.min[0];
+    out.maxX = s.maxX + b.feet.max[0];
+    out.minZ = s.minZ + b.head.min[2];
     // The numbers sit in front of the feet boxes.
-    const maxZ = s.maxZ + b.feet.max[2] + 0.4;
+    out.maxZ = s.maxZ + b.feet.max[2] + 0.4;
+    return out;
+  }
+
+  /**
+   * The camera placement (from the tracked direction) at which the skeletons on its seats,
+   * boxes and balloons included, fill the view up to the height and out to the overhang framed
+   * now; into `out`. Allocates nothing.
+   */
+  private framing(tracked: Tracked, out: View): void {
+    const ground = this.seatsGround(tracked, _ground);
+    const minX = ground.minX - this.framedOverhang[0]!;
+    const maxX = ground.maxX + this.framedOverhang[1]!;
+    const minZ = ground.minZ - this.framedOverhang[2]!;
+    const maxZ = ground.maxZ + this.framedOverhang[3]!;
     const top = this.framedTop;
     const center = out.target.set((minX + maxX) / 2, top / 2, (minZ + maxZ) / 2);
     const elevation = tracked.elevation;
@@ -261,23 +305,30 @@ export class CameraRig {
 
   /**
    * Once a frame, `wallSeconds` after the last, with `highest` the highest point (m) of the
-   * skeletons shown: eases the framed height towards what they need and keeps the tracked
-   * framing on it (eased between framings, unless motion is reduced); or eases to a fixed view;
-   * or moves the view sideways with the followed head. Then updates the controls. Allocates
-   * nothing.
+   * skeletons shown and `reach` how far they reach on the ground: eases the framed height and
+   * overhang towards what they need and keeps the tracked framing on it (eased between framings,
+   * unless motion is reduced); or eases to a fixed view; or moves the view sideways with the
+   * followed head. Then updates the controls. Allocates nothing.
    */
-  update(wallSeconds: number, followed: THREE.Vector3 | undefined, highest: number): void {
+  update(wallSeconds: number, followed: THREE.Vector3 | undefined, highest: number, reach: HorizontalReach): void {
     const reduced = reducedMotion();
+    const tracked = this.tracked;
     if (this.layout) {
-      const needed = this.neededTop(highest);
-      this.lastNeededTop = needed;
-      const rate = needed > this.framedTop ? RISE_RATE : FALL_RATE;
-      const step = reduced ? 1 : 1 - Math.exp(-rate * wallSeconds);
-      this.framedTop += (needed - this.framedTop) * step;
-      if (Math.abs(needed - this.framedTop) < ARRIVED) this.framedTop = needed;
+      this.lastNeededTop = this.neededTop(highest);
+      this.framedTop = eased(this.framedTop, this.lastNeededTop, wallSeconds, reduced);
+      if (tracked) {
+        const ground = this.seatsGround(tracked, _ground);
+        // How far the bodies reach past the seats' ground on each side (none shown: nothing).
+        const needed = this.lastNeededOverhang;
+        needed[0] = Math.max(0, ground.minX - reach.minX);
+        needed[1] = Math.max(0, reach.maxX - ground.maxX);
+        needed[2] = Math.max(0, ground.minZ - reach.minZ);
+        needed[3] = Math.max(0, reach.maxZ - ground.maxZ);
+        for (let side = 0; side < 4; side++)
+          this.framedOverhang[side] = eased(this.framedOverhang[side]!, needed[side]!, wallSeconds, reduced);
+      }
     }
     const step = reduced ? 1 : 1 - Math.exp(-MOVE_RATE * wallSeconds);
-    const tracked = this.tracked;
     if (tracked && this.settling) {
       this.framing(tracked, this.placement);
       this.camera.position.lerp(this.placement.position, step);

@@ -9,6 +9,7 @@ import * as THREE from 'three';
 import type { BodyPose, BoneName, FitnessBoxes, PoseFrame } from '../core/body';
 import { POSE_FLOATS, createFrameFitness, createPoseFrame, frameFitness, poseFrameFrom } from '../core/body';
 import { Balloons } from './balloons';
+import type { HorizontalReach } from './camera';
 import { CameraRig } from './camera';
 import { FEET_HOLD, FitnessBoxLines, HEAD_HOLD, HIPS_HOLD } from './fitnessBoxLines';
 import { LABEL_HEIGHT, disposeNumberLabels, numberLabels } from './numberLabels';
@@ -16,7 +17,7 @@ import type { RowLayout } from './rowLayout';
 import { SPACING, layoutRow } from './rowLayout';
 import { SkeletonMeshes, SkeletonParts } from './skeletonMeshes';
 
-/** How far (m) a skeleton reaches above its highest body's centre: the head's radius. */
+/** How far (m) a skeleton reaches past its outermost body's centre: the head's radius. */
 const REACH_ABOVE_CENTRES = 0.1;
 
 /** Scratch for setPose (module level: drawing a pose allocates nothing). */
@@ -49,6 +50,14 @@ export class StandupView {
   readonly heads: THREE.Vector3[] = [];
   /** Highest point (m) of every skeleton as last drawn: the camera frames as high as the shown ones reach. */
   private readonly tops: number[] = [];
+  /**
+   * Every skeleton's outermost body centres as last drawn (world frame, m): 4 × xyz per skeleton,
+   * the least and greatest x, then the least and greatest z. The camera frames as far as the
+   * shown ones reach, so that a skeleton fallen beyond its boxes stays in the picture.
+   */
+  private extremes = new Float64Array(0);
+  /** The shown skeletons' horizontal reach (world frame, m), handed to the camera each frame (scratch). */
+  private readonly reach: HorizontalReach = { minX: 0, maxX: 0, minZ: 0, maxZ: 0 };
   /** The one skeleton shown during a replay of it alone, or null: every skeleton shown. */
   private solo: number | null = null;
 
@@ -149,6 +158,10 @@ export class StandupView {
     for (const o of layout.offsets) this.heads.push(new THREE.Vector3(o.x, 1, o.z));
     this.tops.length = 0;
     for (let i = 0; i < count; i++) this.tops.push(0);
+    this.extremes = new Float64Array(count * 12);
+    layout.offsets.forEach((o, i) => {
+      for (let e = 0; e < 4; e++) this.extremes.set([o.x, 0, o.z], i * 12 + e * 3);
+    });
     const span = Math.max(6, layout.perRow * SPACING, layout.rows * layout.depth);
     const cam = this.sun.shadow.camera;
     cam.left = -span;
@@ -164,9 +177,10 @@ export class StandupView {
   }
 
   /**
-   * Where every shown skeleton's seat and its highest point now (over its head) fall in the
-   * view, in normalised device coordinates (x, y in [-1, 1] inside the frame), for automation:
-   * a thrown skeleton stays in the picture when every one is inside.
+   * Where every shown skeleton's seat, its highest point now (over its head) and its outermost
+   * bodies to either side and to the front and back fall in the view, in normalised device
+   * coordinates (x, y in [-1, 1] inside the frame), for automation: a thrown or fallen skeleton
+   * stays in the picture when every one is inside.
    */
   seatAndTopInView(): [number, number][] {
     const camera = this.rig.camera;
@@ -174,10 +188,8 @@ export class StandupView {
     return (this.row?.layout.offsets ?? []).flatMap((o, i) => {
       if (!this.isShown(i)) return [];
       const head = this.heads[i]!;
-      return [
-        [o.x, 0, o.z],
-        [head.x, this.tops[i]!, head.z],
-      ].map(([x, y, z]): [number, number] => {
+      const outermost = [0, 1, 2, 3].map((e) => Array.from(this.extremes.subarray(i * 12 + e * 3, i * 12 + e * 3 + 3)));
+      return [[o.x, 0, o.z], [head.x, this.tops[i]!, head.z], ...outermost].map(([x, y, z]): [number, number] => {
         const p = new THREE.Vector3(x, y, z).project(camera);
         return [p.x, p.y];
       });
@@ -240,6 +252,33 @@ export class StandupView {
     let highest = 0;
     for (let o = 1; o < frame.length; o += POSE_FLOATS) highest = Math.max(highest, frame[o]!);
     this.tops[index] = highest + REACH_ABOVE_CENTRES;
+    // The outermost body centres: least x, greatest x, least z, greatest z (world frame).
+    const at = index * 12;
+    for (let e = 0; e < 4; e++) {
+      const axis = e < 2 ? 0 : 2;
+      const sign = e % 2 === 0 ? -1 : 1;
+      let best = 0;
+      for (let o = 0; o < frame.length; o += POSE_FLOATS) if (o === 0 || sign * frame[o + axis]! > sign * frame[best + axis]!) best = o;
+      this.extremes[at + e * 3] = frame[best]! + offset.x;
+      this.extremes[at + e * 3 + 1] = frame[best + 1]!;
+      this.extremes[at + e * 3 + 2] = frame[best + 2]! + offset.z;
+    }
+  }
+
+  /** The shown skeletons' horizontal reach (world frame, m): their outermost bodies, one head's radius out. */
+  private reachShown(): HorizontalReach {
+    const r = this.reach;
+    r.minX = r.minZ = Number.POSITIVE_INFINITY;
+    r.maxX = r.maxZ = Number.NEGATIVE_INFINITY;
+    for (let i = 0; i < this.tops.length; i++) {
+      if (!this.isShown(i)) continue;
+      const at = i * 12;
+      r.minX = Math.min(r.minX, this.extremes[at]! - REACH_ABOVE_CENTRES);
+      r.maxX = Math.max(r.maxX, this.extremes[at + 3]! + REACH_ABOVE_CENTRES);
+      r.minZ = Math.min(r.minZ, this.extremes[at + 8]! - REACH_ABOVE_CENTRES);
+      r.maxZ = Math.max(r.maxZ, this.extremes[at + 11]! + REACH_ABOVE_CENTRES);
+    }
+    return r;
   }
 
   /** Highest point (m) of the skeletons shown, as last drawn. */
@@ -316,7 +355,7 @@ export class StandupView {
   /** Draws a frame; `wallSeconds` since the last one (for the camera's easing). Allocates nothing. */
   render(wallSeconds = 0): void {
     this.balloons.place(this.heads, this.solo);
-    this.rig.update(wallSeconds, this.heads[this.balloons.bestSkeleton], this.highestShown());
+    this.rig.update(wallSeconds, this.heads[this.balloons.bestSkeleton], this.highestShown(), this.reachShown());
     this.renderer.render(this.scene, this.rig.camera);
   }
 }

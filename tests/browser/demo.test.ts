@@ -218,8 +218,12 @@ async function canvasIsDrawn(page: Page): Promise<boolean> {
   });
 }
 
-/** Every skeleton's seat and its highest point now are inside the camera's frame. */
+/**
+ * Once the camera has settled on the poses shown, every skeleton's seat, its highest point and
+ * its outermost bodies are inside the camera's frame.
+ */
 async function expectRowInView(page: Page): Promise<void> {
+  await waitFor(page, 'window.standup.cameraSettled()');
   const points = (await page.evaluate('window.standup.seatAndTopInView()')) as [number, number][];
   expect(points.length).toBeGreaterThan(0);
   for (const [x, y] of points) {
@@ -829,8 +833,10 @@ describe('the live demo', { timeout: 900_000 }, () => {
     await plain.page.context().close();
   });
 
-  it('lays the page out for a phone: the scene first, at full width, the panel below it', async () => {
-    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&max-generations=1&speed=skip`, {
+  it('lays the page out for a phone: the scene first, at full width, the panel below it, fallen skeletons in the picture', async () => {
+    // Seed 2's first generation of 4 leaves skeletons fallen sideways past their boxes: on a
+    // view this narrow, a framing of the seats alone left a head outside the picture.
+    const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=4&max-generations=1&speed=skip`, {
       viewport: { width: 390, height: 844 },
       deviceScaleFactor: 2,
     });
