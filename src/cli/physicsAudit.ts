@@ -9,7 +9,7 @@ import type { Genome } from '../core/body';
 import { Rng } from '../core/search';
 import { DEFAULT_SETTINGS, burstForSettings, runEvolution } from '../core/run';
 import type { HoldReport, InvariantsReport, Probe, PushDirection, PushReport, SeatedReport } from '../physics/audit';
-import { ENERGY_RATE_WINDOW, PUSH_DIRECTIONS } from '../physics/audit';
+import { ENERGY_RATE_WINDOW, HELD_FOOT_DRIFT, PUSH_DIRECTIONS } from '../physics/audit';
 import { PHYSICS } from '../physics/model';
 import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
 import type { OptionSpec } from './args';
@@ -42,8 +42,6 @@ const USAGE = `usage: npm run physics-audit -- [options]\n${describeOptions([], 
 const PUSH_IMPULSES = [20, 40] as const;
 const PUSH_SETTLE_SECONDS = 3;
 const PUSH_AFTER_SECONDS = 10;
-/** A stander held for the hold time counts as held when Ψ is still 0 and its feet moved less than this (m). */
-const HELD_FOOT_DRIFT = 0.01;
 /** The seated start with no impulse is watched this long (s). */
 const SEATED_SECONDS = 60;
 
@@ -92,7 +90,7 @@ runMain(USAGE, async () => {
   };
 
   // The seeds' default runs: their last generation's standers.
-  const finalStanders: { seed: number; genome: Genome; best: boolean }[] = [];
+  const finalStanders: { seed: number; skeleton: number; genome: Genome; best: boolean }[] = [];
   const finalGenomes: Genome[] = [];
   for (const seed of seeds) {
     const result = await runEvolution({ ...settings, seed }, evaluator);
@@ -100,7 +98,7 @@ runMain(USAGE, async () => {
     const record = result.history[result.history.length - 1]!;
     last.forEach((genome, i) => {
       finalGenomes.push(genome);
-      if (record.fitness[i] === 0) finalStanders.push({ seed, genome, best: i === record.best - 1 });
+      if (record.fitness[i] === 0) finalStanders.push({ seed, skeleton: i + 1, genome, best: i === record.best - 1 });
     });
     log(
       `seed ${seed}: ${result.solved ? 'solved' : 'not solved'} in ${result.generations} generations, ${record.standing}/${settings.populationSize} standing`,
@@ -117,9 +115,20 @@ runMain(USAGE, async () => {
   const random = evaluations.slice(0, randomGenomes.length);
   const randomStanders = randomGenomes.filter((_, i) => random[i]!.fitness === 0);
   const standers = [...randomStanders, ...finalStanders.map((s) => s.genome)];
+  const randomStanderNumbers = random.flatMap((e, i) => (e.fitness === 0 ? [i + 1] : []));
+  /** Which genome stander k was, in the words of `describeEvaluation`. */
+  const describeStander = (k: number): string =>
+    k < randomStanders.length
+      ? `random genome ${randomStanderNumbers[k]} of genome seed ${genomeSeed}`
+      : `seed ${finalStanders[k - randomStanders.length]!.seed}, final skeleton ${finalStanders[k - randomStanders.length]!.skeleton}`;
 
   const holds = await probe<HoldReport>(`standers held ${holdSeconds} s`, standers, () => ({ kind: 'hold', seconds: holdSeconds }));
   const held = holds.filter((h) => h.fitness === 0 && h.footDriftM < HELD_FOOT_DRIFT).length;
+  const notHeld = holds.flatMap((h, k) =>
+    h.fitness === 0 && h.footDriftM < HELD_FOOT_DRIFT
+      ? []
+      : [{ genome: describeStander(k), footDriftM: round(h.footDriftM, 4), pastHeldAtS: h.footDriftPastHeldAtS, fell: h.fitness !== 0 }],
+  );
 
   // Pushes: the best stander of each seed's last generation (else every random stander).
   const pushed = finalStanders.filter((s) => s.best).map((s) => s.genome);
@@ -168,6 +177,7 @@ runMain(USAGE, async () => {
     standers: standers.length,
     holdSeconds,
     maxFootDriftM: round(Math.max(0, ...holds.map((h) => h.footDriftM)), 4),
+    notHeld,
     maxStandingSoleDepthM: round(Math.max(0, ...holds.filter((h) => h.fitness === 0).map((h) => h.soleDepthM)), 4),
     pushes: Object.fromEntries(
       PUSH_IMPULSES.map((impulse) => [
@@ -219,6 +229,10 @@ runMain(USAGE, async () => {
   console.log(
     `standers held for ${holdSeconds} s (Ψ = 0 at the end, feet moved < ${mm(HELD_FOOT_DRIFT)}): ${held}/${standers.length}; largest foot drift ${mm(figures.maxFootDriftM)}; deepest standing sole ${mm(figures.maxStandingSoleDepthM)}`,
   );
+  for (const h of notHeld)
+    console.log(
+      `  not held: ${h.genome}: ${h.fell ? 'fell' : 'stood'}, feet moved ${mm(h.footDriftM)}${h.pastHeldAtS === null ? '' : `, past ${mm(HELD_FOOT_DRIFT)} at ${h.pastHeldAtS.toFixed(1)} s`}`,
+    );
   console.log(
     `chest pushes ${PUSH_SETTLE_SECONDS} s after the evaluation, still standing ${PUSH_AFTER_SECONDS} s later (of ${pushSet.length} standers):`,
   );

@@ -213,6 +213,9 @@ export interface MotionReport {
   readonly peakMotorPowerBoundW: number;
 }
 
+/** A stander held on counts as held when Ψ is still 0 and its feet moved less than this (m). */
+export const HELD_FOOT_DRIFT = 0.01;
+
 /** A stander simulated on with no new impulse. */
 export interface HoldReport {
   readonly kind: 'hold';
@@ -221,6 +224,8 @@ export interface HoldReport {
   readonly fitness: number;
   /** Largest displacement of either foot over the hold (m). */
   readonly footDriftM: number;
+  /** When either foot first moved HELD_FOOT_DRIFT from where it stood, in s from the hold's start; null: never. */
+  readonly footDriftPastHeldAtS: number | null;
   /** Deepest sole corner below the ground at the end of the hold (m, positive = inside). */
   readonly soleDepthM: number;
 }
@@ -295,12 +300,16 @@ export function runProbe(
       return afterEvaluation(rapier, start, genome, options, (sw, fitnessBefore): HoldReport => {
         const feet = (['L-Foot', 'R-Foot'] as const).map((name) => ({ name, at: sw.bodyPose(name).position }));
         let footDriftM = 0;
+        let footDriftPastHeldAtS: number | null = null;
+        let step = 0;
         stepFor(sw, probe.seconds, () => {
+          step++;
           for (const foot of feet) footDriftM = Math.max(footDriftM, distance(foot.at, sw.bodyPose(foot.name).position));
+          if (footDriftPastHeldAtS === null && footDriftM >= HELD_FOOT_DRIFT) footDriftPastHeldAtS = step * PHYSICS.dt;
         });
         const pose = sw.readPose();
         const soleDepthM = -Math.min(...fitnessPoints(pose).feet.map((p) => p[1]));
-        return { kind: 'hold', fitnessBefore, fitness: fitness(pose, start.boxes).total, footDriftM, soleDepthM };
+        return { kind: 'hold', fitnessBefore, fitness: fitness(pose, start.boxes).total, footDriftM, footDriftPastHeldAtS, soleDepthM };
       });
     case 'push':
       return afterEvaluation(rapier, start, genome, options, (sw, fitnessBefore): PushReport => {
