@@ -5,6 +5,7 @@
  * direction, and the rest rule and solver precision that the rest relies on. `npm run
  * physics-audit` measures the same over many genomes; these are the checks that must never fail.
  */
+import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
 import type { StartState } from '../src/physics/evaluate';
@@ -28,6 +29,7 @@ import {
   STANCE_COM_REACH,
   STANDING_POSE,
   decodeMotion,
+  fitness,
   fitnessPoints,
   impulseGeneCount,
   motionPlan,
@@ -66,6 +68,38 @@ describe('standing lasts', () => {
     expect(hold.footDriftM).toBeLessThan(0.01);
     // On the ground, not in it: the soles are within 3 mm of y = 0.
     expect(Math.abs(hold.soleDepthM)).toBeLessThan(0.003);
+  });
+
+  it('a staggered stance whose back foot crept before feet were planted holds 60 s, its feet within 1 cm', () => {
+    // Unplanted, its back foot slid 0.16 mm/s under 620 N, 11 mm in the first minute (the solver's:
+    // the same with the feet's friction at 3); planted, 0.1 mm in 30 s (measured).
+    const { genome } = JSON.parse(readFileSync(new URL('./fixtures/creeping-stance.json', import.meta.url), 'utf8')) as { genome: Genome };
+    const { result, report } = runProbe(rapier, start, genome, options, { kind: 'hold', seconds: 60 });
+    const hold = report as HoldReport;
+    expect(result.fitness).toBe(0);
+    expect(hold.fitness).toBe(0);
+    expect(hold.footDriftM).toBeLessThan(0.01);
+    expect(hold.footDriftPastHeldAtS).toBeNull();
+  });
+
+  it('the feet of a quiet stander are planted; a push lets them go, and they are planted again once it is still', () => {
+    const seen: string[] = [];
+    evaluateGenome(rapier, start, stander, {
+      ...options,
+      atEnd: (sw) => {
+        const planted = () => `${sw.isPlanted('L-Foot')} ${sw.isPlanted('R-Foot')}`;
+        seen.push(planted());
+        sw.applyImpulse('Spine3', 0, 0, 20);
+        seen.push(planted());
+        let moved = false;
+        for (let s = 0; s < 600; s++) {
+          sw.step();
+          if (!sw.isPlanted('L-Foot') && !sw.isPlanted('R-Foot') && sw.state.fastestSpeed() > PHYSICS.solver.standingSpeed) moved = true;
+        }
+        seen.push(String(moved), planted(), String(fitness(sw.readPose(), start.boxes).total));
+      },
+    });
+    expect(seen).toEqual(['true true', 'false false', 'true', 'true true', '0']);
   });
 
   it.each(Object.keys(PUSH_DIRECTIONS) as PushDirection[])(
@@ -293,6 +327,32 @@ describe('a get-up saved part way', () => {
     expect(Math.abs(paused.hipCenterHeight() - pausedHip)).toBeLessThan(0.1);
     resumed.free();
     paused.free();
+  });
+});
+
+describe('a stance saved with its feet planted', () => {
+  it('resumes with them planted and goes on as the run did', () => {
+    let saved: { world: WorldSnapshot; muscles: MuscleSnapshot } | null = null;
+    let after: Float64Array | null = null;
+    evaluateGenome(rapier, start, stander, {
+      ...options,
+      atEnd: (sw) => {
+        saved = { world: sw.snapshot(), muscles: sw.muscles.save() };
+        for (let s = 0; s < 60; s++) sw.step();
+        after = Float64Array.from(sw.state.pose);
+      },
+    });
+    const point = saved!;
+    expect(point.world.plantedHandles.every((h) => h !== null)).toBe(true);
+    const resumed = SkeletonWorld.restoreFrozen(rapier, point.world);
+    resumed.muscles.resume(point.muscles, false);
+    expect(resumed.isPlanted('L-Foot') && resumed.isPlanted('R-Foot')).toBe(true);
+    for (let s = 0; s < 60; s++) resumed.step();
+    // As a resumed rise (above): the same motion, apart by far less than the rest rule sees.
+    const apart = Math.max(...Array.from(after!, (v, k) => Math.abs(v - resumed.state.pose[k]!)));
+    expect(apart).toBeLessThan(1e-3);
+    expect(resumed.isPlanted('L-Foot') && resumed.isPlanted('R-Foot')).toBe(true);
+    resumed.free();
   });
 });
 

@@ -52,6 +52,17 @@ export const PHYSICS = {
   predictionDistance: 0.1,
   /** m/s² */
   gravity: -9.81,
+  /**
+   * Static friction the solver does not hold (docs/model.md, "Solver"): standing quietly, about one
+   * evolved stance in fifty crept one foot 0.16 mm/s under a load far inside friction (the same with
+   * the feet's friction at 3), whatever the split of the standing solver's iterations. While the
+   * body stands quietly (the stand phase, every body slower than solver.standingSpeed), a foot
+   * with every sole corner within soleHeight (m) of the ground is locked where it is on the ground
+   * plane (free to lift, tilt and turn): a quiet stance's feet load the ground far inside the
+   * friction cone, so the lock does what Coulomb friction would. It goes the step anything moves
+   * faster, the foot lifts, or an impulse is applied.
+   */
+  plantedFoot: { soleHeight: 0.01 },
   /** Coulomb friction coefficients of the ground and of the bones. */
   groundFriction: 1.0,
   boneFriction: 0.9,

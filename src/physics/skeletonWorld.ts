@@ -2,13 +2,14 @@
  * One skeleton in its own Rapier world (with rapier.ts, the only code that touches the engine):
  * builds the 16-body impulse-joint ragdoll from the data in src/core/body, or restores a
  * saved world; steps it with the muscle model (muscles.ts) driving its joints; applies upward
- * impulses. The solver's precision follows what the body is doing (docs/model.md, "Solver").
+ * impulses; plants a quiet stance's feet. The solver's precision follows what the body is doing
+ * (docs/model.md, "Solver").
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import type { Rapier } from './rapier';
 import { PHYSICS } from './model';
 import type { BodyPose, BoneDef, BoneName, MotionPlan, PoseSpec, Vec3 } from '../core/body';
-import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, sub } from '../core/body';
+import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, soleCorners, sub } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
 import type { MusclePhase, MuscleSnapshot } from './muscles';
 import { MuscleModel } from './muscles';
@@ -23,6 +24,12 @@ const groups = (membership: number, filter: number) => ((membership << 16) | fil
 
 /** RawJointAxis.AngX, AngY, AngZ. */
 const ANG_AXES = [3, 4, 5] as const;
+/** JointAxesMask.LinX | JointAxesMask.LinZ: a planted foot's lock holds it on the ground plane only. */
+const LOCK_GROUND_PLANE = 1 | 4;
+
+/** The feet a planted lock can hold (bodies), and their sole corners in each foot body's frame. */
+const FEET = ['L-Foot', 'R-Foot'] as const;
+const SOLE_CORNERS = [soleCorners('L'), soleCorners('R')].map((corners, f) => corners.map((c) => sub(c, bodyOrigin(FEET[f]!))));
 
 /**
  * A whole world saved as bytes (Rapier's serialisation) with the handles that find the
@@ -32,6 +39,9 @@ export interface WorldSnapshot {
   readonly bytes: Uint8Array;
   readonly bodyHandles: readonly number[];
   readonly jointHandles: readonly number[];
+  /** The ground's body, and each foot's planted lock (FEET order; null: not planted). */
+  readonly groundHandle: number;
+  readonly plantedHandles: readonly (number | null)[];
 }
 
 /**
@@ -69,11 +79,29 @@ export class SkeletonWorld {
 
   /** Handles of the articulated joints, ARTICULATED_JOINTS order. */
   private readonly jointHandles: readonly number[];
+  private readonly ground: RigidBody;
+  /**
+   * Each foot's planted lock (FEET order), or null: while the body stands quietly, a foot flat on
+   * the ground is held where it stands on the ground plane (PHYSICS.plantedFoot).
+   */
+  private readonly planted: (RAPIER_NS.ImpulseJoint | null)[];
+  /** An impulse was applied since the last step: no foot is planted on the next one. */
+  private impulseSinceStep = false;
 
-  private constructor(world: World, bodies: Map<BoneName, RigidBody>, jointHandles: readonly number[], configureMuscles = true) {
+  private constructor(
+    private readonly rapier: Rapier,
+    world: World,
+    bodies: Map<BoneName, RigidBody>,
+    jointHandles: readonly number[],
+    ground: RigidBody,
+    planted: (RAPIER_NS.ImpulseJoint | null)[],
+    configureMuscles = true,
+  ) {
     this.world = world;
     this.bodies = bodies;
     this.jointHandles = jointHandles;
+    this.ground = ground;
+    this.planted = planted;
     this.state = new BodyState(BODY_BONES.map((n) => bodies.get(n)!));
     this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state, configureMuscles);
   }
@@ -143,7 +171,7 @@ export class SkeletonWorld {
       }
       handles.push(joint.handle);
     }
-    return new SkeletonWorld(world, bodies, handles);
+    return new SkeletonWorld(rapier, world, bodies, handles, ground, [null, null]);
   }
 
   /**
@@ -185,7 +213,16 @@ export class SkeletonWorld {
     BODY_BONES.forEach((name, k) => {
       bodies.set(name, world.getRigidBody(snapshot.bodyHandles[k]!));
     });
-    return new SkeletonWorld(world, bodies, snapshot.jointHandles, configureMuscles);
+    const planted = snapshot.plantedHandles.map((h) => (h === null ? null : world.getImpulseJoint(h)));
+    return new SkeletonWorld(
+      rapier,
+      world,
+      bodies,
+      snapshot.jointHandles,
+      world.getRigidBody(snapshot.groundHandle),
+      planted,
+      configureMuscles,
+    );
   }
 
   /** The whole world as bytes, to be restored any number of times. */
@@ -194,6 +231,8 @@ export class SkeletonWorld {
       bytes: this.world.takeSnapshot(),
       bodyHandles: BODY_BONES.map((name) => this.bodies.get(name)!.handle),
       jointHandles: this.jointHandles,
+      groundHandle: this.ground.handle,
+      plantedHandles: this.planted.map((j) => j?.handle ?? null),
     };
   }
 
@@ -216,10 +255,55 @@ export class SkeletonWorld {
     return this.muscles.hipHeight();
   }
 
-  /** Advances one fixed step: the muscle model, the solver's precision, the engine, the new state. */
+  /** Advances one fixed step: the muscle model, the solver's precision, the feet planted or not, the engine, the new state. */
   step(): void {
     this.muscles.update();
-    this.advance(this.solverPrecision());
+    const precision = this.solverPrecision();
+    // The state is of the last step: after an impulse it does not show the motion yet.
+    this.plantFeet(precision === PHYSICS.solver.standing && !this.impulseSinceStep);
+    this.impulseSinceStep = false;
+    this.advance(precision);
+  }
+
+  /** A foot planted now, or null. */
+  isPlanted(foot: 'L-Foot' | 'R-Foot'): boolean {
+    return this.planted[FEET.indexOf(foot)] !== null;
+  }
+
+  /**
+   * Static friction that the solver does not hold (docs/model.md, "Solver"): while the body stands
+   * quietly (`quiet`: the stand phase, every body slower than the standing speed), each foot with
+   * every sole corner within PHYSICS.plantedFoot.soleHeight of the ground is locked where it is on
+   * the ground plane (free to lift, tilt and turn); the lock goes the step the body moves or the
+   * foot lifts.
+   */
+  private plantFeet(quiet: boolean): void {
+    for (let f = 0; f < FEET.length; f++) {
+      const flat = quiet && this.soleFlat(f);
+      const lock = this.planted[f]!;
+      if (!flat && lock) {
+        this.world.removeImpulseJoint(lock, true);
+        this.planted[f] = null;
+      } else if (flat && !lock) {
+        const foot = this.bodies.get(FEET[f]!)!;
+        const at = foot.translation();
+        const g = this.ground.translation();
+        const data = this.rapier.JointData.generic(
+          { x: at.x - g.x, y: at.y - g.y, z: at.z - g.z },
+          { x: 0, y: 0, z: 0 },
+          { x: 1, y: 0, z: 0 },
+          LOCK_GROUND_PLANE,
+        );
+        this.planted[f] = this.world.createImpulseJoint(data, this.ground, foot, true);
+      }
+    }
+  }
+
+  /** Every sole corner of foot f (FEET order) within PHYSICS.plantedFoot.soleHeight of the ground. */
+  private soleFlat(f: number): boolean {
+    const i = bodyIndex(FEET[f]!);
+    for (const c of SOLE_CORNERS[f]!) if (this.state.heightOf(i, c[0], c[1], c[2]) > PHYSICS.plantedFoot.soleHeight) return false;
+    return true;
   }
 
   /** Advances one fixed step with the motors as they are (no muscle update), at the balancing precision. */
@@ -282,8 +366,10 @@ export class SkeletonWorld {
     this.applyImpulse(boneName, 0, impulse, 0);
   }
 
-  /** Applies an impulse (N s, world axes) at a bone's reported point (tests and pushes). */
+  /** Applies an impulse (N s, world axes) at a bone's reported point (tests and pushes); a planted foot is let go. */
   applyImpulse(boneName: BoneName, x: number, y: number, z: number): void {
+    this.plantFeet(false);
+    this.impulseSinceStep = true;
     const b = bone(boneName);
     const local = sub(b.center, bodyOrigin(b.body));
     this.state.pointOf(bodyIndex(b.body), local[0], local[1], local[2], this.scratch);
