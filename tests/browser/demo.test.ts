@@ -1176,11 +1176,14 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(await page.locator('#pause').isDisabled()).toBe(true);
     expect(await page.locator('#status').textContent()).toMatch(/^Replaying skeleton 6 of generation 1 alone · /);
     expect(await page.evaluate('window.standup.boxesDrawn()')).toEqual([false, false, false, false, false, true]);
-    // The camera eases to skeleton 6: it looks at its seat, from closer than the whole row's view.
+    // The camera eases to skeleton 6: it frames it alone (its seat, its highest point and its
+    // outermost bodies in the picture: the framing follows it where it falls), from closer than
+    // the whole row's view, looking at its side of the row.
     await waitFor(
       page,
       `document.body.dataset.replay === undefined || (() => { const c = window.standup.camera();
-        return Math.abs(c.target[0] - ${seat.x}) < 0.01 && Math.hypot(...c.position.map((p, i) => p - c.target[i])) < ${0.6 * distance(before)}; })()`,
+        const inView = window.standup.seatAndTopInView().every(([x, y]) => Math.abs(x) <= 1 && Math.abs(y) <= 1);
+        return inView && c.target[0] > ${(seat.x + before.target[0]!) / 2} && Math.hypot(...c.position.map((p, i) => p - c.target[i])) < ${0.6 * distance(before)}; })()`,
     );
     expect(await page.evaluate(() => document.body.dataset.replay)).toBe('1:6');
     const during = (await page.evaluate('window.standup.camera()')) as CameraState;
