@@ -254,15 +254,27 @@ export class StandupView {
     this.tops[index] = highest + REACH_ABOVE_CENTRES;
     // The outermost body centres: least x, greatest x, least z, greatest z (world frame).
     const at = index * 12;
-    for (let e = 0; e < 4; e++) {
-      const axis = e < 2 ? 0 : 2;
-      const sign = e % 2 === 0 ? -1 : 1;
-      let best = 0;
-      for (let o = 0; o < frame.length; o += POSE_FLOATS) if (o === 0 || sign * frame[o + axis]! > sign * frame[best + axis]!) best = o;
-      this.extremes[at + e * 3] = frame[best]! + offset.x;
-      this.extremes[at + e * 3 + 1] = frame[best + 1]!;
-      this.extremes[at + e * 3 + 2] = frame[best + 2]! + offset.z;
+    let minX = 0;
+    let maxX = 0;
+    let minZ = 0;
+    let maxZ = 0;
+    for (let o = POSE_FLOATS; o < frame.length; o += POSE_FLOATS) {
+      if (frame[o]! < frame[minX]!) minX = o;
+      if (frame[o]! > frame[maxX]!) maxX = o;
+      if (frame[o + 2]! < frame[minZ + 2]!) minZ = o;
+      if (frame[o + 2]! > frame[maxZ + 2]!) maxZ = o;
     }
+    this.setOutermost(at, minX, frame, offset);
+    this.setOutermost(at + 3, maxX, frame, offset);
+    this.setOutermost(at + 6, minZ, frame, offset);
+    this.setOutermost(at + 9, maxZ, frame, offset);
+  }
+
+  /** Writes the world position of the body at float `o` of `frame` into extremes[at..at + 2]. */
+  private setOutermost(at: number, o: number, frame: PoseFrame, offset: { x: number; z: number }): void {
+    this.extremes[at] = frame[o]! + offset.x;
+    this.extremes[at + 1] = frame[o + 1]!;
+    this.extremes[at + 2] = frame[o + 2]! + offset.z;
   }
 
   /** The shown skeletons' horizontal reach (world frame, m): their outermost bodies, one head's radius out. */

@@ -123,9 +123,10 @@ runMain(USAGE, async () => {
       : `seed ${finalStanders[k - randomStanders.length]!.seed}, final skeleton ${finalStanders[k - randomStanders.length]!.skeleton}`;
 
   const holds = await probe<HoldReport>(`standers held ${holdSeconds} s`, standers, () => ({ kind: 'hold', seconds: holdSeconds }));
-  const held = holds.filter((h) => h.fitness === 0 && h.footDriftM < HELD_FOOT_DRIFT).length;
+  const isHeld = (h: HoldReport) => h.fitness === 0 && h.footDriftM < HELD_FOOT_DRIFT;
+  const held = holds.filter(isHeld).length;
   const notHeld = holds.flatMap((h, k) =>
-    h.fitness === 0 && h.footDriftM < HELD_FOOT_DRIFT
+    isHeld(h)
       ? []
       : [{ genome: describeStander(k), footDriftM: round(h.footDriftM, 4), pastHeldAtS: h.footDriftPastHeldAtS, fell: h.fitness !== 0 }],
   );

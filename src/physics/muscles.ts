@@ -90,7 +90,7 @@ const HIP_CENTRE: Vec3 = localPoint('Spine1', [
   (bone('L-Hip').center[2] + bone('R-Hip').center[2]) / 2,
 ]);
 /** Sole corners of each foot in its body's frame (Ψ1's points, Eq. 2). */
-const SOLES = [soleCorners('L').map((c) => localPoint('L-Foot', c)), soleCorners('R').map((c) => localPoint('R-Foot', c))] as const;
+export const SOLES = [soleCorners('L').map((c) => localPoint('L-Foot', c)), soleCorners('R').map((c) => localPoint('R-Foot', c))] as const;
 /** Middle of each sole in its foot body's frame: what balance keeps the centre of mass over. */
 const SOLE_MIDDLES = SOLES.map((corners) => corners.reduce<Vec3>((m, c) => [m[0] + c[0] / 4, m[1] + c[1] / 4, m[2] + c[2] / 4], [0, 0, 0]));
 

@@ -9,10 +9,10 @@ import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import type { Rapier } from './rapier';
 import { PHYSICS } from './model';
 import type { BodyPose, BoneDef, BoneName, MotionPlan, PoseSpec, Vec3 } from '../core/body';
-import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, soleCorners, sub } from '../core/body';
+import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, sub } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
 import type { MusclePhase, MuscleSnapshot } from './muscles';
-import { MuscleModel } from './muscles';
+import { MuscleModel, SOLES } from './muscles';
 
 type World = RAPIER_NS.World;
 type RigidBody = RAPIER_NS.RigidBody;
@@ -27,9 +27,8 @@ const ANG_AXES = [3, 4, 5] as const;
 /** JointAxesMask.LinX | JointAxesMask.LinZ: a planted foot's lock holds it on the ground plane only. */
 const LOCK_GROUND_PLANE = 1 | 4;
 
-/** The feet a planted lock can hold (bodies), and their sole corners in each foot body's frame. */
+/** The feet a planted lock can hold (bodies), in the order of muscles.ts's SOLES. */
 const FEET = ['L-Foot', 'R-Foot'] as const;
-const SOLE_CORNERS = [soleCorners('L'), soleCorners('R')].map((corners, f) => corners.map((c) => sub(c, bodyOrigin(FEET[f]!))));
 
 /**
  * A whole world saved as bytes (Rapier's serialisation) with the handles that find the
@@ -265,7 +264,7 @@ export class SkeletonWorld {
     this.advance(precision);
   }
 
-  /** A foot planted now, or null. */
+  /** The foot is planted now (locked on the ground plane). */
   isPlanted(foot: 'L-Foot' | 'R-Foot'): boolean {
     return this.planted[FEET.indexOf(foot)] !== null;
   }
@@ -302,7 +301,7 @@ export class SkeletonWorld {
   /** Every sole corner of foot f (FEET order) within PHYSICS.plantedFoot.soleHeight of the ground. */
   private soleFlat(f: number): boolean {
     const i = bodyIndex(FEET[f]!);
-    for (const c of SOLE_CORNERS[f]!) if (this.state.heightOf(i, c[0], c[1], c[2]) > PHYSICS.plantedFoot.soleHeight) return false;
+    for (const c of SOLES[f]!) if (this.state.heightOf(i, c[0], c[1], c[2]) > PHYSICS.plantedFoot.soleHeight) return false;
     return true;
   }
 
