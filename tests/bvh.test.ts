@@ -2,12 +2,13 @@
  * BVH export: the Z Y X decomposition and its continuity, and a real evolved motion (the first
  * random genome of seed 1 that stands, through the real engine) written with continuous curves
  * on every channel and knees as one flexion angle; three's BVHLoader reads the files back with
- * every bone within 1 cm of the simulation; trimming the still tail.
+ * every bone within 1 cm of the simulation; the motion genes reach the file; trimming the still tail.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import * as THREE from 'three';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import type { StartState } from '../src/physics/evaluate';
+import { evaluateGenome } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
 import { firstRandomStander } from './standers';
@@ -21,8 +22,10 @@ import {
   BONE_NAMES,
   DEFAULT_BURST,
   INTRO_SECONDS,
+  MOTION_GENES,
   SEATED_POSE,
   genesPerBone,
+  impulseGeneCount,
   quatAngleBetween,
   quatFromAxisAngle,
   quatMultiply,
@@ -191,6 +194,33 @@ describe('BVH export', () => {
     expect(offAxis).toBeLessThan(2);
     console.log(
       `real stander: ${frames.length} frames, largest step ${largestStep.toFixed(1)}° (${largestStepAt}), knees off their hinge axis by at most ${offAxis.toFixed(3)}°`,
+    );
+  });
+
+  it("carries the genome's motion genes: the stance's lean and knees changed end in another pose, the one its evaluation ends in", async () => {
+    const stander = firstRandomStander(rapier, start);
+    const bent = [...stander];
+    const at = (name: string) => impulseGeneCount(DEFAULT_BURST) + MOTION_GENES.findIndex((g) => g.name === name);
+    const lean = MOTION_GENES.find((g) => g.name === 'stance.lean')!;
+    const knee = MOTION_GENES.find((g) => g.name === 'stance.knee')!;
+    // The far end of each interval from the stander's own value.
+    bent[at('stance.lean')] = stander[at('stance.lean')]! - lean.min > lean.max - stander[at('stance.lean')]! ? lean.min : lean.max;
+    bent[at('stance.knee')] = stander[at('stance.knee')]! - knee.min > knee.max - stander[at('stance.knee')]! ? knee.min : knee.max;
+    const evaluator = await InProcessEvaluator.create(TEST_ENGINE, DEFAULT_BURST, 'subtree');
+    const exported = await recordExportMotion(evaluator, bent, { fps: 30, withIntro: false, holdSeconds: 0 });
+    let evaluatedEnd: ReadonlyMap<BoneName, BodyPose> | undefined;
+    evaluateGenome(rapier, start, bent, { burst: DEFAULT_BURST, propagation: 'subtree', atEnd: (sw) => (evaluatedEnd = sw.readPose()) });
+    const largestGap = (a: ReadonlyMap<BoneName, BodyPose>, b: ReadonlyMap<BoneName, BodyPose>) =>
+      Math.max(...[...a].map(([name, pose]) => Math.hypot(...pose.position.map((x, i) => x - b.get(name)!.position[i]!))));
+    const standerEnd = standerMotion.frames.at(-1)!;
+    const bentEnd = exported.frames.at(-1)!;
+    // The last frame is taken up to a stride before the evaluation's last step, at rest.
+    const fromEvaluation = largestGap(bentEnd, evaluatedEnd!);
+    const fromStander = largestGap(bentEnd, standerEnd);
+    expect(fromEvaluation).toBeLessThan(0.001);
+    expect(fromStander).toBeGreaterThan(0.03);
+    console.log(
+      `stance genes changed: last frame ${(fromEvaluation * 1000).toFixed(3)} mm from its evaluation's end, ${(fromStander * 100).toFixed(1)} cm from the stander's`,
     );
   });
 

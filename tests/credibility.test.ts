@@ -18,6 +18,7 @@ import { PUSH_DIRECTIONS, largestJointSeparation, largestLimitOvershoot, runProb
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
 import type { WorldSnapshot } from '../src/physics/skeletonWorld';
 import type { MuscleSnapshot } from '../src/physics/muscles';
+import { forceVelocityFactor } from '../src/physics/muscles';
 import {
   ARTICULATED_JOINTS,
   BODY_BONES,
@@ -256,6 +257,29 @@ describe('muscles', () => {
     const hip = ARTICULATED_JOINTS.find((j) => j.name === 'L-Hip')!;
     expect(capOf('L-Knee')).toBe(knee.strength[0][0] + knee.passiveFriction);
     expect(capOf('L-Hip')).toBe(hip.strength[0][1] + hip.passiveFriction);
+  });
+
+  it("weaken with speed on Hill's hyperbola: full strength held or lengthening, none at ω_max, most power near 0.3 ω_max", () => {
+    const k = PHYSICS.muscle.hillCurvature;
+    const maxSpeed = PHYSICS.muscle.maxSpeed.knee;
+    expect(forceVelocityFactor(0, maxSpeed)).toBe(1);
+    expect(forceVelocityFactor(-3, maxSpeed)).toBe(1);
+    expect(forceVelocityFactor(maxSpeed, maxSpeed)).toBe(0);
+    expect(forceVelocityFactor(2 * maxSpeed, maxSpeed)).toBe(0);
+    let previous = 1;
+    let bestPower = 0;
+    let bestAt = 0;
+    for (let i = 1; i < 100; i++) {
+      const v = i / 100;
+      const f = forceVelocityFactor(v * maxSpeed, maxSpeed);
+      expect(f).toBeLessThan(previous);
+      // Hill (1938): (F + a)(v + b) = (F0 + a) b, with a = k F0 and b = k v_max; normalised by F0 and v_max.
+      expect((f + k) * (v + k)).toBeCloseTo((1 + k) * k, 12);
+      if (f * v > bestPower) [bestPower, bestAt] = [f * v, v];
+      previous = f;
+    }
+    expect(bestAt).toBeGreaterThan(0.25);
+    expect(bestAt).toBeLessThan(0.35);
   });
 
   it('read the bodies once per step into buffers equal to what the engine reports', () => {

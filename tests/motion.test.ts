@@ -1,7 +1,9 @@
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import {
   DEFAULT_BURST,
   JOINTS,
+  KEY_POSES,
   MOTION_GENES,
   REFERENCE_MOTION,
   SQUAT_POSE,
@@ -214,6 +216,19 @@ describe('motion genes', () => {
     expect(trunkFirst.legs).toBe(0);
     expect(trunkFirst.trunk).toBeCloseTo(smoothstep(0.5), 12);
     for (const lag of [-0.4, 0.25, 0.4]) expect(riseBlends(1, lag)).toEqual({ legs: 1, trunk: 1, rest: 1 });
+  });
+
+  it("are what the page's help says they are: every key pose and every group of genes named, balance the one thing not evolved", () => {
+    const html = readFileSync(new URL('../src/index.html', import.meta.url), 'utf8');
+    const section = /<h3>The genes<\/h3>([\s\S]*?)<h3>/.exec(html)?.[1];
+    expect(section).toBeDefined();
+    const help = section!.replace(/<[^>]+>/g, ' ').replace(/\s+/g, ' ');
+    for (const pose of KEY_POSES) expect(help).toContain(pose);
+    // A group is a gene name's first part: gather, crouch, stance, rise.
+    const groups = new Set(MOTION_GENES.map((g) => g.name.split('.')[0]!));
+    expect(groups.size).toBeGreaterThanOrEqual(4);
+    for (const group of groups) expect(help).toContain(group);
+    expect(help).toMatch(/Only balance \([^)]*\) is not evolved/);
   });
 });
 

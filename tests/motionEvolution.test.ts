@@ -2,7 +2,7 @@
  * The motion is evolution's result, through the real engine (issue 16): random genomes seldom
  * stand, a short run of the paper's operators brings one seed to all standing, the best standers
  * of two seeds move differently, and the evolved motion keeps the physical invariants and a
- * person's power.
+ * person's power, holds a minute and survives small pushes.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
@@ -10,8 +10,8 @@ import type { StartState } from '../src/physics/evaluate';
 import { evaluateGenome } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
-import type { InvariantsReport, MotionReport } from '../src/physics/audit';
-import { runProbe } from '../src/physics/audit';
+import type { HoldReport, InvariantsReport, MotionReport, PushDirection, PushReport } from '../src/physics/audit';
+import { PUSH_DIRECTIONS, runProbe } from '../src/physics/audit';
 import { InProcessEvaluator } from '../src/physics/inProcessEvaluator';
 import { DEFAULT_BURST, motionDistance, postureDistance, randomGenome } from '../src/core/body';
 import type { Genome } from '../src/core/body';
@@ -82,6 +82,29 @@ describe('evolution shapes the get-up', () => {
       expect(r.reflexStartedAirborne).toBe(false);
       expect(r.peakMotorPowerBoundW).toBeGreaterThan(0);
       expect(r.peakMotorPowerBoundW).toBeLessThanOrEqual(PHYSICS.muscle.peakPowerW + 1e-6);
+      // The bound is the governor's own figure; the body's energy, read from the engine, is not:
+      // after the last impulse it may rise no faster than the muscles are allowed to work.
+      expect(r.peakEnergyRateW).toBeGreaterThan(0);
+      expect(r.peakEnergyRateW).toBeLessThanOrEqual(PHYSICS.muscle.peakPowerW);
+    }
+  });
+
+  it('the evolved standers hold 60 s with their feet within 1 cm', () => {
+    for (const genome of [first.genome, second.genome]) {
+      const hold = runProbe(rapier, start, genome, options, { kind: 'hold', seconds: 60 }).report as HoldReport;
+      expect(hold.fitnessBefore).toBe(0);
+      expect(hold.fitness).toBe(0);
+      expect(hold.footDriftM).toBeLessThan(0.01);
+      expect(hold.footDriftPastHeldAtS).toBeNull();
+    }
+  });
+
+  it.each(Object.keys(PUSH_DIRECTIONS) as PushDirection[])('the evolved standers survive a 20 N s push on the chest, %s', (direction) => {
+    for (const genome of [first.genome, second.genome]) {
+      const push = runProbe(rapier, start, genome, options, { kind: 'push', impulse: 20, direction, settle: 3, after: 10 })
+        .report as PushReport;
+      expect(push.fitnessBefore).toBe(0);
+      expect(push.fitness).toBe(0);
     }
   });
 });
