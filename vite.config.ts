@@ -1,3 +1,4 @@
+import { availableParallelism } from 'node:os';
 import type { Plugin } from 'vite';
 import { defineConfig } from 'vitest/config';
 
@@ -72,6 +73,10 @@ export default defineConfig({
   preview: { host: '127.0.0.1', port: 4173, headers: { 'Content-Security-Policy': CONTENT_SECURITY_POLICY } },
   test: {
     root: '.',
+    // Vitest's default is one worker fewer than the cores, which on a 2-core machine runs every
+    // file in turn (705 s measured); two let the physics files run beside the browser file, the
+    // longest (590 s, every test passing with the browser's page slowed by the physics beside it).
+    maxWorkers: Math.max(2, availableParallelism() - 1),
     testTimeout: 120_000,
     hookTimeout: 120_000,
     // Three tiers, one `npm test` for all: `npm run test:unit` (pure code, well under a minute),
