@@ -11,7 +11,7 @@ import type { StartState } from '../src/physics/evaluate';
 import { evaluateGenome } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
-import { firstRandomStander } from './standers';
+import { firstRandomStander, motionGeneAt } from './standers';
 import { InProcessEvaluator } from '../src/physics/inProcessEvaluator';
 import { recordExportMotion } from '../src/worker/recordMotion';
 import { BVH_ROTATION_CHANNELS, BVH_UNITS_PER_METRE, jointPositions, nearestZyx, quatToZyx, writeBvh } from '../src/export/bvh';
@@ -25,7 +25,6 @@ import {
   MOTION_GENES,
   SEATED_POSE,
   genesPerBone,
-  impulseGeneCount,
   quatAngleBetween,
   quatFromAxisAngle,
   quatMultiply,
@@ -38,6 +37,8 @@ let start: StartState;
 let motion: Motion;
 /** The motion of a real stander: the first random genome of seed 1 that stands, with the intro. */
 let standerMotion: Motion;
+/** Records the exports, in process, as the command line does. */
+let evaluator: InProcessEvaluator;
 
 /** A BVH file's channels ("bone Zrotation", …) and its frames' values, as a reader sees them. */
 function readChannels(text: string): { names: string[]; frames: number[][] } {
@@ -95,7 +96,7 @@ beforeAll(async () => {
   const genome = noImpulseGenome(DEFAULT_BURST);
   const j = ACTIVE_BONES.indexOf('Spine2');
   for (let k = 1; k <= DEFAULT_BURST.count; k++) genome[j * genesPerBone(DEFAULT_BURST) + k] = 70;
-  const evaluator = await InProcessEvaluator.create(TEST_ENGINE, DEFAULT_BURST, 'subtree');
+  evaluator = await InProcessEvaluator.create(TEST_ENGINE, DEFAULT_BURST, 'subtree');
   const options = { fps: 30 as const, withIntro: true, holdSeconds: 0 };
   motion = await recordExportMotion(evaluator, genome, options);
   standerMotion = await recordExportMotion(evaluator, firstRandomStander(rapier, start), options);
@@ -200,13 +201,12 @@ describe('BVH export', () => {
   it("carries the genome's motion genes: the stance's lean and knees changed end in another pose, the one its evaluation ends in", async () => {
     const stander = firstRandomStander(rapier, start);
     const bent = [...stander];
-    const at = (name: string) => impulseGeneCount(DEFAULT_BURST) + MOTION_GENES.findIndex((g) => g.name === name);
-    const lean = MOTION_GENES.find((g) => g.name === 'stance.lean')!;
-    const knee = MOTION_GENES.find((g) => g.name === 'stance.knee')!;
-    // The far end of each interval from the stander's own value.
-    bent[at('stance.lean')] = stander[at('stance.lean')]! - lean.min > lean.max - stander[at('stance.lean')]! ? lean.min : lean.max;
-    bent[at('stance.knee')] = stander[at('stance.knee')]! - knee.min > knee.max - stander[at('stance.knee')]! ? knee.min : knee.max;
-    const evaluator = await InProcessEvaluator.create(TEST_ENGINE, DEFAULT_BURST, 'subtree');
+    // Each gene set to the far end of its interval from the stander's own value.
+    for (const name of ['stance.lean', 'stance.knee']) {
+      const { min, max } = MOTION_GENES.find((g) => g.name === name)!;
+      const own = stander[motionGeneAt(name)]!;
+      bent[motionGeneAt(name)] = own - min > max - own ? min : max;
+    }
     const exported = await recordExportMotion(evaluator, bent, { fps: 30, withIntro: false, holdSeconds: 0 });
     let evaluatedEnd: ReadonlyMap<BoneName, BodyPose> | undefined;
     evaluateGenome(rapier, start, bent, { burst: DEFAULT_BURST, propagation: 'subtree', atEnd: (sw) => (evaluatedEnd = sw.readPose()) });

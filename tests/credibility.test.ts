@@ -12,7 +12,7 @@ import type { StartState } from '../src/physics/evaluate';
 import { RestWindow, evaluateGenome } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
-import { firstRandomStander } from './standers';
+import { firstRandomStander, motionGeneAt } from './standers';
 import type { HoldReport, InvariantsReport, PushDirection, PushReport, SeatedReport } from '../src/physics/audit';
 import { PUSH_DIRECTIONS, largestJointSeparation, largestLimitOvershoot, runProbe } from '../src/physics/audit';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
@@ -24,7 +24,6 @@ import {
   BODY_BONES,
   BURST_CEILING,
   DEFAULT_BURST,
-  MOTION_GENES,
   POSE_FLOATS,
   SQUAT_POSE,
   STANCE_COM_REACH,
@@ -32,7 +31,6 @@ import {
   decodeMotion,
   fitness,
   fitnessPoints,
-  impulseGeneCount,
   motionPlan,
   stanceComAhead,
   referenceMotionGenes,
@@ -128,10 +126,9 @@ describe('standing lasts', () => {
     // The first random stander of seed 2 stands with its centre of mass behind the soles' middle;
     // its stance genes are set to both feet 15 cm behind the hips and the trunk 20° forward.
     const leaning = [...firstRandomStander(rapier, start, 2)];
-    const at = (name: string) => impulseGeneCount(DEFAULT_BURST) + MOTION_GENES.findIndex((g) => g.name === name);
-    leaning[at('stance.L-foot')] = -0.15;
-    leaning[at('stance.R-foot')] = -0.15;
-    leaning[at('stance.lean')] = 0.35;
+    leaning[motionGeneAt('stance.L-foot')] = -0.15;
+    leaning[motionGeneAt('stance.R-foot')] = -0.15;
+    leaning[motionGeneAt('stance.lean')] = 0.35;
     const plan = motionPlan(leaning, DEFAULT_BURST);
     expect(plan.stanceFootShift).toBeGreaterThan(0.05);
     expect(stanceComAhead(plan.poses.stance)).toBeCloseTo(STANCE_COM_REACH, 4);
