@@ -1,5 +1,5 @@
 import { execFile, spawn } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
@@ -8,7 +8,7 @@ import { HELP_HINT, UsageError, checkOutputPath, describeOutputFailure, parseArg
 import { formatFitness, formatSummary } from '../src/cli/format';
 import { estimateRemainingSeconds, formatDuration, formatExperimentProgress } from '../src/cli/progress';
 import { TEST_ENGINE_FAILURES_VARIABLE, TEST_NO_SIMD_VARIABLE } from '../src/cli/nodePool';
-import { SCALAR_ENGINE, SIMD_ENGINE } from '../src/core/run';
+import { SCALAR_ENGINE, SIMD_ENGINE, parseRunFile } from '../src/core/run';
 import { BONE_NAMES } from '../src/core/body';
 
 const run = promisify(execFile);
@@ -47,7 +47,7 @@ describe('command-line parsing', () => {
     });
     expect(a.values.get('out')).toBe('x.json');
     expect(parseArgs(['--replace', 'all'], SETTINGS, []).settings.replace).toBe('all');
-    for (const strategy of ['paper', 'random', 'es', 'cmaes', 'sep-cmaes'])
+    for (const strategy of ['paper', 'paper-strict', 'random', 'es', 'cmaes', 'sep-cmaes'])
       expect(parseArgs(['--strategy', strategy], SETTINGS, []).settings.strategy).toBe(strategy);
   });
 
@@ -334,7 +334,7 @@ describe('npm run experiment', () => {
   it.each([
     [
       ['--strategy', 'paper,bfgs'],
-      /--strategy: expected a comma list of paper, random, es, cmaes, sep-cmaes, each optionally with its own σ as name:σ \(or "compare"\), got "bfgs"/,
+      /--strategy: expected a comma list of paper, paper-strict, random, es, cmaes, sep-cmaes, each optionally with its own σ as name:σ \(or "compare"\), got "bfgs"/,
     ],
     [['--strategy', 'cmaes:2'], /--strategy: cmaes:2: sigma: must be between 0 and 1, got 2/],
     [['--strategy', 'paper,es:0'], /--strategy es: sigma: the initial step size of strategy es must be above 0, got 0/],
@@ -427,6 +427,49 @@ describe('npm run experiment', () => {
     const quiet = await run('script', ['-qec', `npx tsx ${args.join(' ')} --quiet`, '/dev/null']);
     expect(quiet.stdout).not.toMatch(/elapsed/);
     expect(quiet.stdout).toMatch(/^paper \| \d\/2 /m);
+  });
+
+  it('gives the same run files, table, JSON and plot whatever --concurrent-runs is', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'concurrent-'));
+    const runsDir = (k: number) => join(dir, `runs-${k}`);
+    const experiment = (k: number) => {
+      mkdirSync(runsDir(k));
+      return run('npx', [
+        'tsx',
+        'src/cli/experiment.ts',
+        ...['--seeds', '1..2', '--population', '3', '--max-evaluations', '6', '--strategy', 'paper,random'],
+        ...['--workers', '2', '--json', '--concurrent-runs', String(k), '--plot', join(dir, `ecdf-${k}.svg`), '--runs-dir', runsDir(k)],
+      ]);
+    };
+    const [one, three] = [await experiment(1), await experiment(3)];
+    expect(three.stderr).toMatch(/, 3 runs at once$/m);
+    // Everything but the wall times: the per-run lines (in run order), the tables and the JSON.
+    const untimed = (stderr: string) =>
+      stderr
+        .split('\n')
+        .filter((line) => !/^wall time per evaluation|^wrote /.test(line))
+        .map((line) => line.replace(/, \d+ runs at once$/, '').replace(/ \| [\d.]+$/, ''));
+    expect(untimed(three.stderr)).toEqual(untimed(one.stderr));
+    expect(untimed(one.stderr).filter((line) => /^(paper|random search) \| [12] \|/.test(line))).toHaveLength(4);
+    const report = (stdout: string) => {
+      const r = JSON.parse(stdout);
+      for (const s of r.strategies) delete s.wallSeconds;
+      return r;
+    };
+    expect(report(three.stdout)).toEqual(report(one.stdout));
+    expect(readFileSync(join(dir, 'ecdf-3.svg'), 'utf8')).toBe(readFileSync(join(dir, 'ecdf-1.svg'), 'utf8'));
+    const files = readdirSync(runsDir(1)).sort();
+    expect(files).toEqual(['paper-seed-1.json', 'paper-seed-2.json', 'random-search-seed-1.json', 'random-search-seed-2.json']);
+    expect(readdirSync(runsDir(3)).sort()).toEqual(files);
+    for (const file of files) {
+      const text = readFileSync(join(runsDir(3), file), 'utf8');
+      expect(text).toBe(readFileSync(join(runsDir(1), file), 'utf8'));
+      const saved = parseRunFile(text);
+      const reported = report(one.stdout).strategies.find((s: { strategy: string }) =>
+        file.startsWith(s.strategy === 'paper' ? 'paper' : 'random'),
+      );
+      expect(reported.runs.find((r: { seed: number }) => r.seed === saved.seed).evaluations).toBe(saved.evaluations);
+    }
   });
 
   it('a bad option prints one line and exits 2', async () => {

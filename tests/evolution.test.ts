@@ -1,6 +1,17 @@
 import { describe, expect, it } from 'vitest';
 import type { SearchSettings, GenerationRecord, PaperState } from '../src/core/search';
-import { PaperStrategy, Rng, SIGMA_SCHEDULE, mutate, mutationSigma, rank } from '../src/core/search';
+import type { SeatedTrapRescue } from '../src/core/search';
+import {
+  NEW_PROGRESS,
+  NO_RESCUE,
+  PaperStrategy,
+  Rng,
+  SIGMA_SCHEDULE,
+  mutate,
+  mutationSigma,
+  parsePaperState,
+  rank,
+} from '../src/core/search';
 import type { BurstSettings, Genome } from '../src/core/body';
 import { DEFAULT_BURST, geneBounds, randomGenome } from '../src/core/body';
 
@@ -208,6 +219,83 @@ describe('the paper strategy (elitism ⊙, cloning ⋈, mutation ⊗)', () => {
   });
 });
 
+describe('the rescue before the first stand (this project adds it; paper-strict has none)', () => {
+  const rescue = (over: Partial<SeatedTrapRescue>): SeatedTrapRescue => ({ ...NO_RESCUE, ...over });
+  /** How many replaced skeletons of the next generation are mutated clones (σ = 0: copies of the best) and how many fresh. */
+  function split(s: PaperStrategy, best: number, replaced: readonly number[]) {
+    const after = s.ask();
+    const clones = replaced.filter((i) => sameGenome(after[i - 1]!, after[best - 1]!));
+    return { clones: clones.length, fresh: replaced.length - clones.length };
+  }
+  const sameGenome = (a: Genome, b: Genome) => a.every((v, k) => v === b[k]);
+
+  it('immigrants: while nothing stands, the share of the replaced (worst first) get fresh genomes; from the first stand none', () => {
+    const s = PaperStrategy.create(settings({ sigma: 0, rescue: rescue({ immigrantShare: 0.4 }) }), 3);
+    const row = s.tell([1, 2, 3, 4, 5, 6]);
+    expect(split(s, row.best, row.replaced)).toEqual({ clones: 3, fresh: 2 });
+    // The fresh ones are the worst two, in replacement order.
+    const after = s.ask();
+    for (const i of row.replaced.slice(0, 2)) expect(sameGenome(after[i - 1]!, after[0]!)).toBe(false);
+    const stood = s.tell([0, 2, 3, 4, 5, 6]);
+    // σ is 0 after the stand too (0 × the schedule): every replaced skeleton is a copy of the stander.
+    expect(split(s, stood.best, stood.replaced)).toEqual({ clones: 5, fresh: 0 });
+  });
+
+  it('restart: after k generations in a row without the best improving, every replaced skeleton is fresh once', () => {
+    const s = PaperStrategy.create(settings({ sigma: 0, rescue: rescue({ restartAfter: 2 }) }), 4);
+    const fitness = [1.5, 2, 3, 4, 5, 6];
+    const counts = [1, 2, 3, 4].map(() => {
+      const row = s.tell(fitness);
+      return split(s, row.best, row.replaced).fresh;
+    });
+    // Generation 1 sets the best; 2 and 3 do not improve it (stagnation 1, 2: the restart); 4 is stagnation 3.
+    expect(counts).toEqual([0, 0, 5, 0]);
+    // An improvement of less than `improvement` (1 cm) is no improvement.
+    const t = PaperStrategy.create(settings({ sigma: 0, rescue: rescue({ restartAfter: 1 }) }), 4);
+    t.tell(fitness);
+    const row = t.tell([1.495, 2, 3, 4, 5, 6]);
+    expect(split(t, row.best, row.replaced).fresh).toBe(5);
+    const better = t.tell([1.4, 2, 3, 4, 5, 6]);
+    expect(split(t, better.best, better.replaced).fresh).toBe(0);
+  });
+
+  it("widening: σ grows by the factor per generation without improvement, up to its cap, and is the schedule's again after a stand", () => {
+    const s = PaperStrategy.create(settings({ sigma: 0.1, rescue: rescue({ widening: 2, widenMax: 3 }) }), 5);
+    const sigmas = [1.5, 1.5, 1.5, 1.5].map(() => s.tell([1.5, 2, 3, 4, 5, 6]).sigma);
+    expect(sigmas).toEqual([0.1, 0.2, 0.30000000000000004, 0.30000000000000004]);
+    expect(s.tell([0, 2, 3, 4, 5, 6]).sigma).toBeCloseTo(0.1 * FLAT_SCHEDULE.standingFactor, 15);
+  });
+
+  it('off (NO_RESCUE) is the strategy as it was: the same genomes and σ generation by generation', () => {
+    const a = PaperStrategy.create(settings(), 6);
+    const b = PaperStrategy.create(settings({ rescue: NO_RESCUE }), 6);
+    const rng = new Rng(60);
+    for (let g = 0; g < 6; g++) {
+      const fitness = Array.from({ length: 6 }, () => (rng.uniform(0, 1) < 0.15 ? 0 : rng.uniform(0.5, 3)));
+      expect(b.tell(fitness)).toEqual(a.tell(fitness));
+      expect(b.ask()).toEqual(a.ask());
+    }
+  });
+
+  it('a saved state continues the rescue exactly, and a state saved before the rescue existed reads as a fresh stagnation', () => {
+    const over = { rescue: rescue({ immigrantShare: 0.5, restartAfter: 2 }) };
+    const a = PaperStrategy.create(settings(over), 7);
+    a.tell([1.5, 2, 3, 4, 5, 6]);
+    a.tell([1.5, 2, 3, 4, 5, 6]);
+    const b = PaperStrategy.fromState(settings(over), JSON.parse(JSON.stringify(a.state())));
+    for (const fitness of [
+      [1.5, 2, 3, 4, 5, 6],
+      [1.2, 0, 3, 4, 5, 6],
+    ]) {
+      expect(b.tell(fitness)).toEqual(a.tell(fitness));
+      expect(b.ask()).toEqual(a.ask());
+    }
+    const { bestSoFar: _b, stagnation: _s, ...old } = a.state();
+    const shape = { populationSize: 6, genes: MIN.length, generations: 4 };
+    expect(parsePaperState(JSON.parse(JSON.stringify(old)), 'state', shape, 'paper')).toMatchObject({ bestSoFar: null, stagnation: 0 });
+  });
+});
+
 describe('the σ schedule', () => {
   it('mutates with σ before any stand, σ·standingFactor at the first stand, then narrows by stallFactor per generation without a new stand, down to the floor, never widening again', () => {
     const sigma = 0.3;
@@ -228,7 +316,7 @@ describe('the σ schedule', () => {
       const before = s.state();
       const row = s.tell(fitness);
       const expected = sigma * (stood ? standingFactor * Math.max(stallFloor, stallFactor ** stall) : 1);
-      expect(mutationSigma(sigma, SIGMA_SCHEDULE, { anyStood: stood, stall, lastStanding: row.standing })).toBe(expected);
+      expect(mutationSigma(sigma, SIGMA_SCHEDULE, { ...NEW_PROGRESS, anyStood: stood, stall, lastStanding: row.standing })).toBe(expected);
       // The clones are exactly the best mutated with that σ, and with no other.
       const clones = row.replaced.map((i) => s.ask()[i - 1]);
       expect(clones).toEqual(expectedClones(before, row, expected));

@@ -26,7 +26,7 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     make: () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }),
     message: /formatVersion: missing: this is not a stand-up run file/,
   },
-  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 5)), message: /formatVersion: version 5 is newer/ },
+  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 6)), message: /formatVersion: version 6 is newer/ },
   {
     name: 'a file of format 1 (impulse-only genomes)',
     make: editRunFile((o) => (o.formatVersion = 1)),

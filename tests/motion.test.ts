@@ -30,7 +30,7 @@ import {
 import type { JointName, JointTargets } from '../src/core/body';
 import { Rng } from '../src/core/search';
 import type { StanderMotion } from '../src/core/run';
-import { motionDiversity } from '../src/core/run';
+import { motionDiversity, motionDiversityByBlock } from '../src/core/run';
 
 const limitsOf = (name: JointName) => JOINTS.find((j) => j.name === name)!.limits;
 
@@ -280,6 +280,29 @@ describe('motion diversity', () => {
     expect(d.staticStabilityShare).toBeCloseTo(6 / 12, 12);
     expect(d.pausedStabilityShare).toBeCloseTo(9 / 12, 12);
     expect(d.peakMotorPowerBoundW).toBe(3000);
+  });
+
+  it('per block of ten seeds: each block compares only its own seeds, in the order the seeds ran', () => {
+    // Seeds 1..25: block 1..10 has standers that all stand the same way, block 11..20 two that differ, 21..25 none.
+    const standers = [
+      stander(1, standing, 1),
+      stander(4, standing, 1),
+      stander(12, standing, 1),
+      stander(17, bent, 1),
+      stander(40, bent, 1),
+    ];
+    const seeds = Array.from({ length: 25 }, (_, i) => i + 1);
+    const blocks = motionDiversityByBlock(standers, seeds, 10);
+    expect(blocks.map((b) => [b.firstSeed, b.lastSeed, b.standers])).toEqual([
+      [1, 10, 2],
+      [11, 20, 2],
+      [21, 25, 0],
+    ]);
+    expect(blocks[0]!.finalPoseMedianM).toBeCloseTo(0, 12);
+    expect(blocks[1]!.finalPoseMedianM).toBeCloseTo(postureDistance(standing, bent), 12);
+    expect(blocks[2]!.finalPoseMedianM).toBeNull();
+    // Over all the seeds the median hides that block 1's two stand alike.
+    expect(motionDiversity(standers.slice(0, 4)).finalPoseMedianM).toBeGreaterThan(0);
   });
 
   it('says nothing rather than zero when there is nothing to compare', () => {

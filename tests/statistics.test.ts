@@ -13,6 +13,7 @@ import {
   median,
   quantileOfSorted,
   regularizedIncompleteBeta,
+  summarizeGenerations,
   summarizeOutcomes,
 } from '../src/core/run';
 
@@ -168,6 +169,42 @@ function expectWellFormedXml(text: string): Map<string, number> {
   expect(open).toEqual([]);
   return counts;
 }
+
+describe('generations to all standing', () => {
+  const outcome = (seed: number, generations: number, solved: boolean): RunOutcome => ({
+    seed,
+    solved,
+    evaluationsToAllStanding: solved ? generations * 9 : null,
+    evaluationsToFirstStander: null,
+    evaluations: generations * 9,
+    generations,
+    standingAtEnd: solved ? 10 : 3,
+  });
+
+  it('counts the solved runs within the limit and gives the median, 95th percentile, maximum and histogram of the solved only', () => {
+    const outcomes = [
+      outcome(1, 4, true),
+      outcome(2, 12, true),
+      outcome(3, 5, true),
+      outcome(4, 56, true),
+      outcome(5, 55, false),
+      outcome(6, 1, true),
+    ];
+    const g = summarizeGenerations(outcomes, 50, 5);
+    expect([g.runs, g.solved, g.solvedWithinLimit, g.limit]).toEqual([6, 5, 4, 50]);
+    // Solved: 1, 4, 5, 12, 56.
+    expect(g.median).toBe(5);
+    expect(g.p95).toBeCloseTo(12 + 0.8 * (56 - 12), 12);
+    expect(g.max).toBe(56);
+    // Bins 1-5, 6-10, 11-15, ..., 56-60.
+    expect(g.histogram).toEqual([3, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1]);
+  });
+
+  it('says nothing rather than zero when no run was solved', () => {
+    const g = summarizeGenerations([outcome(1, 50, false)], 50);
+    expect([g.solved, g.median, g.p95, g.max, g.histogram.length]).toEqual([0, null, null, null, 0]);
+  });
+});
 
 describe('the ECDF plot', () => {
   const series = [

@@ -13,14 +13,18 @@ import {
   burstForSettings,
   errorMessage,
   motionDiversity,
+  motionDiversityByBlock,
   parseSetting,
   runEvolution,
   specByName,
+  summarizeGenerations,
   summarizeOutcomes,
   validateSettings,
 } from '../core/run';
 import type {
+  BlockDiversity,
   Estimate,
+  GenerationSummary,
   ExperimentSummary,
   MotionDiversity,
   RunOutcome,
@@ -32,6 +36,7 @@ import type {
 import type { MotionReport } from '../physics/audit';
 import type { StrategyName } from '../core/search';
 import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../core/search';
+import type { CliEvaluator } from './nodePool';
 import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
 import type { OptionSpec } from './args';
 import {
@@ -50,6 +55,7 @@ import {
   writeOutput,
 } from './args';
 import { ecdfSvg } from './ecdfPlot';
+import { join } from 'node:path';
 import type { ArmProgress } from './progress';
 import { ProgressLine, estimateRemainingSeconds, formatExperimentProgress } from './progress';
 
@@ -85,6 +91,12 @@ const EXTRA: OptionSpec[] = [
     description: 'write the ECDF of evaluations to all standing, one line per strategy, as SVG to this file (it must end in .svg)',
   },
   { name: 'plot-x', kind: 'value', value: 'linear|log', default: 'linear', description: 'x axis of the plot' },
+  {
+    name: 'runs-dir',
+    kind: 'value',
+    value: 'directory',
+    description: 'write every run as a run file (what evolve --out writes) to this existing directory, as <strategy>-seed-<seed>.json',
+  },
   { name: 'json', kind: 'switch', description: 'print the runs and the summary as one JSON object (the per-run lines go to stderr)' },
   {
     name: 'workers',
@@ -93,9 +105,21 @@ const EXTRA: OptionSpec[] = [
     default: 'the number of cores',
     description: 'physics worker threads (1 = in-process)',
   },
+  {
+    name: 'concurrent-runs',
+    kind: 'value',
+    value: 'integer 1..64',
+    default: 'the workers',
+    description: 'runs simulated at once, the workers shared out between them (the table is the same whatever it is)',
+  },
   { name: 'quiet', kind: 'switch', description: 'no progress line on stderr (there is none when stderr is not a terminal either)' },
 ];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}\n\n${SLOW_STRATEGIES}`;
+
+/** The paper's claim is of runs "successful in less than 50 iterations": the generation count the report checks. */
+const PAPER_GENERATIONS = 50;
+/** Seeds per block of the motion diversity per block. */
+const DIVERSITY_BLOCK = 10;
 
 /** Generation limit of the experiment's runs: the evaluation limit is what ends them. */
 const NO_GENERATION_LIMIT = 100000;
@@ -272,18 +296,71 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
 }
 
 /**
- * Wall time per physics evaluation, per strategy: the experiment's measure of the model's cost
- * (it moves with the machine's load, so compare runs made side by side).
+ * Wall time per physics evaluation: the whole experiment's (its elapsed time over every evaluation,
+ * the figure that tells how long a table takes) and, per strategy, its runs' seconds over its
+ * evaluations, divided by the runs at once (which share the workers), so that it reads the same
+ * whatever --concurrent-runs is. It moves with the machine's load: compare runs made side by side.
  */
 function formatWallTime(
   rows: readonly { readonly arm: Arm; readonly outcomes: readonly RunOutcome[]; readonly wallSeconds: number }[],
+  elapsedSeconds: number,
+  concurrentRuns: number,
 ): string {
+  const evaluationsOf = (outcomes: readonly RunOutcome[]) => outcomes.reduce((sum, o) => sum + o.evaluations, 0);
+  const all = rows.reduce((sum, r) => sum + evaluationsOf(r.outcomes), 0);
   const parts = rows.map(({ arm, outcomes, wallSeconds }) => {
-    const evaluations = outcomes.reduce((sum, o) => sum + o.evaluations, 0);
-    const perEvaluation = evaluations > 0 ? `${(wallSeconds / evaluations).toFixed(3)} s` : '-';
-    return `${arm.label} ${perEvaluation} (${evaluations} evaluations in ${wallSeconds.toFixed(1)} s)`;
+    const evaluations = evaluationsOf(outcomes);
+    const perEvaluation = evaluations > 0 ? `${(wallSeconds / concurrentRuns / evaluations).toFixed(3)} s` : '-';
+    return `${arm.label} ${perEvaluation} (${evaluations} evaluations)`;
   });
-  return `wall time per evaluation: ${parts.join('; ')}`;
+  const overall = all > 0 ? `${(elapsedSeconds / all).toFixed(3)} s` : '-';
+  return (
+    `wall time per evaluation: ${overall} overall (${all} evaluations in ${elapsedSeconds.toFixed(1)} s` +
+    `${concurrentRuns > 1 ? `, ${concurrentRuns} runs at once` : ''}); ${parts.join('; ')}`
+  );
+}
+
+/** Generations to all standing per strategy: how many runs got there within the paper's 50, the median, 95th percentile and maximum, and a histogram. */
+function formatGenerations(rows: readonly { readonly arm: Arm; readonly generations: GenerationSummary }[]): string {
+  const header = `strategy | solved | within ${PAPER_GENERATIONS} generations | generations: median | 95th percentile | max | histogram (solved runs per ${rows[0]?.generations.binWidth ?? 5} generations)`;
+  const show = (v: number | null) => (v === null ? '-' : String(Math.round(v * 10) / 10));
+  const lines = rows.map(({ arm, generations: g }) => {
+    const bins = g.histogram.map((count, k) => `${k * g.binWidth + 1}-${(k + 1) * g.binWidth}: ${count}`).join(', ');
+    return [
+      arm.label,
+      `${g.solved}/${g.runs}`,
+      `${g.solvedWithinLimit}/${g.runs}`,
+      show(g.median),
+      show(g.p95),
+      show(g.max),
+      bins || '-',
+    ].join(' | ');
+  });
+  return [
+    header,
+    ...lines,
+    `The paper: "several executions for this problem, all successful in less than ${PAPER_GENERATIONS} iterations".`,
+  ].join('\n');
+}
+
+/** Motion diversity per block of DIVERSITY_BLOCK seeds: the floors must hold on every block, not only over all seeds. */
+function formatBlocks(rows: readonly { readonly arm: Arm; readonly blocks: readonly BlockDiversity[] }[]): string {
+  const header = `strategy | seeds | standers | final pose: median | rise: median`;
+  const lines = rows.flatMap(({ arm, blocks }) =>
+    blocks.map((b) =>
+      [arm.label, `${b.firstSeed}..${b.lastSeed}`, b.standers, inCentimetres(b.finalPoseMedianM), inCentimetres(b.riseMedianM)].join(' | '),
+    ),
+  );
+  return [header, ...lines].join('\n');
+}
+
+/** How many runs at once: an integer from 1, or by default the workers (each run on its own worker). */
+function parseConcurrentRuns(raw: string | undefined, workers: number): number {
+  if (raw === undefined) return workers;
+  if (!/^\d+$/.test(raw.trim()) || Number(raw) < 1 || Number(raw) > 64) {
+    throw new UsageError(`--concurrent-runs: expected an integer from 1 to 64, got "${raw}"`);
+  }
+  return Number(raw);
 }
 
 runMain(USAGE, async () => {
@@ -300,6 +377,11 @@ runMain(USAGE, async () => {
   if (plotX !== 'linear' && plotX !== 'log') throw new UsageError(`--plot-x: expected linear or log, got "${plotX}"`);
   const plot = args.values.get('plot');
   if (plot !== undefined) checkOutputPath('plot', plot, '.svg');
+  const runsDir = args.values.get('runs-dir');
+  const runFileName = (arm: Arm, seed: number) =>
+    join(runsDir!, `${arm.label.toLowerCase().replace(/[^a-z0-9.]+/g, '-')}-seed-${seed}.json`);
+  // Checked before anything is simulated, as every output is: the directory must take a new file.
+  if (runsDir !== undefined) checkOutputPath('runs-dir', runFileName(arms[0]!, seeds[0]!), '.json');
   const json = args.switches.has('json');
   const progress = new ProgressLine(process.stderr.isTTY === true && !args.switches.has('quiet'));
   const print = (line: string) => {
@@ -308,31 +390,35 @@ runMain(USAGE, async () => {
     else console.log(line);
   };
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
-  const { evaluator, close } = await createCliEvaluator(parseWorkers(args.values.get('workers'), defaultWorkerCount()), {
-    engine,
-    burst: burstForSettings(base),
-    propagation: base.propagation,
-  });
+  const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
+  const runs = arms.length * seeds.length;
+  const concurrentRuns = Math.min(runs, parseConcurrentRuns(args.values.get('concurrent-runs'), workers));
+  // Each run at once gets its own evaluator, the workers shared out between them: a run's generation
+  // waits for its slowest skeleton, so runs side by side keep every worker busy.
+  const setup = { engine, burst: burstForSettings(base), propagation: base.propagation };
+  const slots = await Promise.all(
+    Array.from({ length: concurrentRuns }, () =>
+      createCliEvaluator(concurrentRuns === 1 ? workers : Math.max(1, Math.floor(workers / concurrentRuns)), setup, {
+        threads: concurrentRuns > 1,
+      }),
+    ),
+  );
+  const close = () => {
+    for (const slot of slots) slot.close();
+  };
   print(
-    `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}`,
+    `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}` +
+      (concurrentRuns > 1 ? `, ${concurrentRuns} runs at once` : ''),
   );
   print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
-  const rows: {
-    arm: Arm;
-    outcomes: RunOutcome[];
-    summary: ExperimentSummary;
-    wallSeconds: number;
-    motions: StanderMotion[];
-    motion: MotionDiversity;
-  }[] = [];
   const began = performance.now();
-  const runs = arms.length * seeds.length;
   let runsDone = 0;
   // The progress line counts a run's generations against the generations its evaluation limit allows.
   const generationsAllowed = Math.ceil(maxEvaluations / base.populationSize);
-  // Each strategy's measured cost so far (finished runs plus the run in progress), for the estimate.
+  // Each strategy's measured cost so far (finished runs plus the runs in progress), for the estimate.
   const costs: ArmProgress[] = arms.map(() => ({ runs: seeds.length, runsDone: 0, evaluations: 0, seconds: 0, evaluationsInProgress: 0 }));
-  const showProgress = (seed: number, generation: number) =>
+  const showProgress = (seed: number, generation: number) => {
+    const remaining = estimateRemainingSeconds(costs, maxEvaluations);
     progress.show(
       formatExperimentProgress({
         runsDone,
@@ -341,69 +427,110 @@ runMain(USAGE, async () => {
         generation,
         maxGenerations: generationsAllowed,
         elapsedSeconds: (performance.now() - began) / 1000,
-        remainingSeconds: estimateRemainingSeconds(costs, maxEvaluations),
+        // Runs side by side share the wall time the estimate adds up run by run.
+        remainingSeconds: remaining === null ? null : remaining / concurrentRuns,
       }),
     );
-  for (const [a, arm] of arms.entries()) {
-    const outcomes: RunOutcome[] = [];
-    const motions: StanderMotion[] = [];
-    let wallSeconds = 0;
-    for (const seed of seeds) {
-      const started = performance.now();
-      const settings: RunSettings = {
-        ...base,
-        seed,
-        strategy: arm.strategy,
-        replace: arm.replace,
-        sigma: arm.sigma,
-        maxGenerations: NO_GENERATION_LIMIT,
-      };
-      const before = costs[a]!;
-      let spent = 0;
-      showProgress(seed, 0);
-      const run = await runEvolution(settings, evaluator, {
-        maxEvaluations,
-        onGeneration: ({ record, evaluated }) => {
-          spent += evaluated.length;
-          const seconds = (performance.now() - started) / 1000;
-          costs[a] = {
-            ...before,
-            evaluations: before.evaluations + spent,
-            seconds: before.seconds + seconds,
-            evaluationsInProgress: spent,
-          };
-          showProgress(seed, Math.min(record.generation, generationsAllowed));
-        },
-      });
-      const outcome = outcomeOf(run);
-      runsDone++;
-      outcomes.push(outcome);
-      const seconds = (performance.now() - started) / 1000;
-      wallSeconds += seconds;
-      costs[a] = {
-        runs: seeds.length,
-        runsDone: before.runsDone + 1,
-        evaluations: before.evaluations + outcome.evaluations,
-        seconds: before.seconds + seconds,
-        evaluationsInProgress: 0,
-      };
-      print(formatRun(arm, outcome, base.populationSize, seconds));
-      // The run's best stander (not timed: the probe is the experiment's, not the strategy's, cost).
-      const last = run.history[run.history.length - 1]!;
-      if (last.fitness[last.best - 1] === 0) {
-        const genome = run.genomes[run.genomes.length - 1]![last.best - 1]!;
-        const [report] = (await evaluator.probe([{ genome, probe: { kind: 'motion' } }])) as MotionReport[];
-        motions.push({ seed, ...report! });
-      }
-    }
-    rows.push({ arm, outcomes, summary: summarizeOutcomes(outcomes), wallSeconds, motions, motion: motionDiversity(motions) });
+  };
+  interface Finished {
+    readonly outcome: RunOutcome;
+    readonly seconds: number;
+    readonly motion: StanderMotion | null;
   }
+  const tasks = arms.flatMap((arm, a) => seeds.map((seed) => ({ arm, a, seed })));
+  const finished: (Finished | null)[] = tasks.map(() => null);
+  let printed = 0;
+  const runTask = async (t: number, evaluator: CliEvaluator) => {
+    const { arm, a, seed } = tasks[t]!;
+    const started = performance.now();
+    const settings: RunSettings = {
+      ...base,
+      seed,
+      strategy: arm.strategy,
+      replace: arm.replace,
+      sigma: arm.sigma,
+      maxGenerations: NO_GENERATION_LIMIT,
+    };
+    let spent = 0;
+    showProgress(seed, 0);
+    const run = await runEvolution(settings, evaluator, {
+      maxEvaluations,
+      onGeneration: ({ record, evaluated }) => {
+        spent += evaluated.length;
+        const c = costs[a]!;
+        costs[a] = {
+          ...c,
+          evaluations: c.evaluations + evaluated.length,
+          evaluationsInProgress: c.evaluationsInProgress + evaluated.length,
+        };
+        showProgress(seed, Math.min(record.generation, generationsAllowed));
+      },
+    });
+    const outcome = outcomeOf(run);
+    const seconds = (performance.now() - started) / 1000;
+    if (runsDir !== undefined) {
+      const path = runFileName(arm, seed);
+      const written = writeOutput(path, `${JSON.stringify(run, null, 1)}\n`);
+      if (written.failure !== undefined) print(`warning: ${describeOutputFailure('runs-dir', path, written, 'the run')}`);
+    }
+    runsDone++;
+    const c = costs[a]!;
+    costs[a] = {
+      ...c,
+      runsDone: c.runsDone + 1,
+      seconds: c.seconds + seconds,
+      evaluations: c.evaluations - spent + outcome.evaluations,
+      evaluationsInProgress: c.evaluationsInProgress - spent,
+    };
+    // The run's best stander (not timed: the probe is the experiment's, not the strategy's, cost).
+    const last = run.history[run.history.length - 1]!;
+    let motion: StanderMotion | null = null;
+    if (last.fitness[last.best - 1] === 0) {
+      const genome = run.genomes[run.genomes.length - 1]![last.best - 1]!;
+      const [report] = (await evaluator.probe([{ genome, probe: { kind: 'motion' } }])) as MotionReport[];
+      motion = { seed, ...report! };
+    }
+    finished[t] = { outcome, seconds, motion };
+    // The per-run lines come in the order of the runs, whichever finishes first.
+    while (printed < tasks.length && finished[printed]) {
+      const done = finished[printed]!;
+      print(formatRun(tasks[printed]!.arm, done.outcome, base.populationSize, done.seconds));
+      printed++;
+    }
+  };
+  let next = 0;
+  await Promise.all(
+    slots.map(async ({ evaluator }) => {
+      while (next < tasks.length) await runTask(next++, evaluator);
+    }),
+  );
+  const rows = arms.map((arm, a) => {
+    const mine = finished.filter((_, t) => tasks[t]!.a === a) as Finished[];
+    const outcomes = mine.map((f) => f.outcome);
+    const motions = mine.flatMap((f) => (f.motion ? [f.motion] : []));
+    return {
+      arm,
+      outcomes,
+      summary: summarizeOutcomes(outcomes),
+      generations: summarizeGenerations(outcomes, PAPER_GENERATIONS),
+      wallSeconds: mine.reduce((sum, f) => sum + f.seconds, 0),
+      motions,
+      motion: motionDiversity(motions),
+      blocks: seeds.length > DIVERSITY_BLOCK ? motionDiversityByBlock(motions, seeds, DIVERSITY_BLOCK) : [],
+    };
+  });
   close();
   print('');
   print(formatSummary(rows, maxEvaluations));
-  print(formatWallTime(rows));
+  print(formatWallTime(rows, (performance.now() - began) / 1000, concurrentRuns));
+  print('');
+  print(formatGenerations(rows));
   print('');
   print(formatMotionDiversity(rows));
+  if (rows.some((r) => r.blocks.length)) {
+    print('');
+    print(formatBlocks(rows));
+  }
   let plotFailure: string | null = null;
   if (plot !== undefined) {
     const series = rows.map(({ arm, summary }) => ({
@@ -423,12 +550,14 @@ runMain(USAGE, async () => {
       engine,
       settings,
       bootstrap: DEFAULT_BOOTSTRAP,
-      strategies: rows.map(({ arm, outcomes, summary, wallSeconds, motions, motion }) => ({
+      strategies: rows.map(({ arm, outcomes, summary, generations, wallSeconds, motions, motion, blocks }) => ({
         ...arm,
         summary,
+        generations,
         wallSeconds,
         runs: outcomes,
         motionDiversity: motion,
+        motionDiversityByBlock: blocks,
         standerMotions: motions.map(({ finalPosture: _f, risePostures: _r, ...figures }) => figures),
       })),
     };

@@ -91,9 +91,16 @@ export function createNodePool(size: number, setup: PoolSetup): EvaluatorPool {
 /** What the command line simulates with: evaluations, recordings for the exports, physics-audit probes and a step count. */
 export type CliEvaluator = Evaluator & MotionRecorder & Pick<EvaluatorPool, 'probe' | 'steps'>;
 
-/** The evaluator the CLI uses: in-process for one worker, a pool otherwise. */
-export async function createCliEvaluator(workers: number, setup: PoolSetup): Promise<{ evaluator: CliEvaluator; close: () => void }> {
-  if (workers <= 1) {
+/**
+ * The evaluator the CLI uses: in-process for one worker, a pool otherwise. `threads` keeps even
+ * one worker off the main thread (runs side by side each need their own thread).
+ */
+export async function createCliEvaluator(
+  workers: number,
+  setup: PoolSetup,
+  options: { readonly threads?: boolean } = {},
+): Promise<{ evaluator: CliEvaluator; close: () => void }> {
+  if (workers <= 1 && !options.threads) {
     const evaluator = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd());
     return { evaluator, close: () => {} };
   }

@@ -76,3 +76,29 @@ export function motionDiversity(standers: readonly StanderMotion[]): MotionDiver
     peakMotorPowerBoundW: standers.length ? Math.max(...standers.map((s) => s.peakMotorPowerBoundW)) : null,
   };
 }
+
+/** The motion diversity of one block of consecutive seeds. */
+export interface BlockDiversity extends MotionDiversity {
+  /** The block's first and last seed (inclusive), of the seeds the experiment ran. */
+  readonly firstSeed: number;
+  readonly lastSeed: number;
+}
+
+/**
+ * Motion diversity per block of `blockSize` consecutive seeds of `seeds` (in the order given): a
+ * floor that holds on one block only is not a property of the method, so each block is checked
+ * on its own. Standers of seeds outside `seeds` are ignored.
+ */
+export function motionDiversityByBlock(standers: readonly StanderMotion[], seeds: readonly number[], blockSize = 10): BlockDiversity[] {
+  const blocks: BlockDiversity[] = [];
+  for (let start = 0; start < seeds.length; start += blockSize) {
+    const block = seeds.slice(start, start + blockSize);
+    const inBlock = new Set(block);
+    blocks.push({
+      firstSeed: block[0]!,
+      lastSeed: block[block.length - 1]!,
+      ...motionDiversity(standers.filter((s) => inBlock.has(s.seed))),
+    });
+  }
+  return blocks;
+}

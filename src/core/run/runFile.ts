@@ -2,7 +2,7 @@
  * Saved runs: the JSON written by `npm run evolve -- --out` (and the page's save), validated
  * against its schema and version before anything uses it. Errors name what is wrong.
  */
-import type { GeneBounds, Genome, GenerationRecord, Json } from '../search';
+import type { GeneBounds, Genome, GenerationRecord, Json, JsonObject } from '../search';
 import { SchemaError, arr, bool, fail, int, num, obj, parseStrategyState, rank } from '../search';
 import type { BurstSettings } from '../body';
 import { BODY_BONES, geneBounds, genomeLength } from '../body';
@@ -14,7 +14,26 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 4;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 5;
+
+/**
+ * Format 4 is today's but for one word: its strategy `paper` was the paper's operators exactly,
+ * which are now `paper-strict` (`paper` adds the rescue before the first stand, paper.ts). So a
+ * format-4 file of `paper` is read as `paper-strict`, checkpoint and all, and continues, replays and
+ * exports exactly as it did.
+ */
+function fromFormat4(o: JsonObject): JsonObject {
+  const settings = obj(o.settings, 'settings');
+  if (settings.strategy !== 'paper') return o;
+  const checkpoint = obj(o.checkpoint, 'checkpoint');
+  const state = obj(checkpoint.strategy, 'checkpoint.strategy');
+  const kind = state.kind === undefined || state.kind === 'paper' ? 'paper-strict' : state.kind;
+  return {
+    ...o,
+    settings: { ...settings, strategy: 'paper-strict' },
+    checkpoint: { ...checkpoint, strategy: { ...state, kind } },
+  };
+}
 
 /**
  * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
@@ -129,13 +148,14 @@ function engineOf(v: Json): EngineBuild {
 
 /** Checks a parsed run file and returns it typed; throws a RunFileError naming the field. */
 export function validateRunFile(value: Json): RunResult {
-  const o = obj(value, 'file');
+  let o = obj(value, 'file');
   if (o.formatVersion === undefined) fail('formatVersion', 'missing: this is not a stand-up run file');
   const version = num(o.formatVersion, 'formatVersion');
   if (version > RUN_FORMAT_VERSION) fail('formatVersion', `version ${version} is newer than this program reads (${RUN_FORMAT_VERSION})`);
   const refusal = EARLIER_FORMAT_REFUSALS[version];
   if (refusal) fail('formatVersion', refusal);
-  if (version !== RUN_FORMAT_VERSION) fail('formatVersion', `unknown version ${version}`);
+  if (version === 4) o = fromFormat4(o);
+  else if (version !== RUN_FORMAT_VERSION) fail('formatVersion', `unknown version ${version}`);
   // Absent in files saved before the build was recorded: they were all made with LEGACY_ENGINE.
   const engine: EngineBuild = o.engine === undefined ? LEGACY_ENGINE : engineOf(o.engine);
   const settings = settingsOf(o.settings);

@@ -275,3 +275,45 @@ export function summarizeOutcomes(outcomes: readonly RunOutcome[], options: Boot
     ),
   };
 }
+
+/** How many generations the solved runs took: the figures the paper's claim is checked against ("all successful in less than 50 iterations"). */
+export interface GenerationSummary {
+  readonly runs: number;
+  readonly solved: number;
+  /** Solved within `limit` generations (the paper's 50). */
+  readonly solvedWithinLimit: number;
+  readonly limit: number;
+  /** Over the solved runs (null if none): median, 95th percentile (type 7) and maximum generations to all standing. */
+  readonly median: number | null;
+  readonly p95: number | null;
+  readonly max: number | null;
+  /** Solved runs per bin of `binWidth` generations: bin k counts the runs solved at generations k·w + 1 to (k + 1)·w. */
+  readonly binWidth: number;
+  readonly histogram: readonly number[];
+}
+
+/** The distribution of generations to all standing over the solved runs, and how many got there within `limit`. */
+export function summarizeGenerations(outcomes: readonly RunOutcome[], limit: number, binWidth = 5): GenerationSummary {
+  const generations = outcomes
+    .filter((o) => o.solved)
+    .map((o) => o.generations)
+    .sort((a, b) => a - b);
+  const histogram: number[] = [];
+  for (const g of generations) {
+    const bin = Math.floor((g - 1) / binWidth);
+    while (histogram.length <= bin) histogram.push(0);
+    histogram[bin]!++;
+  }
+  const some = generations.length > 0;
+  return {
+    runs: outcomes.length,
+    solved: generations.length,
+    solvedWithinLimit: generations.filter((g) => g <= limit).length,
+    limit,
+    median: some ? quantileOfSorted(generations, 0.5) : null,
+    p95: some ? quantileOfSorted(generations, 0.95) : null,
+    max: some ? generations[generations.length - 1]! : null,
+    binWidth,
+    histogram,
+  };
+}

@@ -12,9 +12,18 @@
 import type { GeneBounds } from './box';
 import { uniformInBounds } from './box';
 import type { JsonObject } from './json';
-import { arr, bool, int, numbers, rngState } from './json';
+import { arr, bool, int, num, numbers, rngState } from './json';
 import { Rng } from './rng';
-import type { Genome, GenerationRecord, ReplaceCount, StateShape, Strategy, StrategyEntry, StrategySettings } from './strategy';
+import type {
+  Genome,
+  GenerationRecord,
+  ReplaceCount,
+  StateShape,
+  Strategy,
+  StrategyDescription,
+  StrategyEntry,
+  StrategySettings,
+} from './strategy';
 import { rank } from './strategy';
 
 // ---------------------------------------------------------------------------------------------
@@ -113,16 +122,25 @@ export interface ScheduleProgress {
   readonly stall: number;
   /** How many stood in the last generation told. */
   readonly lastStanding: number;
+  /** The best Ψ told so far (null before the first generation), for the rescue's stagnation. */
+  readonly bestSoFar: number | null;
+  /** Generations in a row in which the best Ψ fell by less than the rescue's `improvement`. */
+  readonly stagnation: number;
 }
+
+/** Where a new run's schedule starts. */
+export const NEW_PROGRESS: ScheduleProgress = { anyStood: false, stall: 0, lastStanding: 0, bestSoFar: null, stagnation: 0 };
 
 /**
  * The progress after a generation in which `standing` skeletons stand. The narrowing only
  * grows: widening σ again after a stall would throw the next clones off the found solution.
  */
-export function advanceSchedule(progress: ScheduleProgress, standing: number): ScheduleProgress {
+export function advanceSchedule(progress: ScheduleProgress, standing: number, best: number, improvement: number): ScheduleProgress {
   const anyStood = progress.anyStood || standing > 0;
   const stall = anyStood && standing <= progress.lastStanding ? progress.stall + 1 : progress.stall;
-  return { anyStood, stall, lastStanding: standing };
+  const improved = progress.bestSoFar === null || best <= progress.bestSoFar - improvement;
+  const bestSoFar = progress.bestSoFar === null ? best : Math.min(best, progress.bestSoFar);
+  return { anyStood, stall, lastStanding: standing, bestSoFar, stagnation: improved ? 0 : progress.stagnation + 1 };
 }
 
 /** The σ of the mutations made at this point of the schedule (fraction of each gene's range). */
@@ -132,15 +150,53 @@ export function mutationSigma(sigma: number, schedule: SigmaSchedule, progress: 
 }
 
 // ---------------------------------------------------------------------------------------------
+// Before the first stand: out of the seated trap (this project's addition; the paper says nothing)
+
+/**
+ * What the operators do while no skeleton has stood yet. The paper's elitism keeps a best that
+ * sits back on its seat (Ψ about 1.5, better than any fall), and every clone of it sits or falls:
+ * some seeds never leave that seat (docs/model.md, "The seated trap"). Each part is off at its
+ * neutral value; all of them stop at the first stand, after which the operators are the paper's.
+ */
+export interface SeatedTrapRescue {
+  /** Share (0 to 1) of the replaced skeletons, taken in replacement order, that get a fresh genome uniform in [α_j, β_j] (random immigrants) instead of a mutated clone. */
+  readonly immigrantShare: number;
+  /** After this many generations in a row without the best Ψ improving by `improvement`, every replaced skeleton gets a fresh genome once (a restart of the non-elite); 0: never. */
+  readonly restartAfter: number;
+  /** σ is multiplied by this for each generation in a row without improvement (the σ schedule widening), up to `widenMax`; 1: off. */
+  readonly widening: number;
+  readonly widenMax: number;
+  /** The least fall of the best Ψ (m) that counts as an improvement. */
+  readonly improvement: number;
+}
+
+/** Every part off: the operators exactly as the paper gives them (strategy `paper-strict`). */
+export const NO_RESCUE: SeatedTrapRescue = { immigrantShare: 0, restartAfter: 0, widening: 1, widenMax: 1, improvement: 0.01 };
+
+/** How many of `replaced` skeletons get fresh genomes this generation, and the σ multiplier of the rest. */
+export function rescueOf(
+  rescue: SeatedTrapRescue,
+  progress: ScheduleProgress,
+): { fresh: (replaced: number) => number; sigmaFactor: number } {
+  if (progress.anyStood) return { fresh: () => 0, sigmaFactor: 1 };
+  const restart = rescue.restartAfter > 0 && progress.stagnation > 0 && progress.stagnation % rescue.restartAfter === 0;
+  return {
+    fresh: (replaced) => (restart ? replaced : Math.round(rescue.immigrantShare * replaced)),
+    sigmaFactor: Math.min(rescue.widenMax, rescue.widening ** progress.stagnation),
+  };
+}
+
+// ---------------------------------------------------------------------------------------------
 // The strategy: ask for genomes, tell their fitness
 
-/** The paper's strategy settings: the common ones, and the σ schedule (SIGMA_SCHEDULE unless given). */
+/** The paper's strategy settings: the common ones, the σ schedule (SIGMA_SCHEDULE unless given) and the rescue before the first stand (NO_RESCUE unless given). */
 export interface PaperSettings extends StrategySettings {
   readonly schedule?: SigmaSchedule;
+  readonly rescue?: SeatedTrapRescue;
 }
 
 /** How the replaced skeletons get their new genome: a mutated clone of the best (the paper) or a fresh uniform one (random search). */
-export type PaperKind = 'paper' | 'random';
+export type PaperKind = 'paper' | 'paper-strict' | 'random';
 
 /** Everything the paper's (or the random) strategy needs to continue exactly where it stopped (saved in run files). */
 export interface PaperState extends ScheduleProgress {
@@ -158,6 +214,7 @@ export class PaperStrategy implements Strategy<PaperState> {
   readonly settings: PaperSettings;
   readonly kind: PaperKind;
   private readonly schedule: SigmaSchedule;
+  private readonly rescue: SeatedTrapRescue;
   private readonly rng: Rng;
   private population: Genome[];
   private generation: number;
@@ -174,6 +231,7 @@ export class PaperStrategy implements Strategy<PaperState> {
     this.settings = settings;
     this.kind = kind;
     this.schedule = settings.schedule ?? SIGMA_SCHEDULE;
+    this.rescue = settings.rescue ?? NO_RESCUE;
     this.rng = rng;
     this.population = population;
     this.generation = generation;
@@ -184,7 +242,7 @@ export class PaperStrategy implements Strategy<PaperState> {
   static create(settings: PaperSettings, seed: number, kind: PaperKind = 'paper'): PaperStrategy {
     const rng = new Rng(seed);
     const population = Array.from({ length: settings.populationSize }, () => uniformInBounds(rng, settings.bounds));
-    return new PaperStrategy(settings, kind, rng, population, 0, { anyStood: false, stall: 0, lastStanding: 0 });
+    return new PaperStrategy(settings, kind, rng, population, 0, NEW_PROGRESS);
   }
 
   /** Continues a run from a saved state (`state()`), exactly as if it had never stopped. */
@@ -192,7 +250,7 @@ export class PaperStrategy implements Strategy<PaperState> {
     if (state.population.length !== settings.populationSize) {
       throw new Error(`fromState: the state has ${state.population.length} genomes, the settings ${settings.populationSize} skeletons`);
     }
-    const { anyStood, stall, lastStanding } = state;
+    const { anyStood, stall, lastStanding, bestSoFar, stagnation } = state;
     return new PaperStrategy(
       settings,
       state.kind,
@@ -203,6 +261,8 @@ export class PaperStrategy implements Strategy<PaperState> {
         anyStood,
         stall,
         lastStanding,
+        bestSoFar,
+        stagnation,
       },
     );
   }
@@ -222,13 +282,14 @@ export class PaperStrategy implements Strategy<PaperState> {
     this.generation++;
     const random = this.kind === 'random';
     const selection = select(fitness, this.settings.replace);
-    this.progress = advanceSchedule(this.progress, selection.standing);
-    const sigma = mutationSigma(this.settings.sigma, this.schedule, this.progress);
+    this.progress = advanceSchedule(this.progress, selection.standing, fitness[selection.best]!, this.rescue.improvement);
+    const rescue = rescueOf(this.rescue, this.progress);
+    const sigma = mutationSigma(this.settings.sigma, this.schedule, this.progress) * rescue.sigmaFactor;
     const parents = cloneParents(selection, fitness).map((i) => this.population[i]!);
+    const fresh = random ? selection.replaced.length : rescue.fresh(selection.replaced.length);
     selection.replaced.forEach((i, k) => {
-      this.population[i] = random
-        ? uniformInBounds(this.rng, this.settings.bounds)
-        : mutate(parents[k]!, this.rng, sigma, this.settings.bounds);
+      this.population[i] =
+        k < fresh ? uniformInBounds(this.rng, this.settings.bounds) : mutate(parents[k]!, this.rng, sigma, this.settings.bounds);
     });
     return {
       generation: this.generation,
@@ -250,6 +311,8 @@ export class PaperStrategy implements Strategy<PaperState> {
       anyStood: this.progress.anyStood,
       stall: this.progress.stall,
       lastStanding: this.progress.lastStanding,
+      bestSoFar: this.progress.bestSoFar,
+      stagnation: this.progress.stagnation,
       rng: this.rng.state(),
     };
   }
@@ -265,23 +328,46 @@ export function parsePaperState(s: JsonObject, path: string, shape: StateShape, 
     anyStood: bool(s.anyStood, `${path}.anyStood`),
     stall: int(s.stall, `${path}.stall`, 0, 1e9),
     lastStanding: int(s.lastStanding, `${path}.lastStanding`, 0, n),
+    // States saved before the rescue existed have neither: they start its stagnation afresh (their runs are strict).
+    bestSoFar: s.bestSoFar === undefined || s.bestSoFar === null ? null : num(s.bestSoFar, `${path}.bestSoFar`),
+    stagnation: s.stagnation === undefined ? 0 : int(s.stagnation, `${path}.stagnation`, 0, 1e9),
     rng: rngState(s.rng, `${path}.rng`),
   };
 }
 
-/** The paper's operators in the registry. */
-export const PAPER: StrategyEntry<PaperState> = {
-  description: {
-    label: 'paper',
-    choice: "the paper's operators",
-    summary:
-      "The paper's operators (section 3): the best and every standing skeleton pass on unchanged (⊙), the worst of the rest are replaced by clones of the best (⋈) mutated with Gaussian noise (⊗).",
-    table2:
-      'Replaced: the skeletons given a mutated clone of the best (⋈ then ⊗), worst first; passed: those kept unchanged (⊙), the best excluded; a standing skeleton is never replaced.',
-    sigma: 'the mutation σ before any skeleton stands (it narrows after the first stand)',
-  },
-  resamplesEveryone: false,
-  create: (settings, seed) => PaperStrategy.create(settings, seed, 'paper'),
-  fromState: (settings, state) => PaperStrategy.fromState(settings, state),
-  parseState: (state, path, shape) => parsePaperState(state, path, shape, 'paper'),
-};
+/** The description both entries of the paper's operators share, and their Table 2. */
+const PAPER_TABLE2 =
+  'Replaced: the skeletons given a mutated clone of the best (⋈ then ⊗), worst first; passed: those kept unchanged (⊙), the best excluded; a standing skeleton is never replaced.';
+
+/** A registry entry of the paper's operators with a given rescue before the first stand. */
+export function paperEntry(
+  kind: PaperKind,
+  rescue: SeatedTrapRescue,
+  description: Omit<StrategyDescription, 'table2'>,
+): StrategyEntry<PaperState> {
+  return {
+    description: { ...description, table2: PAPER_TABLE2 },
+    resamplesEveryone: false,
+    create: (settings, seed) => PaperStrategy.create({ ...settings, rescue }, seed, kind),
+    fromState: (settings, state) => PaperStrategy.fromState({ ...settings, rescue }, state),
+    parseState: (state, path, shape) => parsePaperState(state, path, shape, kind),
+  };
+}
+
+/** The operators exactly as the paper gives them (with this project's σ schedule, since the paper gives no σ). */
+export const PAPER_STRICT: StrategyEntry<PaperState> = paperEntry('paper-strict', NO_RESCUE, {
+  label: 'paper-strict',
+  choice: "the paper's operators, strict",
+  summary:
+    "The paper's operators exactly (section 3): the best and every standing skeleton pass on unchanged (⊙), the worst of the rest are replaced by clones of the best (⋈) mutated with Gaussian noise (⊗); a run can stay on its seat for good.",
+  sigma: 'the mutation σ before any skeleton stands (it narrows after the first stand)',
+});
+
+/** The paper's operators in the registry, with the rescue before the first stand (PAPER_RESCUE). */
+export const PAPER: StrategyEntry<PaperState> = paperEntry('paper', NO_RESCUE, {
+  label: 'paper',
+  choice: "the paper's operators",
+  summary:
+    "The paper's operators (section 3): the best and every standing skeleton pass on unchanged (⊙), the worst of the rest are replaced by clones of the best (⋈) mutated with Gaussian noise (⊗).",
+  sigma: 'the mutation σ before any skeleton stands (it narrows after the first stand)',
+});

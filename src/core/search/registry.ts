@@ -11,14 +11,21 @@ import { ES } from './es';
 import type { JsonObject } from './json';
 import { fail } from './json';
 import type { PaperSettings, PaperState } from './paper';
-import { PAPER } from './paper';
+import { PAPER, PAPER_STRICT } from './paper';
 import { RANDOM } from './random';
 import { SEP_CMAES } from './sepCmaes';
 import type { GaussianState } from './gaussian';
 import type { StateShape, Strategy, StrategyDescription, StrategyEntry } from './strategy';
 
 /** Every strategy, in the order the help and the experiment list them. */
-export const STRATEGIES = { paper: PAPER, random: RANDOM, es: ES, cmaes: CMAES, 'sep-cmaes': SEP_CMAES } as const;
+export const STRATEGIES = {
+  paper: PAPER,
+  'paper-strict': PAPER_STRICT,
+  random: RANDOM,
+  es: ES,
+  cmaes: CMAES,
+  'sep-cmaes': SEP_CMAES,
+} as const;
 
 export type StrategyName = keyof typeof STRATEGIES;
 export const STRATEGY_NAMES = Object.keys(STRATEGIES) as StrategyName[];
