@@ -173,6 +173,17 @@ export interface SeatedTrapRescue {
 /** Every part off: the operators exactly as the paper gives them (strategy `paper-strict`). */
 export const NO_RESCUE: SeatedTrapRescue = { immigrantShare: 0, restartAfter: 0, widening: 1, widenMax: 1, improvement: 0.01 };
 
+/**
+ * The rescue strategy `paper` runs: until the first stand, half the replaced skeletons (the worst
+ * half) are random immigrants. Measured over seeds 1..40 to the first stander (docs/model.md, "The
+ * seated trap and the rescue"): strict, 4 seeds had none within 20 generations; with immigrants at
+ * a share of 0.5 or 1, none, the first stander after a median of 15 or 13 evaluations (the two
+ * shares better on 9 and 8 seeds each, a tie: 0.5 keeps the paper's cloning and mutation working
+ * beside them); a restart after 3 stagnant generations and σ widening did worse. 200 mutants at
+ * σ 0.3 of each of two trapped bests: none stood, where about 5 % of random genomes do.
+ */
+export const PAPER_RESCUE: SeatedTrapRescue = { ...NO_RESCUE, immigrantShare: 0.5 };
+
 /** How many of `replaced` skeletons get fresh genomes this generation, and the σ multiplier of the rest. */
 export function rescueOf(
   rescue: SeatedTrapRescue,
@@ -364,10 +375,10 @@ export const PAPER_STRICT: StrategyEntry<PaperState> = paperEntry('paper-strict'
 });
 
 /** The paper's operators in the registry, with the rescue before the first stand (PAPER_RESCUE). */
-export const PAPER: StrategyEntry<PaperState> = paperEntry('paper', NO_RESCUE, {
+export const PAPER: StrategyEntry<PaperState> = paperEntry('paper', PAPER_RESCUE, {
   label: 'paper',
   choice: "the paper's operators",
   summary:
-    "The paper's operators (section 3): the best and every standing skeleton pass on unchanged (⊙), the worst of the rest are replaced by clones of the best (⋈) mutated with Gaussian noise (⊗).",
+    "The paper's operators (section 3): the best and every standing skeleton pass on unchanged (⊙), the worst of the rest are replaced by clones of the best (⋈) mutated with Gaussian noise (⊗); until a skeleton first stands, the worse half of the replaced get fresh random genomes instead (random immigrants: this project's rescue from the seat).",
   sigma: 'the mutation σ before any skeleton stands (it narrows after the first stand)',
 });
