@@ -5,8 +5,9 @@
  */
 import { readFileSync } from 'node:fs';
 import { RunFileError, burstForSettings, checkEngineRuns, errorMessage, parseRunFile, runEvolution } from '../core/run';
-import type { EngineBuild, RunResult } from '../core/run';
+import type { EngineBuild, Evaluator, RunResult } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount, engineFor, runtimeHasSimd } from './nodePool';
+import { QueueEvaluator, createQueueEvaluator } from './queueEvaluator';
 import {
   ENGINE_OPTION,
   OutputError,
@@ -37,6 +38,12 @@ const EXTRA: OptionSpec[] = [
     kind: 'value',
     value: 'file',
     description: 'continue a run saved with --out (its settings; --max-generations may raise the limit)',
+  },
+  {
+    name: 'queue',
+    kind: 'value',
+    value: 'redis://HOST:PORT[/DB]',
+    description: 'send each evaluation as a job to Redis, served by `npm run worker` processes, instead of the local pool (--workers)',
   },
   { ...ENGINE_OPTION, description: `${ENGINE_OPTION.description}; --resume uses the build the run was made with` },
   { name: 'quiet', kind: 'switch', description: 'print only the final summary' },
@@ -123,7 +130,14 @@ runMain(USAGE, async () => {
     if (path !== undefined) checkOutputPath(option, path, extension);
   }
   const holdSeconds = parseCount(args.values.get('hold'), 'hold', 0, 0, 3600);
-  const { evaluator, close } = await createCliEvaluator(workers, { engine, burst: burstForSettings(s), propagation: s.propagation });
+  const setup = { engine, burst: burstForSettings(s), propagation: s.propagation };
+  const queueUrl = args.values.get('queue');
+  if (queueUrl !== undefined && args.values.has('workers'))
+    throw new UsageError('--workers: the local pool is not used with --queue (the workers say how many evaluations they run at once)');
+  const { evaluator, close } =
+    queueUrl !== undefined ? await createQueueEvaluator(queueUrl, setup) : await createCliEvaluator(workers, setup);
+  // Through the queue, the run's jobs are named after it and its generation (a resumed run counts on from its last).
+  const runEvaluator: Evaluator = evaluator instanceof QueueEvaluator ? evaluator.forRun(s, resume?.history.length ?? 0) : evaluator;
   const quiet = args.switches.has('quiet');
   const started = performance.now();
   if (!quiet) {
@@ -135,7 +149,7 @@ runMain(USAGE, async () => {
   if (resume && !quiet) {
     for (const record of resume.history) console.log(formatGenerationRow(record, s.populationSize));
   }
-  const result = await runEvolution(s, evaluator, {
+  const result = await runEvolution(s, runEvaluator, {
     resume,
     onGeneration: ({ record }) => {
       if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
@@ -169,6 +183,6 @@ runMain(USAGE, async () => {
     if (bvh) save('bvh', bvh, writeBvh(motion), 'the BVH', `: ${what} (offsets in centimetres)`);
     if (glb) save('glb', glb, new Uint8Array(await writeGlb(motion)), 'the glTF', `: ${what} (metres)`);
   }
-  close();
+  await close();
   if (failures.length) throw new OutputError(failures.join('; '));
 });

@@ -1,0 +1,290 @@
+/**
+ * The queue evaluator: one more Evaluator beside the worker pool and the in-process one, for
+ * runs that outgrow a machine. Each evaluation is a BullMQ job on Redis, served by any number of
+ * `npm run worker` processes on any machines; BullMQ's locks and stalled-job checks return the
+ * job of a worker that dies to the queue. Results come back in request order whatever order the
+ * jobs finish in, each checked against the genome it was sent for, so a run through the queue is
+ * the run on the local pool, bit for bit.
+ *
+ * The coordinator also keeps an in-process evaluator: it computes the reference genome's outcome
+ * that every worker must reproduce before it serves (published in Redis, carried by every job),
+ * and it records the skeleton an export asks for and runs physics-audit probes, one evaluation
+ * each, locally (they need pose frames, which the queue does not carry).
+ */
+import { hostname } from 'node:os';
+import { Queue, QueueEvents } from 'bullmq';
+import { Redis } from 'ioredis';
+import type { BodyPose, Genome, PackedFrames } from '../core/body';
+import { EvaluationError, errorMessage } from '../core/run';
+import type { EngineBuild, EvaluationOutcome, EvaluationRequest, Evaluator, RunSettings } from '../core/run';
+import type { Probe, ProbeReport } from '../physics/audit';
+import { InProcessEvaluator } from '../physics/inProcessEvaluator';
+import type { RecordExtras } from '../worker/pool';
+import { UsageError } from './args';
+import type { CliEvaluator, PoolSetup } from './nodePool';
+import { runtimeHasSimd } from './nodePool';
+import type { EvaluationJobData, EvaluationJobResult, QueueAddress } from './queueJobs';
+import {
+  JOB_FORMAT,
+  KEEP_COMPLETED,
+  KEEP_FAILED,
+  QUEUE_NAME,
+  REFERENCE_KEY,
+  commandConnection,
+  connectionOptions,
+  decodeExact,
+  encodeExact,
+  genomeHash,
+  jobId,
+  modelFingerprint,
+  outcomeHash,
+  parseQueueUrl,
+  referenceField,
+  referenceGenome,
+  runKey,
+} from './queueJobs';
+
+/**
+ * Test hook, an environment variable: `STANDUP_TEST_CORRUPT_SKELETON=N` makes the coordinator
+ * send skeleton N's first job with its first gene NaN (a malformed payload a worker must refuse).
+ */
+export const TEST_CORRUPT_SKELETON_VARIABLE = 'STANDUP_TEST_CORRUPT_SKELETON';
+
+/** How often the coordinator looks for connected workers while a generation is out (ms). */
+const WORKER_WATCH_MS = 2000;
+/** Time to reach Redis at the start before the command gives up (ms). */
+const CONNECT_TIMEOUT_MS = 5000;
+
+/**
+ * Connects once to the address with no retry, to tell a person at once when Redis cannot be
+ * reached (BullMQ's own connections retry for ever, which is right mid-run, not at the start).
+ * Unreachable or refusing: a UsageError naming the URL (never the password).
+ */
+export async function checkReachable(address: QueueAddress, option = 'queue'): Promise<void> {
+  const probe = new Redis({
+    ...connectionOptions(address),
+    lazyConnect: true,
+    connectTimeout: CONNECT_TIMEOUT_MS,
+    maxRetriesPerRequest: 0,
+    enableOfflineQueue: false,
+    retryStrategy: () => null,
+  });
+  // The socket's error says why (ECONNREFUSED, a timeout, a refused password); connect's rejection only that it closed.
+  let cause: unknown = null;
+  probe.on('error', (e) => {
+    cause ??= e;
+  });
+  try {
+    await probe.connect();
+    await probe.ping();
+  } catch (e) {
+    throw new UsageError(`--${option}: cannot reach Redis at ${address.shown} (${errorMessage(cause ?? e)})`);
+  } finally {
+    probe.disconnect();
+  }
+}
+
+/** What a run's jobs are sent under: its key and a description for messages. */
+interface RunIdentity {
+  readonly key: string;
+  readonly label: string;
+}
+
+export class QueueEvaluator implements CliEvaluator {
+  readonly engine: EngineBuild;
+  /** Physics steps the workers simulated for this coordinator (for benchmarks). */
+  steps = 0;
+  /** Called when the connected-worker count seen while waiting changes: 0 means nothing is being evaluated. */
+  onWorkers: (connected: number) => void = (connected) =>
+    process.stderr.write(
+      connected === 0 ? 'waiting for workers (0 connected)\n' : `${connected} worker${connected === 1 ? '' : 's'} connected\n`,
+    );
+
+  private readonly address: QueueAddress;
+  private readonly setup: PoolSetup;
+  private readonly local: InProcessEvaluator;
+  private readonly queue: Queue;
+  private readonly events: QueueEvents;
+  private readonly commands: Redis;
+  private readonly fingerprint: string;
+  private readonly reference: string;
+  /** Evaluations sent outside any run (`evaluate` called directly): numbered by this coordinator. */
+  private readonly session: RunIdentity;
+  private sessionBatches = 0;
+  private lastWorkerCount: number | null = null;
+  private corruptSkeleton: number | null;
+
+  private constructor(address: QueueAddress, setup: PoolSetup, local: InProcessEvaluator, reference: string) {
+    this.address = address;
+    this.setup = setup;
+    this.engine = setup.engine;
+    this.local = local;
+    this.fingerprint = modelFingerprint(setup.burst, setup.propagation);
+    this.reference = reference;
+    const connection = connectionOptions(address);
+    this.queue = new Queue(QUEUE_NAME, {
+      connection,
+      defaultJobOptions: { attempts: 1, removeOnComplete: KEEP_COMPLETED, removeOnFail: KEEP_FAILED },
+    });
+    this.events = new QueueEvents(QUEUE_NAME, { connection });
+    this.commands = commandConnection(address);
+    // ioredis reconnects on its own; an error event without a listener would end the process.
+    this.queue.on('error', () => {});
+    this.events.on('error', () => {});
+    this.session = { key: `session-${hostname()}-${process.pid}-${Date.now()}`, label: 'evaluations outside a run' };
+    const raw = process.env[TEST_CORRUPT_SKELETON_VARIABLE];
+    this.corruptSkeleton = raw === undefined ? null : Number(raw);
+  }
+
+  /**
+   * Reaches Redis (a UsageError naming the URL if it cannot), starts the local engine, computes
+   * the reference genome's outcome and publishes its hash for the workers.
+   */
+  static async connect(address: QueueAddress, setup: PoolSetup): Promise<QueueEvaluator> {
+    await checkReachable(address);
+    const local = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd());
+    const [outcome] = await local.evaluate([{ index: 0, genome: referenceGenome(setup.burst) }]);
+    const reference = outcomeHash(outcome!);
+    const evaluator = new QueueEvaluator(address, setup, local, reference);
+    await evaluator.commands.hset(REFERENCE_KEY, referenceField(setup.engine, evaluator.fingerprint), reference);
+    await evaluator.events.waitUntilReady();
+    return evaluator;
+  }
+
+  /**
+   * An evaluator for one run: its jobs are named after the run's seed and settings and the
+   * generation (counted from `completedGenerations`, the generations a resumed run already has),
+   * so a generation sent again (a coordinator that was stopped and resumed) is the same jobs.
+   */
+  forRun(settings: RunSettings, completedGenerations = 0): Evaluator {
+    const key = runKey(settings, this.engine, this.fingerprint);
+    const run: RunIdentity = { key, label: `run seed ${settings.seed} (${settings.strategy}, ${key})` };
+    let generation = completedGenerations;
+    return { engine: this.engine, evaluate: (requests) => this.evaluateAs(run, ++generation, requests) };
+  }
+
+  evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
+    return this.evaluateAs(this.session, ++this.sessionBatches, requests);
+  }
+
+  /** Connected workers, as BullMQ sees them. */
+  workerCount(): Promise<number> {
+    return this.queue.getWorkersCount();
+  }
+
+  private async evaluateAs(run: RunIdentity, generation: number, requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
+    if (!requests.length) return [];
+    const jobs = await this.queue.addBulk(
+      requests.map((r) => ({
+        name: 'evaluate',
+        data: this.jobData(run, generation, r),
+        opts: { jobId: jobId(run.key, generation, r.index) },
+      })),
+    );
+    const watch = this.watchWorkers();
+    try {
+      return await Promise.all(
+        jobs.map(async (job, k) => {
+          const request = requests[k]!;
+          const where = `${run.label}, generation ${generation}, skeleton ${request.index + 1}`;
+          let returned: unknown;
+          try {
+            returned = await job.waitUntilFinished(this.events);
+          } catch (e) {
+            throw new EvaluationError(`${where}: the job failed on a worker: ${errorMessage(e)}`);
+          }
+          const result = decodeExact(String(returned)) as EvaluationJobResult;
+          if (result.genomeHash !== genomeHash(request.genome)) {
+            throw new EvaluationError(`${where}: the result of job ${job.id} is for another genome (${result.genomeHash})`);
+          }
+          this.steps += result.steps;
+          return result.outcome;
+        }),
+      );
+    } finally {
+      watch.stop();
+    }
+  }
+
+  private jobData(run: RunIdentity, generation: number, request: EvaluationRequest): EvaluationJobData {
+    let genome: readonly number[] = request.genome;
+    if (this.corruptSkeleton === request.index + 1) {
+      this.corruptSkeleton = null;
+      genome = [Number.NaN, ...genome.slice(1)];
+    }
+    return {
+      format: JOB_FORMAT,
+      run: run.key,
+      generation,
+      index: request.index,
+      build: this.engine,
+      fingerprint: this.fingerprint,
+      reference: this.reference,
+      burst: this.setup.burst,
+      propagation: this.setup.propagation,
+      genome: encodeExact(genome),
+    };
+  }
+
+  /**
+   * While a generation is out, looks at once and then every WORKER_WATCH_MS for connected
+   * workers and reports a change of their number, so a coordinator with no worker says so
+   * instead of waiting silently.
+   */
+  private watchWorkers(): { stop: () => void } {
+    let stopped = false;
+    const look = () =>
+      this.workerCount().then(
+        (connected) => {
+          if (stopped || connected === this.lastWorkerCount) return;
+          this.lastWorkerCount = connected;
+          this.onWorkers(connected);
+        },
+        () => {},
+      );
+    void look();
+    const timer = setInterval(look, WORKER_WATCH_MS);
+    return {
+      stop: () => {
+        stopped = true;
+        clearInterval(timer);
+      },
+    };
+  }
+
+  /** Records a genome again in this process (exports need its pose frames). */
+  record(genome: Genome, stride: number, options?: RecordExtras): Promise<{ outcome: EvaluationOutcome; motion: PackedFrames }> {
+    return this.local.record(genome, stride, options);
+  }
+
+  startBodies(): Promise<readonly BodyPose[]> {
+    return this.local.startBodies();
+  }
+
+  /** Runs physics-audit probes in this process. */
+  probe(jobs: readonly { readonly genome: Genome; readonly probe: Probe }[]): Promise<ProbeReport[]> {
+    return this.local.probe(jobs);
+  }
+
+  /** Closes the connections (jobs already sent stay in the queue). */
+  async close(): Promise<void> {
+    await Promise.allSettled([this.events.close(), this.queue.close(), this.commands.quit()]);
+  }
+
+  /** The URL as it may be printed. */
+  get shownAddress(): string {
+    return this.address.shown;
+  }
+}
+
+/**
+ * The queue evaluator for a --queue URL, shaped like createCliEvaluator's answer: `evaluator` for
+ * runEvolution (or `evaluator.forRun(settings)` to name the run's jobs after it), `close` to end.
+ */
+export async function createQueueEvaluator(
+  url: string,
+  setup: PoolSetup,
+): Promise<{ evaluator: QueueEvaluator; close: () => Promise<void> }> {
+  const evaluator = await QueueEvaluator.connect(parseQueueUrl(url), setup);
+  return { evaluator, close: () => evaluator.close() };
+}
