@@ -51,6 +51,11 @@ const SLOW_TESTS = [
   'tests/motionEvolution.test.ts',
 ];
 /**
+ * The test files that need Redis: each starts its own redis-server (Debian's, /usr/bin/redis-server)
+ * on a free loopback port, and real `npm run worker` processes.
+ */
+const QUEUE_TESTS = ['tests/queue*.test.ts'];
+/**
  * The worker's chunks are named after what they hold, so that each engine build is a file named
  * after its package (the page fetches only the one it runs; tests/browser checks which).
  */
@@ -82,10 +87,12 @@ export default defineConfig({
     // Three tiers, one `npm test` for all: `npm run test:unit` (pure code, well under a minute),
     // `npm run test:physics` (the real engine, worker threads, the command line and the compiler)
     // and `npm run test:browser` (Chromium against the built page). A new test file is a unit
-    // test unless it is listed with the slow ones.
+    // test unless it is listed with the slow ones. `npm run test:queue`, the queue tier, runs the
+    // evaluations through BullMQ on redis-servers of its own.
     projects: [
-      { extends: true, test: { name: 'unit', include: ['tests/*.test.ts'], exclude: SLOW_TESTS } },
+      { extends: true, test: { name: 'unit', include: ['tests/*.test.ts'], exclude: [...SLOW_TESTS, ...QUEUE_TESTS] } },
       { extends: true, test: { name: 'physics', include: SLOW_TESTS } },
+      { extends: true, test: { name: 'queue', include: QUEUE_TESTS } },
       { extends: true, test: { name: 'browser', include: ['tests/browser/**/*.test.ts'] } },
     ],
   },

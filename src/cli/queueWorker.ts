@@ -139,13 +139,13 @@ runMain(USAGE, async () => {
   });
   worker.on('error', (e) => process.stderr.write(`warning: ${errorMessage(e)}\n`));
   const client = commandConnection(address);
+  let stopping = false;
   const published = await client.hget(REFERENCE_KEY, referenceField(defaultBuild, fingerprint));
   if (published !== null && published !== mine) {
     await shutDown();
-    throw new RefusalError(refusal(defaultBuild, mine, published));
+    throw new RefusalError(`refusing to serve: ${refusal(defaultBuild, mine, published)}`);
   }
 
-  let stopping = false;
   async function shutDown(): Promise<void> {
     stopping = true;
     await worker.close();

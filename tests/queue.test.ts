@@ -1,0 +1,295 @@
+/**
+ * The queue tier: evaluations through BullMQ on a redis-server of the test's own, served by real
+ * `npm run worker` processes. A run through the queue writes the local pool's run file byte for
+ * byte; a worker killed mid-evaluation loses nothing; malformed jobs are refused with a message;
+ * a worker that computes otherwise refuses to serve; an unreachable Redis and a queue with no
+ * worker are said, not waited on in silence.
+ */
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { Queue, QueueEvents } from 'bullmq';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { DEFAULT_BURST, genomeLength } from '../src/core/body';
+import { SIMD_ENGINE } from '../src/core/run';
+import type { EvaluationJobData, EvaluationJobResult } from '../src/cli/queueJobs';
+import {
+  JOB_FORMAT,
+  LOCK_VARIABLE,
+  MalformedJobError,
+  PASSWORD_VARIABLE,
+  QUEUE_NAME,
+  REFERENCE_KEY,
+  STALLED_VARIABLE,
+  decodeExact,
+  encodeExact,
+  genomeHash,
+  modelFingerprint,
+  outcomeHash,
+  parseQueueUrl,
+  referenceField,
+  referenceGenome,
+  validateJob,
+} from '../src/cli/queueJobs';
+import { UsageError } from '../src/cli/args';
+import type { RedisServer, Watched } from './redisServer';
+import { command, freePort, runCommand, startRedis } from './redisServer';
+
+/** Short locks and stalled checks, so a killed worker's job returns within seconds. */
+const FAST_RECOVERY = { [LOCK_VARIABLE]: '3000', [STALLED_VARIABLE]: '1000' };
+const TINY = ['--population', '4', '--max-generations', '2', '--quiet'];
+const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree');
+
+function startWorker(url: string): Watched {
+  return command('queueWorker', ['--queue', url, '--concurrency', '1', '--log-jobs'], FAST_RECOVERY);
+}
+
+async function stopWorker(worker: Watched): Promise<void> {
+  if (worker.child.exitCode === null && worker.child.signalCode === null) worker.child.kill('SIGTERM');
+  await worker.exited();
+}
+
+describe('job payloads', () => {
+  it('numbers travel exactly, -0, NaN and the infinities included', () => {
+    const value = { a: [-0, 0, Number.NaN, Number.POSITIVE_INFINITY, Number.NEGATIVE_INFINITY, 0.1 + 0.2, 5e-324] };
+    const back = decodeExact(encodeExact(value)) as typeof value;
+    expect(Object.is(back.a[0], -0)).toBe(true);
+    expect(Object.is(back.a[1], 0)).toBe(true);
+    expect(back.a.slice(2)).toEqual(value.a.slice(2));
+    expect(genomeHash([-0])).not.toBe(genomeHash([0]));
+  });
+
+  it('reads redis:// and rediss:// URLs and never shows the password', () => {
+    const a = parseQueueUrl('redis://:s3cret@10.0.0.5:6380/2');
+    expect(a).toMatchObject({ host: '10.0.0.5', port: 6380, db: 2, password: 's3cret', tls: false });
+    expect(a.shown).toBe('redis://:***@10.0.0.5:6380/2');
+    expect(parseQueueUrl('rediss://cache.example').tls).toBe(true);
+    expect(parseQueueUrl('rediss://cache.example').port).toBe(6379);
+    process.env[PASSWORD_VARIABLE] = 'fromenv';
+    try {
+      expect(parseQueueUrl('redis://127.0.0.1:7000').password).toBe('fromenv');
+      expect(parseQueueUrl('redis://127.0.0.1:7000').shown).toBe('redis://127.0.0.1:7000');
+    } finally {
+      delete process.env[PASSWORD_VARIABLE];
+    }
+    expect(() => parseQueueUrl('http://x:1')).toThrowError(/expected a redis:\/\/ or rediss:\/\/ URL, got http:\/\/x:1/);
+    expect(() => parseQueueUrl('redis://:pw@host/abc')).toThrowError(UsageError);
+    expect(() => parseQueueUrl('redis://:pw@host/abc')).toThrowError('the database of redis://:***@host/abc must be a number, got "abc"');
+  });
+
+  const base: EvaluationJobData = {
+    format: JOB_FORMAT,
+    run: 'test',
+    generation: 1,
+    index: 0,
+    build: SIMD_ENGINE,
+    fingerprint: FINGERPRINT,
+    reference: 'none',
+    burst: DEFAULT_BURST,
+    propagation: 'subtree',
+    genome: encodeExact(referenceGenome(DEFAULT_BURST)),
+  };
+  const withGene = (i: number, v: number) => {
+    const g = referenceGenome(DEFAULT_BURST);
+    g[i] = v;
+    return { ...base, genome: encodeExact(g) };
+  };
+
+  it.each([
+    ['a short genome', { ...base, genome: encodeExact([1, 2, 3]) }, `the genome has 3 genes; expected ${genomeLength(DEFAULT_BURST)}`],
+    ['a NaN gene', withGene(4, Number.NaN), 'gene 5 is not a finite number (NaN)'],
+    ['an infinite gene', withGene(0, Number.POSITIVE_INFINITY), 'gene 1 is not a finite number (Infinity)'],
+    ['a gene outside its interval', withGene(0, 99), 'gene 1 is 99, outside its interval [0, 0.3]'],
+    ['an unknown build', { ...base, build: 'rapier-9.9' }, 'unknown engine build "rapier-9.9"'],
+    ['an unknown propagation', { ...base, propagation: 'sideways' as never }, 'unknown propagation "sideways"'],
+  ])('refuses %s, saying what is wrong', (_what, data, message) => {
+    expect(() => validateJob(data)).toThrowError(MalformedJobError);
+    expect(() => validateJob(data)).toThrowError(message);
+  });
+
+  it('accepts a well-formed job and gives back its genome', () => {
+    expect(validateJob(base)).toEqual(referenceGenome(DEFAULT_BURST));
+  });
+});
+
+describe('runs through the queue with two worker processes', () => {
+  let redis: RedisServer;
+  let workers: Watched[];
+  let dir: string;
+
+  beforeAll(async () => {
+    redis = await startRedis();
+    dir = mkdtempSync(join(tmpdir(), 'standup-queue-'));
+    workers = [startWorker(redis.url), startWorker(redis.url)];
+    await Promise.all(workers.map((w) => w.line(/^worker .*: serving /)));
+  });
+
+  afterAll(async () => {
+    await Promise.all((workers ?? []).map(stopWorker));
+    await redis?.stop();
+    if (dir) rmSync(dir, { recursive: true, force: true });
+  });
+
+  it.each([
+    ['paper', 1],
+    ['paper', 2],
+    ['cmaes', 1],
+    ['cmaes', 2],
+  ])('strategy %s, seed %i: the run file is the local pool’s, byte for byte', async (strategy, seed) => {
+    const settings = ['--strategy', strategy, '--seed', String(seed), ...TINY];
+    const local = join(dir, `${strategy}-${seed}-pool.json`);
+    const queued = join(dir, `${strategy}-${seed}-queue.json`);
+    const pool = await runCommand('evolve', [...settings, '--workers', '2', '--out', local]);
+    expect(pool.code, pool.stderr).toBe(0);
+    const queue = await runCommand('evolve', [...settings, '--queue', redis.url, '--out', queued]);
+    expect(queue.code, queue.stderr).toBe(0);
+    expect(readFileSync(queued).equals(readFileSync(local))).toBe(true);
+    // Both workers served this run's jobs: ids named after the run's seed, generation and skeleton.
+    const runJobs = new RegExp(`^finished seed${seed}-[0-9a-f]{12}\\.g[12]\\.s[1-4]$`, 'm');
+    for (const w of workers) expect(w.stdout()).toMatch(/^finished seed\d+-/m);
+    expect(workers.some((w) => runJobs.test(w.stdout()))).toBe(true);
+  });
+
+  it('queue status counts the jobs and names the two workers with what each served', async () => {
+    const { code, stdout } = await runCommand('queue', ['status', '--queue', redis.url]);
+    expect(code).toBe(0);
+    expect(stdout).toMatch(/^jobs: 0 waiting, 0 active, \d+ completed \(kept\), 0 failed \(kept\), 0 delayed$/m);
+    expect(stdout).toMatch(/^workers connected: 2$/m);
+    const served = [...stdout.matchAll(/, (\d+) evaluations served$/gm)].map((m) => Number(m[1]));
+    expect(served).toHaveLength(2);
+    for (const n of served) expect(n).toBeGreaterThan(0);
+    const completed = Number(/(\d+) completed/.exec(stdout)![1]);
+    expect(served[0]! + served[1]!).toBe(completed);
+  });
+
+  it('a worker fails a malformed job with a message and goes on serving', async () => {
+    const queue = new Queue(QUEUE_NAME, { connection: { host: '127.0.0.1', port: redis.port } });
+    const events = new QueueEvents(QUEUE_NAME, { connection: { host: '127.0.0.1', port: redis.port } });
+    try {
+      await events.waitUntilReady();
+      const reference = (await redis.client.hget(REFERENCE_KEY, referenceField(SIMD_ENGINE, FINGERPRINT)))!;
+      expect(reference).toMatch(/^[0-9a-f]{16}$/);
+      const genome = referenceGenome(DEFAULT_BURST);
+      const valid: EvaluationJobData = {
+        format: JOB_FORMAT,
+        run: 'malformed-test',
+        generation: 1,
+        index: 0,
+        build: SIMD_ENGINE,
+        fingerprint: FINGERPRINT,
+        reference,
+        burst: DEFAULT_BURST,
+        propagation: 'subtree',
+        genome: encodeExact(genome),
+      };
+      const bad: [EvaluationJobData, string][] = [
+        [{ ...valid, genome: encodeExact(genome.slice(1)) }, `the genome has ${genome.length - 1} genes; expected ${genome.length}`],
+        [{ ...valid, genome: encodeExact([Number.NaN, ...genome.slice(1)]) }, 'gene 1 is not a finite number (NaN)'],
+        [{ ...valid, genome: encodeExact([-1, ...genome.slice(1)]) }, 'gene 1 is -1, outside its interval [0, 0.3]'],
+        [{ ...valid, build: 'rapier-9.9' }, 'unknown engine build "rapier-9.9"'],
+      ];
+      const failures = await Promise.all(
+        bad.map(async ([data], i) => {
+          const job = await queue.add('evaluate', data, { jobId: `malformed-${i}` });
+          return job.waitUntilFinished(events).then(
+            () => 'completed',
+            (e: Error) => e.message,
+          );
+        }),
+      );
+      failures.forEach((message, i) => expect(message).toContain(bad[i]![1]));
+      // Still serving: a good job after the bad ones gives the coordinator's reference outcome.
+      const job = await queue.add('evaluate', valid, { jobId: 'malformed-then-valid' });
+      const result = decodeExact(String(await job.waitUntilFinished(events))) as EvaluationJobResult;
+      expect(result.genomeHash).toBe(genomeHash(genome));
+      expect(outcomeHash(result.outcome)).toBe(reference);
+      for (const w of workers) expect(w.child.exitCode).toBeNull();
+    } finally {
+      await events.close();
+      await queue.close();
+    }
+  });
+
+  it('a coordinator whose job is refused names the run and skeleton and stops, exit code 1', async () => {
+    const { code, stderr } = await runCommand('evolve', ['--seed', '5', ...TINY, '--queue', redis.url], {
+      STANDUP_TEST_CORRUPT_SKELETON: '2',
+    });
+    expect(code).toBe(1);
+    const errors = stderr.split('\n').filter((l) => l.startsWith('error:'));
+    expect(errors).toHaveLength(1);
+    expect(errors[0]).toMatch(
+      /^error: run seed 5 \(paper, seed5-[0-9a-f]{12}\), generation 1, skeleton 2: the job failed on a worker: gene 1 is not a finite number \(NaN\)$/,
+    );
+    for (const w of workers) expect(w.child.exitCode).toBeNull();
+  });
+
+  it('a worker killed mid-evaluation loses nothing: its job returns, the other completes it, the same run file', async () => {
+    const settings = ['--seed', '6', ...TINY];
+    const local = join(dir, 'killed-pool.json');
+    const queued = join(dir, 'killed-queue.json');
+    const pool = await runCommand('evolve', [...settings, '--workers', '2', '--out', local]);
+    expect(pool.code, pool.stderr).toBe(0);
+    const [victim, survivor] = workers as [Watched, Watched];
+    const coordinator = command('evolve', [...settings, '--queue', redis.url, '--out', queued]);
+    const started = await victim.line(/^started seed6-/);
+    victim.child.kill('SIGKILL');
+    expect(await victim.exited()).toBe('SIGKILL');
+    expect(await coordinator.exited(), coordinator.stderr()).toBe(0);
+    expect(readFileSync(queued).equals(readFileSync(local))).toBe(true);
+    const killedJob = started.slice('started '.length);
+    // The job the victim never finished was finished by the survivor.
+    expect(victim.stdout()).not.toContain(`finished ${killedJob}\n`);
+    expect(survivor.stdout()).toContain(`finished ${killedJob}\n`);
+  });
+});
+
+describe('a queue nobody serves, and one nobody can reach', () => {
+  let redis: RedisServer;
+
+  beforeAll(async () => {
+    redis = await startRedis();
+  });
+
+  afterAll(async () => {
+    await redis?.stop();
+  });
+
+  it('with no worker connected the coordinator says it is waiting, and goes on when one comes', async () => {
+    const coordinator = command('evolve', ['--seed', '7', '--population', '4', '--max-generations', '1', '--queue', redis.url]);
+    await coordinator.line(/^waiting for workers \(0 connected\)$/);
+    const worker = startWorker(redis.url);
+    try {
+      await coordinator.line(/^1 worker connected$/);
+      expect(await coordinator.exited(), coordinator.stderr()).toBe(0);
+      expect(coordinator.stdout()).toMatch(/^g {3}1 \| best/m);
+    } finally {
+      await stopWorker(worker);
+    }
+  });
+
+  it('a worker whose reference outcome differs from the coordinator’s refuses to serve, saying why', async () => {
+    await redis.client.hset(REFERENCE_KEY, referenceField(SIMD_ENGINE, FINGERPRINT), 'from-elsewhere');
+    const worker = startWorker(redis.url);
+    expect(await worker.exited()).toBe(1);
+    expect(worker.stderr()).toMatch(
+      /^error: refusing to serve: the reference genome on @dimforge\/rapier3d-simd-compat@0\.20\.0 gives outcome hash [0-9a-f]{16} here, from-elsewhere on the coordinator \(another platform's arithmetic or another version of the project\)$/m,
+    );
+    expect(worker.stdout()).not.toMatch(/serving/);
+  });
+
+  it('Redis unreachable at the start: one line naming the URL, exit code 2', async () => {
+    const url = `redis://:topsecret@127.0.0.1:${await freePort()}`;
+    for (const [entry, args] of [
+      ['evolve', ['--population', '4', '--max-generations', '1', '--queue', url]],
+      ['queueWorker', ['--queue', url]],
+      ['queue', ['status', '--queue', url]],
+    ] as const) {
+      const { code, stderr } = await runCommand(entry, args);
+      expect(code, entry).toBe(2);
+      expect(stderr).toMatch(
+        /^error: --queue: cannot reach Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+ \(connect ECONNREFUSED 127\.0\.0\.1:\d+\) \(run with --help for the options\)\n$/,
+      );
+      expect(stderr).not.toContain('topsecret');
+    }
+  });
+});

@@ -1,0 +1,138 @@
+/**
+ * Test helpers of the queue tier: a redis-server of the test's own (Debian's binary, a free
+ * loopback port, a temporary directory, nothing saved), and the project's commands as child
+ * processes whose output can be waited on line by line. Nothing waits a fixed time: a server is
+ * ready when it says so and answers PING, a process when it prints what is awaited.
+ */
+import type { ChildProcess } from 'node:child_process';
+import { spawn } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { createServer } from 'node:net';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { Redis } from 'ioredis';
+
+export const REDIS_SERVER = process.env.REDIS_SERVER_PATH ?? '/usr/bin/redis-server';
+
+/** A port nothing listens on right now (the OS picks it). */
+export function freePort(): Promise<number> {
+  return new Promise((resolve, reject) => {
+    const server = createServer();
+    server.once('error', reject);
+    server.listen(0, '127.0.0.1', () => {
+      const address = server.address();
+      const port = typeof address === 'object' && address ? address.port : 0;
+      server.close(() => resolve(port));
+    });
+  });
+}
+
+/** Everything a child process printed so far, and a way to wait for a line. */
+export interface Watched {
+  readonly child: ChildProcess;
+  stdout(): string;
+  stderr(): string;
+  /** Resolves with the first line (stdout or stderr) matching `pattern`; rejects if the process exits first. */
+  line(pattern: RegExp): Promise<string>;
+  /** Resolves with the exit code (or the signal's name) once the process has ended. */
+  exited(): Promise<number | string>;
+}
+
+export function watch(child: ChildProcess): Watched {
+  let out = '';
+  let err = '';
+  const waiters: { pattern: RegExp; resolve: (line: string) => void; reject: (e: Error) => void }[] = [];
+  let ended: number | string | null = null;
+  const exitWaiters: ((code: number | string) => void)[] = [];
+  const check = () => {
+    const lines = `${out}\n${err}`.split('\n');
+    for (const w of [...waiters]) {
+      const found = lines.find((l) => w.pattern.test(l));
+      if (found !== undefined) {
+        waiters.splice(waiters.indexOf(w), 1);
+        w.resolve(found);
+      }
+    }
+  };
+  child.stdout?.on('data', (d: Buffer) => {
+    out += d.toString();
+    check();
+  });
+  child.stderr?.on('data', (d: Buffer) => {
+    err += d.toString();
+    check();
+  });
+  child.on('exit', (code, signal) => {
+    ended = code ?? signal ?? -1;
+    check();
+    for (const w of waiters.splice(0)) w.reject(new Error(`process exited (${ended}) before printing ${w.pattern}:\n${out}\n${err}`));
+    for (const resolve of exitWaiters.splice(0)) resolve(ended);
+  });
+  return {
+    child,
+    stdout: () => out,
+    stderr: () => err,
+    line: (pattern) =>
+      new Promise((resolve, reject) => {
+        waiters.push({ pattern, resolve, reject });
+        check();
+        if (ended !== null && waiters.some((w) => w.pattern === pattern)) {
+          waiters.splice(
+            waiters.findIndex((w) => w.pattern === pattern),
+            1,
+          );
+          reject(new Error(`process had exited (${ended}) without printing ${pattern}:\n${out}\n${err}`));
+        }
+      }),
+    exited: () => (ended !== null ? Promise.resolve(ended) : new Promise((resolve) => exitWaiters.push(resolve))),
+  };
+}
+
+/** Runs a project command (`src/cli/<entry>.ts`) in Node with tsx's loader: one process, so a signal reaches the command itself. */
+export function command(entry: string, args: readonly string[], env: NodeJS.ProcessEnv = {}): Watched {
+  return watch(spawn(process.execPath, ['--import', 'tsx', `src/cli/${entry}.ts`, ...args], { env: { ...process.env, ...env } }));
+}
+
+/** Runs a command to its end: exit code and output. */
+export async function runCommand(
+  entry: string,
+  args: readonly string[],
+  env: NodeJS.ProcessEnv = {},
+): Promise<{ code: number | string; stdout: string; stderr: string }> {
+  const w = command(entry, args, env);
+  const code = await w.exited();
+  return { code, stdout: w.stdout(), stderr: w.stderr() };
+}
+
+export interface RedisServer {
+  readonly port: number;
+  readonly url: string;
+  /** A client of the server (closed by stop). */
+  readonly client: Redis;
+  stop(): Promise<void>;
+}
+
+/** Starts a redis-server of the test's own and resolves once it answers PING. */
+export async function startRedis(): Promise<RedisServer> {
+  const dir = mkdtempSync(join(tmpdir(), 'standup-redis-'));
+  const port = await freePort();
+  const server = watch(
+    spawn(REDIS_SERVER, ['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--appendonly', 'no', '--dir', dir], {
+      stdio: ['ignore', 'pipe', 'pipe'],
+    }),
+  );
+  await server.line(/Ready to accept connections/);
+  const client = new Redis({ host: '127.0.0.1', port, maxRetriesPerRequest: 1 });
+  if ((await client.ping()) !== 'PONG') throw new Error(`redis-server on port ${port} does not answer PING`);
+  return {
+    port,
+    url: `redis://127.0.0.1:${port}`,
+    client,
+    stop: async () => {
+      client.disconnect();
+      server.child.kill('SIGTERM');
+      await server.exited();
+      rmSync(dir, { recursive: true, force: true });
+    },
+  };
+}
