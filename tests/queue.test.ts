@@ -267,6 +267,45 @@ describe('a queue nobody serves, and one nobody can reach', () => {
     }
   });
 
+  it('a worker handed a job of another model hands it back untouched and stops, saying why', async () => {
+    const worker = startWorker(redis.url);
+    await worker.line(/^worker .*: serving /);
+    const queue = new Queue(QUEUE_NAME, { connection: { host: '127.0.0.1', port: redis.port } });
+    try {
+      // The fingerprint is checked first: the reference is not looked at.
+      const reference = 'not-looked-at';
+      const data: EvaluationJobData = {
+        format: JOB_FORMAT,
+        run: 'other-version',
+        generation: 1,
+        index: 0,
+        build: SIMD_ENGINE,
+        fingerprint: '0123456789abcdef',
+        reference,
+        burst: DEFAULT_BURST,
+        propagation: 'subtree',
+        genome: encodeExact(referenceGenome(DEFAULT_BURST)),
+      };
+      const job = await queue.add('evaluate', data, { jobId: 'other-version' });
+      expect(await worker.exited()).toBe(1);
+      expect(worker.stderr()).toMatch(
+        new RegExp(
+          `^error: refusing to serve: the coordinator's model fingerprint is 0123456789abcdef, this worker's ${FINGERPRINT} \\(another version of the project\\)$`,
+          'm',
+        ),
+      );
+      // Back in the queue for a worker of the right version, no attempt spent.
+      const back = (await queue.getJob(job.id!))!;
+      expect(['waiting', 'delayed']).toContain(await back.getState());
+      expect(back.attemptsMade).toBe(0);
+      expect(worker.stdout()).not.toMatch(/^started other-version$/m);
+      await back.remove();
+    } finally {
+      await queue.close();
+      await stopWorker(worker);
+    }
+  });
+
   it('a worker whose reference outcome differs from the coordinator’s refuses to serve, saying why', async () => {
     await redis.client.hset(REFERENCE_KEY, referenceField(SIMD_ENGINE, FINGERPRINT), 'from-elsewhere');
     const worker = startWorker(redis.url);
@@ -291,5 +330,33 @@ describe('a queue nobody serves, and one nobody can reach', () => {
       );
       expect(stderr).not.toContain('topsecret');
     }
+  });
+});
+
+describe('a Redis with a password', () => {
+  let redis: RedisServer;
+
+  beforeAll(async () => {
+    redis = await startRedis({ password: 'lab-s3cret' });
+  });
+
+  afterAll(async () => {
+    await redis?.stop();
+  });
+
+  it('takes the password from the URL or the environment and never prints it', async () => {
+    const inUrl = await runCommand('queue', ['status', '--queue', `redis://:lab-s3cret@127.0.0.1:${redis.port}`]);
+    expect(inUrl.code, inUrl.stderr).toBe(0);
+    expect(inUrl.stdout).toContain(`queue standup-evaluations at redis://:***@127.0.0.1:${redis.port}\n`);
+    expect(inUrl.stdout).toMatch(/^workers connected: 0$/m);
+    const fromEnv = await runCommand('queue', ['status', '--queue', redis.url], { [PASSWORD_VARIABLE]: 'lab-s3cret' });
+    expect(fromEnv.code, fromEnv.stderr).toBe(0);
+    expect(fromEnv.stdout).toContain(`queue standup-evaluations at ${redis.url}\n`);
+    const wrong = await runCommand('queue', ['status', '--queue', `redis://:guess@127.0.0.1:${redis.port}`]);
+    expect(wrong.code).toBe(2);
+    expect(wrong.stderr).toMatch(
+      new RegExp(`^error: --queue: cannot reach Redis at redis://:\\*\\*\\*@127\\.0\\.0\\.1:${redis.port} \\(WRONGPASS`),
+    );
+    for (const r of [inUrl, fromEnv, wrong]) expect(r.stdout + r.stderr).not.toMatch(/lab-s3cret|guess/);
   });
 });

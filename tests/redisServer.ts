@@ -112,17 +112,29 @@ export interface RedisServer {
   stop(): Promise<void>;
 }
 
-/** Starts a redis-server of the test's own and resolves once it answers PING. */
-export async function startRedis(): Promise<RedisServer> {
+/** Starts a redis-server of the test's own (with `password`, if given, required) and resolves once it answers PING. */
+export async function startRedis(options: { readonly password?: string } = {}): Promise<RedisServer> {
   const dir = mkdtempSync(join(tmpdir(), 'standup-redis-'));
   const port = await freePort();
   const server = watch(
-    spawn(REDIS_SERVER, ['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--appendonly', 'no', '--dir', dir], {
-      stdio: ['ignore', 'pipe', 'pipe'],
-    }),
+    spawn(
+      REDIS_SERVER,
+      [
+        ...['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--appendonly', 'no', '--dir', dir],
+        ...(options.password !== undefined ? ['--requirepass', options.password] : []),
+      ],
+      {
+        stdio: ['ignore', 'pipe', 'pipe'],
+      },
+    ),
   );
   await server.line(/Ready to accept connections/);
-  const client = new Redis({ host: '127.0.0.1', port, maxRetriesPerRequest: 1 });
+  const client = new Redis({
+    host: '127.0.0.1',
+    port,
+    maxRetriesPerRequest: 1,
+    ...(options.password !== undefined ? { password: options.password } : {}),
+  });
   if ((await client.ping()) !== 'PONG') throw new Error(`redis-server on port ${port} does not answer PING`);
   return {
     port,
