@@ -1,5 +1,5 @@
 /**
- * `npm run bench [-- --json] [-- --skip-run] [-- --memory-generations N] [-- --engine auto|scalar|simd]`
+ * `npm run bench [-- --json] [-- --skip-run] [-- --memory-generations N] [-- --engine auto|scalar|simd] [-- --queue URL]`
  * Skeleton-steps per second of the project's evaluator on each engine build side by side, and of
  * a bare Rapier loop stepping the same skeleton world, their ratio, the pool speedup, the median
  * wall time of the default run and, on request, the live-memory growth of a long run.
@@ -18,7 +18,9 @@ import { InProcessEvaluator } from '../physics/inProcessEvaluator';
 import { createCliEvaluator, createNodePool, defaultWorkerCount, engineFor, runtimeHasSimd } from './nodePool';
 import type { EvaluationRequest } from '../core/run';
 import type { OptionSpec } from './args';
-import { ENGINE_OPTION, describeOptions, parseArgs, parseEngineOption, parseWorkers, runMain } from './args';
+import { ENGINE_OPTION, describeOptions, parseArgs, parseCount, parseEngineOption, parseWorkers, runMain } from './args';
+import { benchQueue } from './queueBench';
+import { parseQueueUrl } from './queueJobs';
 
 const EXTRA: OptionSpec[] = [
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
@@ -39,6 +41,20 @@ const EXTRA: OptionSpec[] = [
     value: 'integer 1..64',
     default: 'the number of cores',
     description: 'pool size for the speedup, the default run and the memory run',
+  },
+  {
+    name: 'queue',
+    kind: 'value',
+    value: 'redis://HOST:PORT[/DB]',
+    description:
+      'measure only the queue: a generation of --pool-skeletons through the queue with --workers local worker processes against the local pool of as many, and the dispatch capacity (jobs/s with a stand-in evaluator)',
+  },
+  {
+    name: 'dispatch-jobs',
+    kind: 'value',
+    value: 'integer',
+    default: '3000',
+    description: 'jobs timed for the dispatch capacity (with --queue)',
   },
   {
     name: 'memory-generations',
@@ -65,6 +81,26 @@ runMain(USAGE, async () => {
   const args = parseArgs(process.argv.slice(2), [], EXTRA);
   const evaluations = Number(args.values.get('evaluations') ?? 8);
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
+  const queueUrl = args.values.get('queue');
+  if (queueUrl !== undefined) {
+    const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
+    const count = parseCount(args.values.get('pool-skeletons'), 'pool-skeletons', 100, 1, 10000);
+    const dispatchJobs = parseCount(args.values.get('dispatch-jobs'), 'dispatch-jobs', 3000, 1, 1_000_000);
+    const address = parseQueueUrl(queueUrl);
+    const q = await benchQueue(address, queueUrl, engine, workers, count, dispatchJobs);
+    if (args.switches.has('json')) {
+      console.log(JSON.stringify({ engine, queue: q }));
+      return;
+    }
+    console.log(
+      `one generation of ${q.evaluations} skeletons on ${engine}: queue with ${q.workers} local worker processes ${q.queueEvaluationsPerSecond} evaluations/s, ` +
+        `local ${q.workers}-worker pool ${q.poolEvaluationsPerSecond} evaluations/s (queue / pool ${q.ratio}; the same results)`,
+    );
+    console.log(
+      `dispatch capacity, coordinator and one stand-in worker answering at once: ${q.dispatchJobsPerSecond} jobs/s (${q.dispatchJobs} jobs)`,
+    );
+    return;
+  }
   const { rapier, start } = await startEngine(engine, runtimeHasSimd());
   const rng = new Rng(12345);
   const genomes = Array.from({ length: evaluations }, () => randomGenome(rng, DEFAULT_BURST));

@@ -84,6 +84,24 @@ export async function checkReachable(address: QueueAddress, option = 'queue'): P
   }
 }
 
+interface Deferred {
+  readonly promise: Promise<string>;
+  readonly resolve: (value: string) => void;
+  readonly reject: (error: Error) => void;
+}
+
+function deferred(): Deferred {
+  let resolve!: (value: string) => void;
+  let reject!: (error: Error) => void;
+  const promise = new Promise<string>((res, rej) => {
+    resolve = res;
+    reject = rej;
+  });
+  // Marked handled: when one job of a generation fails, nobody waits for the others.
+  promise.catch(() => undefined);
+  return { promise, resolve, reject };
+}
+
 /** What a run's jobs are sent under: its key and a description for messages. */
 interface RunIdentity {
   readonly key: string;
@@ -112,9 +130,11 @@ export class QueueEvaluator implements CliEvaluator {
   private readonly session: RunIdentity;
   private sessionBatches = 0;
   private lastWorkerCount: number | null = null;
+  /** The jobs sent and not yet back, by id: settled by the queue's completed and failed events. */
+  private readonly pending = new Map<string, Deferred>();
   private corruptSkeleton: number | null;
 
-  private constructor(address: QueueAddress, setup: PoolSetup, local: InProcessEvaluator, reference: string) {
+  private constructor(address: QueueAddress, setup: PoolSetup, local: InProcessEvaluator, reference: string, queueName: string) {
     this.address = address;
     this.setup = setup;
     this.engine = setup.engine;
@@ -122,15 +142,17 @@ export class QueueEvaluator implements CliEvaluator {
     this.fingerprint = modelFingerprint(setup.burst, setup.propagation);
     this.reference = reference;
     const connection = connectionOptions(address);
-    this.queue = new Queue(QUEUE_NAME, {
+    this.queue = new Queue(queueName, {
       connection,
       defaultJobOptions: { attempts: 1, removeOnComplete: KEEP_COMPLETED, removeOnFail: KEEP_FAILED },
     });
-    this.events = new QueueEvents(QUEUE_NAME, { connection });
+    this.events = new QueueEvents(queueName, { connection });
     this.commands = commandConnection(address);
     // ioredis reconnects on its own; an error event without a listener would end the process.
     this.queue.on('error', () => {});
     this.events.on('error', () => {});
+    this.events.on('completed', ({ jobId, returnvalue }) => this.settle(jobId, { value: String(returnvalue) }));
+    this.events.on('failed', ({ jobId, failedReason }) => this.settle(jobId, { error: failedReason }));
     this.session = { key: `session-${hostname()}-${process.pid}-${Date.now()}`, label: 'evaluations outside a run' };
     const raw = process.env[TEST_CORRUPT_SKELETON_VARIABLE];
     this.corruptSkeleton = raw === undefined ? null : Number(raw);
@@ -138,14 +160,15 @@ export class QueueEvaluator implements CliEvaluator {
 
   /**
    * Reaches Redis (a UsageError naming the URL if it cannot), starts the local engine, computes
-   * the reference genome's outcome and publishes its hash for the workers.
+   * the reference genome's outcome and publishes its hash for the workers. `queueName` is
+   * another queue than the workers' (the bench's stand-in worker serves one of its own).
    */
-  static async connect(address: QueueAddress, setup: PoolSetup): Promise<QueueEvaluator> {
+  static async connect(address: QueueAddress, setup: PoolSetup, queueName = QUEUE_NAME): Promise<QueueEvaluator> {
     await checkReachable(address);
     const local = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd());
     const [outcome] = await local.evaluate([{ index: 0, genome: referenceGenome(setup.burst) }]);
     const reference = outcomeHash(outcome!);
-    const evaluator = new QueueEvaluator(address, setup, local, reference);
+    const evaluator = new QueueEvaluator(address, setup, local, reference, queueName);
     await evaluator.commands.hset(REFERENCE_KEY, referenceField(setup.engine, evaluator.fingerprint), reference);
     await evaluator.events.waitUntilReady();
     return evaluator;
@@ -174,28 +197,28 @@ export class QueueEvaluator implements CliEvaluator {
 
   private async evaluateAs(run: RunIdentity, generation: number, requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
     if (!requests.length) return [];
-    const jobs = await this.queue.addBulk(
-      requests.map((r) => ({
-        name: 'evaluate',
-        data: this.jobData(run, generation, r),
-        opts: { jobId: jobId(run.key, generation, r.index) },
-      })),
-    );
+    const ids = requests.map((r) => jobId(run.key, generation, r.index));
+    // Waiting before sending: no completion can come before its waiter.
+    const results = ids.map((id) => this.waitFor(id));
     const watch = this.watchWorkers();
     try {
+      await this.queue.addBulk(
+        requests.map((r, k) => ({ name: 'evaluate', data: this.jobData(run, generation, r), opts: { jobId: ids[k]! } })),
+      );
+      await this.settleFinished(ids);
       return await Promise.all(
-        jobs.map(async (job, k) => {
+        results.map(async (returned, k) => {
           const request = requests[k]!;
           const where = `${run.label}, generation ${generation}, skeleton ${request.index + 1}`;
-          let returned: unknown;
+          let text: string;
           try {
-            returned = await job.waitUntilFinished(this.events);
+            text = await returned;
           } catch (e) {
             throw new EvaluationError(`${where}: the job failed on a worker: ${errorMessage(e)}`);
           }
-          const result = decodeExact(String(returned)) as EvaluationJobResult;
+          const result = decodeExact(text) as EvaluationJobResult;
           if (result.genomeHash !== genomeHash(request.genome)) {
-            throw new EvaluationError(`${where}: the result of job ${job.id} is for another genome (${result.genomeHash})`);
+            throw new EvaluationError(`${where}: the result of job ${ids[k]} is for another genome (${result.genomeHash})`);
           }
           this.steps += result.steps;
           return result.outcome;
@@ -203,7 +226,39 @@ export class QueueEvaluator implements CliEvaluator {
       );
     } finally {
       watch.stop();
+      for (const id of ids) this.pending.delete(id);
     }
+  }
+
+  private waitFor(id: string): Promise<string> {
+    const waiter = deferred();
+    this.pending.set(id, waiter);
+    return waiter.promise;
+  }
+
+  private settle(id: string, outcome: { readonly value: string } | { readonly error: string }): void {
+    const waiter = this.pending.get(id);
+    if (!waiter) return;
+    this.pending.delete(id);
+    if ('value' in outcome) waiter.resolve(outcome.value);
+    else waiter.reject(new Error(outcome.error));
+  }
+
+  /**
+   * Settles the jobs that had finished before they were sent (the same job sent twice: a
+   * resumed coordinator's generation): their events went by before this coordinator listened.
+   * One look at each job's hash, in one round trip.
+   */
+  private async settleFinished(ids: readonly string[]): Promise<void> {
+    const replies = await this.commands
+      .pipeline(ids.map((id) => ['hmget', this.queue.toKey(id), 'finishedOn', 'returnvalue', 'failedReason']))
+      .exec();
+    replies?.forEach(([error, fields], k) => {
+      const [finishedOn, returnvalue, failedReason] = (error ? [] : fields) as (string | null)[];
+      if (finishedOn === null || finishedOn === undefined) return;
+      if (returnvalue !== null && returnvalue !== undefined) this.settle(ids[k]!, { value: String(JSON.parse(returnvalue)) });
+      else this.settle(ids[k]!, { error: failedReason ?? 'the job failed' });
+    });
   }
 
   private jobData(run: RunIdentity, generation: number, request: EvaluationRequest): EvaluationJobData {
