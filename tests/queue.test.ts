@@ -150,6 +150,15 @@ describe('runs through the queue with two worker processes', () => {
     expect(workers.some((w) => runJobs.test(w.stdout()))).toBe(true);
   });
 
+  it('a run sent again is the same jobs: nothing is simulated again, the same run file', async () => {
+    const again = join(dir, 'paper-1-again.json');
+    const startedBefore = workers.map((w) => w.stdout().match(/^started /gm)?.length ?? 0);
+    const queue = await runCommand('evolve', ['--strategy', 'paper', '--seed', '1', ...TINY, '--queue', redis.url, '--out', again]);
+    expect(queue.code, queue.stderr).toBe(0);
+    expect(readFileSync(again).equals(readFileSync(join(dir, 'paper-1-pool.json')))).toBe(true);
+    expect(workers.map((w) => w.stdout().match(/^started /gm)?.length ?? 0)).toEqual(startedBefore);
+  });
+
   it('queue status counts the jobs and names the two workers with what each served', async () => {
     const { code, stdout } = await runCommand('queue', ['status', '--queue', redis.url]);
     expect(code).toBe(0);
@@ -358,5 +367,42 @@ describe('a Redis with a password', () => {
       new RegExp(`^error: --queue: cannot reach Redis at redis://:\\*\\*\\*@127\\.0\\.0\\.1:${redis.port} \\(WRONGPASS`),
     );
     for (const r of [inUrl, fromEnv, wrong]) expect(r.stdout + r.stderr).not.toMatch(/lab-s3cret|guess/);
+  });
+});
+
+describe('Redis restarted in the middle of a run', () => {
+  let redis: RedisServer;
+
+  beforeAll(async () => {
+    redis = await startRedis({ appendonly: true });
+  });
+
+  afterAll(async () => {
+    await redis?.stop();
+  });
+
+  it('coordinator and worker reconnect and the run file is the undisturbed run’s', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'standup-restart-'));
+    try {
+      const settings = ['--seed', '8', '--population', '4', '--max-generations', '1', '--quiet'];
+      const local = join(dir, 'pool.json');
+      const queued = join(dir, 'queue.json');
+      const pool = await runCommand('evolve', [...settings, '--workers', '2', '--out', local]);
+      expect(pool.code, pool.stderr).toBe(0);
+      const worker = startWorker(redis.url);
+      try {
+        await worker.line(/^worker .*: serving /);
+        const coordinator = command('evolve', [...settings, '--queue', redis.url, '--out', queued]);
+        await worker.line(/^finished seed8-\S+\.g1\./);
+        await redis.restart();
+        expect(await coordinator.exited(), coordinator.stderr()).toBe(0);
+        expect(readFileSync(queued).equals(readFileSync(local))).toBe(true);
+        expect(worker.child.exitCode).toBeNull();
+      } finally {
+        await stopWorker(worker);
+      }
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
   });
 });

@@ -109,41 +109,55 @@ export interface RedisServer {
   readonly url: string;
   /** A client of the server (closed by stop). */
   readonly client: Redis;
+  /** Stops the server (it writes its append-only file, if it keeps one) and starts it again on the same port and directory. */
+  restart(): Promise<void>;
   stop(): Promise<void>;
 }
 
-/** Starts a redis-server of the test's own (with `password`, if given, required) and resolves once it answers PING. */
-export async function startRedis(options: { readonly password?: string } = {}): Promise<RedisServer> {
+/** Starts a redis-server of the test's own (with `password`, if given, required; with `appendonly`, an append-only file) and resolves once it answers PING. */
+export async function startRedis(options: { readonly password?: string; readonly appendonly?: boolean } = {}): Promise<RedisServer> {
   const dir = mkdtempSync(join(tmpdir(), 'standup-redis-'));
   const port = await freePort();
-  const server = watch(
-    spawn(
-      REDIS_SERVER,
-      [
-        ...['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--appendonly', 'no', '--dir', dir],
-        ...(options.password !== undefined ? ['--requirepass', options.password] : []),
-      ],
-      {
-        stdio: ['ignore', 'pipe', 'pipe'],
-      },
-    ),
-  );
-  await server.line(/Ready to accept connections/);
+  const launch = async () => {
+    const server = watch(
+      spawn(
+        REDIS_SERVER,
+        [
+          ...['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--dir', dir],
+          ...['--appendonly', options.appendonly ? 'yes' : 'no'],
+          ...(options.password !== undefined ? ['--requirepass', options.password] : []),
+        ],
+        { stdio: ['ignore', 'pipe', 'pipe'] },
+      ),
+    );
+    await server.line(/Ready to accept connections/);
+    return server;
+  };
+  let server = await launch();
   const client = new Redis({
     host: '127.0.0.1',
     port,
-    maxRetriesPerRequest: 1,
+    maxRetriesPerRequest: null,
     ...(options.password !== undefined ? { password: options.password } : {}),
   });
+  client.on('error', () => {});
   if ((await client.ping()) !== 'PONG') throw new Error(`redis-server on port ${port} does not answer PING`);
+  const halt = async () => {
+    server.child.kill('SIGTERM');
+    await server.exited();
+  };
   return {
     port,
     url: `redis://127.0.0.1:${port}`,
     client,
+    restart: async () => {
+      await halt();
+      server = await launch();
+      if ((await client.ping()) !== 'PONG') throw new Error(`redis-server on port ${port} does not answer PING after its restart`);
+    },
     stop: async () => {
       client.disconnect();
-      server.child.kill('SIGTERM');
-      await server.exited();
+      await halt();
       rmSync(dir, { recursive: true, force: true });
     },
   };
