@@ -20,7 +20,7 @@ import type { EvaluationRequest } from '../core/run';
 import type { OptionSpec } from './args';
 import { ENGINE_OPTION, describeOptions, parseArgs, parseCount, parseEngineOption, parseWorkers, runMain } from './args';
 import { benchQueue } from './queueBench';
-import { parseQueueUrl } from './queueJobs';
+import { KEEP_COMPLETED, parseQueueUrl } from './queueJobs';
 
 const EXTRA: OptionSpec[] = [
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
@@ -98,6 +98,10 @@ runMain(USAGE, async () => {
     );
     console.log(
       `dispatch capacity, coordinator and one stand-in worker answering at once: ${q.dispatchJobsPerSecond} jobs/s (${q.dispatchJobs} jobs)`,
+    );
+    const m = q.redisUsedMB;
+    console.log(
+      `Redis used_memory: ${m.before} MB before, ${m.afterGeneration} after the generation, ${m.afterDispatch} after the dispatch (the last ${KEEP_COMPLETED.count} of its jobs kept), ${m.afterCleanUp} once its queue is emptied`,
     );
     return;
   }

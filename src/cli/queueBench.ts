@@ -16,7 +16,7 @@ import { createNodePool } from './nodePool';
 import type { PoolSetup } from './nodePool';
 import { QueueEvaluator } from './queueEvaluator';
 import type { EvaluationJobData, QueueAddress } from './queueJobs';
-import { connectionOptions, decodeExact, encodeExact, genomeHash } from './queueJobs';
+import { commandConnection, connectionOptions, decodeExact, encodeExact, genomeHash } from './queueJobs';
 
 /** The stand-in worker's own queue, so real workers never see its jobs. */
 const DISPATCH_QUEUE = 'standup-dispatch-bench';
@@ -32,6 +32,28 @@ export interface QueueFigures {
   readonly ratio: number;
   readonly dispatchJobs: number;
   readonly dispatchJobsPerSecond: number;
+  /**
+   * Redis's used_memory (MB) before the figures, after the queued generation, after the dispatch
+   * (its queue keeping the last KEEP_COMPLETED of its jobs, as any queue does) and once the bench
+   * has emptied the dispatch queue.
+   */
+  readonly redisUsedMB: {
+    readonly before: number;
+    readonly afterGeneration: number;
+    readonly afterDispatch: number;
+    readonly afterCleanUp: number;
+  };
+}
+
+/** Redis's own figure of the memory it holds (INFO memory, used_memory), MB. */
+async function redisUsedMB(address: QueueAddress): Promise<number> {
+  const redis = commandConnection(address);
+  try {
+    const info = await redis.info('memory');
+    return Number((Number(/^used_memory:(\d+)/m.exec(info)?.[1]) / 1e6).toFixed(2));
+  } finally {
+    redis.disconnect();
+  }
 }
 
 function seconds(since: number): number {
@@ -90,6 +112,7 @@ export async function benchQueue(
   const poolSeconds = seconds(t0);
   pool.close();
 
+  const memoryBefore = await redisUsedMB(address);
   const local = await startLocalWorkers(address, url, workers);
   const queue = await QueueEvaluator.connect(address, setup);
   let byQueue: EvaluationOutcome[];
@@ -105,6 +128,7 @@ export async function benchQueue(
     await local.stop();
   }
   if (encodeExact(byQueue) !== encodeExact(byPool)) throw new Error('the queue gave different results from the pool');
+  const memoryAfterGeneration = await redisUsedMB(address);
 
   // Dispatch: a stand-in that answers at once, in this process, on a queue of its own.
   const answer = encodeExact(byPool[0]);
@@ -115,6 +139,7 @@ export async function benchQueue(
   );
   const dispatcher = await QueueEvaluator.connect(address, setup, DISPATCH_QUEUE);
   let dispatchSeconds: number;
+  let memoryAfterDispatch: number;
   try {
     dispatcher.onWorkers = () => {};
     const batch = requests.slice(0, Math.min(count, 100));
@@ -122,6 +147,7 @@ export async function benchQueue(
     t0 = performance.now();
     for (let sent = 0; sent < dispatchJobs; sent += batch.length) await dispatcher.evaluate(batch);
     dispatchSeconds = seconds(t0);
+    memoryAfterDispatch = await redisUsedMB(address);
   } finally {
     await dispatcher.close();
     await standIn.close();
@@ -139,5 +165,11 @@ export async function benchQueue(
     ratio: Number((poolSeconds / queueSeconds).toFixed(3)),
     dispatchJobs: sentJobs,
     dispatchJobsPerSecond: Math.round(sentJobs / dispatchSeconds),
+    redisUsedMB: {
+      before: memoryBefore,
+      afterGeneration: memoryAfterGeneration,
+      afterDispatch: memoryAfterDispatch,
+      afterCleanUp: await redisUsedMB(address),
+    },
   } satisfies QueueFigures;
 }

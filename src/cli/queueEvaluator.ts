@@ -25,6 +25,7 @@ import type { CliEvaluator, PoolSetup } from './nodePool';
 import { runtimeHasSimd } from './nodePool';
 import type { EvaluationJobData, EvaluationJobResult, QueueAddress } from './queueJobs';
 import {
+  EVENTS_KEPT,
   JOB_FORMAT,
   KEEP_COMPLETED,
   KEEP_FAILED,
@@ -145,6 +146,7 @@ export class QueueEvaluator implements CliEvaluator {
     this.queue = new Queue(queueName, {
       connection,
       defaultJobOptions: { attempts: 1, removeOnComplete: KEEP_COMPLETED, removeOnFail: KEEP_FAILED },
+      streams: { events: { maxLen: EVENTS_KEPT } },
     });
     this.events = new QueueEvents(queueName, { connection });
     this.commands = commandConnection(address);
@@ -200,7 +202,7 @@ export class QueueEvaluator implements CliEvaluator {
     const ids = requests.map((r) => jobId(run.key, generation, r.index));
     // Waiting before sending: no completion can come before its waiter.
     const results = ids.map((id) => this.waitFor(id));
-    const watch = this.watchWorkers();
+    const watch = this.watchWorkers(() => this.settleFinished(ids.filter((id) => this.pending.has(id))));
     try {
       await this.queue.addBulk(
         requests.map((r, k) => ({ name: 'evaluate', data: this.jobData(run, generation, r), opts: { jobId: ids[k]! } })),
@@ -245,9 +247,10 @@ export class QueueEvaluator implements CliEvaluator {
   }
 
   /**
-   * Settles the jobs that had finished before they were sent (the same job sent twice: a
-   * resumed coordinator's generation): their events went by before this coordinator listened.
-   * One look at each job's hash, in one round trip.
+   * Settles the jobs that have finished without an event this coordinator read: jobs that had
+   * finished before they were sent (the same job sent twice: a resumed coordinator's
+   * generation), or whose event was trimmed from the stream unread. One look at each job's
+   * hash, in one round trip.
    */
   private async settleFinished(ids: readonly string[]): Promise<void> {
     const replies = await this.commands
@@ -284,9 +287,10 @@ export class QueueEvaluator implements CliEvaluator {
   /**
    * While a generation is out, looks at once and then every WORKER_WATCH_MS for connected
    * workers and reports a change of their number, so a coordinator with no worker says so
-   * instead of waiting silently.
+   * instead of waiting silently; at every look after the first, `lookAtJobs` settles the jobs
+   * whose events were missed.
    */
-  private watchWorkers(): { stop: () => void } {
+  private watchWorkers(lookAtJobs: () => Promise<void>): { stop: () => void } {
     let stopped = false;
     const look = () =>
       this.workerCount().then(
@@ -298,7 +302,10 @@ export class QueueEvaluator implements CliEvaluator {
         () => {},
       );
     void look();
-    const timer = setInterval(look, WORKER_WATCH_MS);
+    const timer = setInterval(() => {
+      void look();
+      lookAtJobs().catch(() => {});
+    }, WORKER_WATCH_MS);
     return {
       stop: () => {
         stopped = true;
