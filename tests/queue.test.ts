@@ -107,6 +107,22 @@ describe('job payloads', () => {
     expect(() => validateJob(data)).toThrowError(message);
   });
 
+  it('the queue commands name a bad option in one line, exit code 2', async () => {
+    const cases: [string, string[], string][] = [
+      ['evolve', ['--queue', 'redis://127.0.0.1:1', '--workers', '2'], '--workers: the local pool is not used with --queue'],
+      ['queueWorker', [], '--queue needs a Redis URL (redis://HOST:PORT[/DB])'],
+      ['queueWorker', ['--queue', 'redis://127.0.0.1:1', '--concurrency', '0'], '--concurrency: expected an integer from 1 to 64, got "0"'],
+      ['queue', [], 'expected a command (status), got none'],
+    ];
+    for (const [entry, args, message] of cases) {
+      const { code, stderr } = await runCommand(entry, args);
+      expect(code, entry).toBe(2);
+      expect(stderr.split('\n'), stderr).toHaveLength(2);
+      expect(stderr.startsWith(`error: ${message}`), stderr).toBe(true);
+      expect(stderr.endsWith(' (run with --help for the options)\n'), stderr).toBe(true);
+    }
+  });
+
   it('accepts a well-formed job and gives back its genome', () => {
     expect(validateJob(base)).toEqual(referenceGenome(DEFAULT_BURST));
   });
