@@ -422,3 +422,28 @@ describe('Redis restarted in the middle of a run', () => {
     }
   });
 });
+
+describe('a Redis that speaks TLS only', () => {
+  let redis: RedisServer;
+
+  beforeAll(async () => {
+    redis = await startRedis({ tls: true });
+  });
+
+  afterAll(async () => {
+    await redis?.stop();
+  });
+
+  it('rediss:// connects with TLS; redis:// to it is refused at the start', async () => {
+    const trusted = { NODE_EXTRA_CA_CERTS: redis.certificate };
+    const status = await runCommand('queue', ['status', '--queue', redis.url], trusted);
+    expect(status.code, status.stderr).toBe(0);
+    expect(status.stdout).toContain(`queue standup-evaluations at rediss://127.0.0.1:${redis.port}\n`);
+    const untrusted = await runCommand('queue', ['status', '--queue', redis.url]);
+    expect(untrusted.code).toBe(2);
+    expect(untrusted.stderr).toMatch(/^error: --queue: cannot reach Redis at rediss:\/\/127\.0\.0\.1:\d+ \(self[- ]signed certificate/);
+    const plain = await runCommand('queue', ['status', '--queue', `redis://127.0.0.1:${redis.port}`], trusted);
+    expect(plain.code).toBe(2);
+    expect(plain.stderr).toMatch(/^error: --queue: cannot reach Redis at redis:\/\/127\.0\.0\.1:\d+ \(/);
+  });
+});

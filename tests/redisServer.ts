@@ -5,8 +5,8 @@
  * ready when it says so and answers PING, a process when it prints what is awaited.
  */
 import type { ChildProcess } from 'node:child_process';
-import { spawn } from 'node:child_process';
-import { mkdtempSync, rmSync } from 'node:fs';
+import { execFileSync, spawn } from 'node:child_process';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -106,7 +106,10 @@ export async function runCommand(
 
 export interface RedisServer {
   readonly port: number;
+  /** redis:// (rediss:// for a TLS server). */
   readonly url: string;
+  /** The TLS server's certificate, which clients must trust (NODE_EXTRA_CA_CERTS for a command). */
+  readonly certificate: string;
   /** A client of the server (closed by stop). */
   readonly client: Redis;
   /** Stops the server (it writes its append-only file, if it keeps one) and starts it again on the same port and directory. */
@@ -115,15 +118,35 @@ export interface RedisServer {
 }
 
 /** Starts a redis-server of the test's own (with `password`, if given, required; with `appendonly`, an append-only file) and resolves once it answers PING. */
-export async function startRedis(options: { readonly password?: string; readonly appendonly?: boolean } = {}): Promise<RedisServer> {
+export async function startRedis(
+  options: { readonly password?: string; readonly appendonly?: boolean; readonly tls?: boolean } = {},
+): Promise<RedisServer> {
   const dir = mkdtempSync(join(tmpdir(), 'standup-redis-'));
   const port = await freePort();
+  // TLS only (no plain port), with a certificate for 127.0.0.1 that the server also names as its CA.
+  const certificate = join(dir, 'cert.pem');
+  if (options.tls) {
+    execFileSync(
+      'openssl',
+      [
+        ...['req', '-x509', '-newkey', 'rsa:2048', '-nodes', '-days', '1', '-subj', '/CN=127.0.0.1'],
+        ...['-addext', 'subjectAltName=IP:127.0.0.1', '-keyout', join(dir, 'key.pem'), '-out', certificate],
+      ],
+      { stdio: 'ignore' },
+    );
+  }
+  const listen = options.tls
+    ? ['--port', '0', '--tls-port', String(port), '--tls-cert-file', certificate, '--tls-key-file', join(dir, 'key.pem')]
+    : ['--port', String(port)];
+  const tlsListen = options.tls ? ['--tls-ca-cert-file', certificate, '--tls-auth-clients', 'no'] : [];
   const launch = async () => {
     const server = watch(
       spawn(
         REDIS_SERVER,
         [
-          ...['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--dir', dir],
+          ...listen,
+          ...tlsListen,
+          ...['--bind', '127.0.0.1', '--save', '', '--dir', dir],
           ...['--appendonly', options.appendonly ? 'yes' : 'no'],
           ...(options.password !== undefined ? ['--requirepass', options.password] : []),
         ],
@@ -139,6 +162,7 @@ export async function startRedis(options: { readonly password?: string; readonly
     port,
     maxRetriesPerRequest: null,
     ...(options.password !== undefined ? { password: options.password } : {}),
+    ...(options.tls ? { tls: { ca: readFileSync(certificate) } } : {}),
   });
   client.on('error', () => {});
   if ((await client.ping()) !== 'PONG') throw new Error(`redis-server on port ${port} does not answer PING`);
@@ -148,7 +172,8 @@ export async function startRedis(options: { readonly password?: string; readonly
   };
   return {
     port,
-    url: `redis://127.0.0.1:${port}`,
+    url: `${options.tls ? 'rediss' : 'redis'}://127.0.0.1:${port}`,
+    certificate,
     client,
     restart: async () => {
       await halt();

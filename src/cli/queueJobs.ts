@@ -127,7 +127,8 @@ export function connectionOptions(address: QueueAddress) {
     db: address.db,
     ...(address.username !== undefined ? { username: address.username } : {}),
     ...(address.password !== undefined ? { password: address.password } : {}),
-    ...(address.tls ? { tls: { servername: address.host } } : {}),
+    // Node checks the server's certificate against the host (its name or its IP address).
+    ...(address.tls ? { tls: {} } : {}),
     maxRetriesPerRequest: null,
   };
 }
