@@ -11,6 +11,7 @@ import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { Redis } from 'ioredis';
+import { LOCK_VARIABLE, STALLED_VARIABLE } from '../src/cli/queueJobs';
 
 export const REDIS_SERVER = process.env.REDIS_SERVER_PATH ?? '/usr/bin/redis-server';
 
@@ -186,4 +187,20 @@ export async function startRedis(
       rmSync(dir, { recursive: true, force: true });
     },
   };
+}
+
+/** Short locks and stalled checks, so a killed worker's job returns within seconds. */
+export const FAST_RECOVERY = { [LOCK_VARIABLE]: '3000', [STALLED_VARIABLE]: '1000' };
+/** A run small enough for the tier: 4 skeletons, 2 generations. */
+export const TINY = ['--population', '4', '--max-generations', '2', '--quiet'];
+
+/** An `npm run worker` of one evaluation at once that logs its jobs, with FAST_RECOVERY. */
+export function startWorker(url: string): Watched {
+  return command('queueWorker', ['--queue', url, '--concurrency', '1', '--log-jobs'], FAST_RECOVERY);
+}
+
+/** Stops a worker with SIGTERM (if it still runs) and waits for its end. */
+export async function stopWorker(worker: Watched): Promise<void> {
+  if (worker.child.exitCode === null && worker.child.signalCode === null) worker.child.kill('SIGTERM');
+  await worker.exited();
 }
