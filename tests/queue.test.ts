@@ -160,6 +160,22 @@ describe('runs through the queue with two worker processes', () => {
     expect(workers.map((w) => w.stdout().match(/^started /gm)?.length ?? 0)).toEqual(startedBefore);
   });
 
+  it('a run stopped and resumed through the queue finds its generations done: the same run', async () => {
+    const first = join(dir, 'paper-1-first.json');
+    const resumed = join(dir, 'paper-1-resumed.json');
+    const startedBefore = workers.map((w) => w.stdout().match(/^started /gm)?.length ?? 0);
+    const settings = ['--strategy', 'paper', '--seed', '1', '--population', '4', '--quiet', '--queue', redis.url];
+    const one = await runCommand('evolve', [...settings, '--max-generations', '1', '--out', first]);
+    expect(one.code, one.stderr).toBe(0);
+    const two = await runCommand('evolve', [...settings, '--resume', first, '--max-generations', '2', '--out', resumed]);
+    expect(two.code, two.stderr).toBe(0);
+    // The same run as the uninterrupted one; a resumed file lists its settings in another order
+    // (parseRunFile's, on the local pool as well), so the runs are compared as data.
+    const read = (file: string) => JSON.parse(readFileSync(file, 'utf8'));
+    expect(read(resumed)).toEqual(read(join(dir, 'paper-1-pool.json')));
+    expect(workers.map((w) => w.stdout().match(/^started /gm)?.length ?? 0)).toEqual(startedBefore);
+  });
+
   it('queue status counts the jobs and names the two workers with what each served', async () => {
     const { code, stdout } = await runCommand('queue', ['status', '--queue', redis.url]);
     expect(code).toBe(0);

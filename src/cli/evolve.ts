@@ -143,7 +143,8 @@ runMain(USAGE, async () => {
   if (!quiet) {
     console.log(
       `seed ${s.seed}, ${s.populationSize} skeletons, up to ${s.maxGenerations} generations, σ ${s.sigma}, ` +
-        `replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}`,
+        `replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}` +
+        (evaluator instanceof QueueEvaluator ? `, through the queue at ${evaluator.shownAddress}` : ''),
     );
   }
   if (resume && !quiet) {

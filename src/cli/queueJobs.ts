@@ -245,10 +245,15 @@ export interface EvaluationJobResult {
 
 /**
  * A run's key: its seed and a hash of its settings, build and fingerprint. With the generation
- * and skeleton it makes the job id, so a job sent twice (a coordinator resumed) is one job.
+ * and skeleton it makes the job id, so a job sent twice (a coordinator resumed) is one job. The
+ * generation limit is left out: a run resumed with a higher one is the same run (and should a
+ * limit ever change a generation's genomes, the genome hash of the result would say so).
  */
 export function runKey(settings: RunSettings, build: EngineBuild, fingerprint: string): string {
-  return `seed${settings.seed}-${sha256(JSON.stringify({ settings, build, fingerprint })).slice(0, 12)}`;
+  const { maxGenerations: _limit, ...rest } = settings;
+  // In a fixed order: a resumed run's settings, read back from its file, list their keys in another.
+  const run = Object.fromEntries(Object.entries(rest).sort(([a], [b]) => (a < b ? -1 : 1)));
+  return `seed${settings.seed}-${sha256(JSON.stringify({ run, build, fingerprint })).slice(0, 12)}`;
 }
 
 /** BullMQ job id of one evaluation (BullMQ forbids `:` in custom ids). */
