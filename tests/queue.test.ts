@@ -266,5 +266,9 @@ describe('runs through the queue with two worker processes', () => {
     // The job the victim never finished was finished by the survivor.
     expect(victim.stdout()).not.toContain(`finished ${killedJob}\n`);
     expect(survivor.stdout()).toContain(`finished ${killedJob}\n`);
+    // And the coordinator said so as it happened.
+    expect(coordinator.stderr()).toContain(
+      `warning: job ${killedJob} lost its worker (its lock expired); it is back in the queue for another\n`,
+    );
   });
 });

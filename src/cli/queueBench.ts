@@ -119,6 +119,7 @@ export async function benchQueue(
   let queueSeconds: number;
   try {
     queue.onWorkers = () => {};
+    queue.onStalled = () => {};
     await queue.evaluate(requests.slice(0, workers)); // each worker's first job also checks its reference
     t0 = performance.now();
     byQueue = await queue.evaluate(requests);

@@ -114,10 +114,19 @@ export class QueueEvaluator implements CliEvaluator {
   /** Physics steps the workers simulated for this coordinator (for benchmarks). */
   steps = 0;
   /** Called when the connected-worker count seen while waiting changes: 0 means nothing is being evaluated. */
-  onWorkers: (connected: number) => void = (connected) =>
+  onWorkers: (connected: number, before: number | null) => void = (connected, before) => {
+    const lost =
+      before !== null && connected < before ? ' (fewer: a job a lost worker held goes back to the queue when its lock expires)' : '';
     process.stderr.write(
-      connected === 0 ? 'waiting for workers (0 connected)\n' : `${connected} worker${connected === 1 ? '' : 's'} connected\n`,
+      connected === 0
+        ? `waiting for workers (0 connected)${lost}\n`
+        : `${connected} worker${connected === 1 ? '' : 's'} connected${lost}\n`,
     );
+  };
+
+  /** Called when a job of this coordinator's lost its worker (its lock expired) and went back to the queue. */
+  onStalled: (jobId: string) => void = (jobId) =>
+    process.stderr.write(`warning: job ${jobId} lost its worker (its lock expired); it is back in the queue for another\n`);
 
   private readonly address: QueueAddress;
   private readonly setup: PoolSetup;
@@ -155,6 +164,9 @@ export class QueueEvaluator implements CliEvaluator {
     this.events.on('error', () => {});
     this.events.on('completed', ({ jobId, returnvalue }) => this.settle(jobId, { value: String(returnvalue) }));
     this.events.on('failed', ({ jobId, failedReason }) => this.settle(jobId, { error: failedReason }));
+    this.events.on('stalled', ({ jobId }) => {
+      if (this.pending.has(jobId)) this.onStalled(jobId);
+    });
     this.session = { key: `session-${hostname()}-${process.pid}-${Date.now()}`, label: 'evaluations outside a run' };
     const raw = process.env[TEST_CORRUPT_SKELETON_VARIABLE];
     this.corruptSkeleton = raw === undefined ? null : Number(raw);
@@ -296,8 +308,9 @@ export class QueueEvaluator implements CliEvaluator {
       this.workerCount().then(
         (connected) => {
           if (stopped || connected === this.lastWorkerCount) return;
+          const before = this.lastWorkerCount;
           this.lastWorkerCount = connected;
-          this.onWorkers(connected);
+          this.onWorkers(connected, before);
         },
         () => {},
       );

@@ -137,7 +137,13 @@ runMain(USAGE, async () => {
     maxStalledCount: MAX_STALLED,
     autorun: false,
   });
-  worker.on('error', (e) => process.stderr.write(`warning: ${errorMessage(e)}\n`));
+  // While Redis is away every reconnection attempt fails alike: one line per change, not per attempt.
+  let lastWarning = '';
+  worker.on('error', (e) => {
+    const warning = `warning: ${errorMessage(e)}\n`;
+    if (warning !== lastWarning) process.stderr.write(warning);
+    lastWarning = warning;
+  });
   const client = commandConnection(address);
   let stopping = false;
   const published = await client.hget(REFERENCE_KEY, referenceField(defaultBuild, fingerprint));
