@@ -106,6 +106,27 @@ const VIOLATIONS: readonly Violation[] = [
     error: NOT_IN_PROJECT('tests/malformedRunFiles.ts'),
   },
   {
+    rule: 'the job queue in the worker layer (it is the command line’s)',
+    file: 'src/worker/violation-bullmq.ts',
+    text: "import { Queue } from 'bullmq';\nexport const q = Queue;",
+    project: 'worker',
+    error: NOT_A_MODULE,
+  },
+  {
+    rule: 'Redis in physics',
+    file: 'src/physics/violation-ioredis.ts',
+    text: "import { Redis } from 'ioredis';\nexport const r = Redis;",
+    project: 'physics',
+    error: NOT_A_MODULE,
+  },
+  {
+    rule: 'Redis on the page',
+    file: 'src/app/violation-ioredis.ts',
+    text: "import { Redis } from 'ioredis';\nexport const r = Redis;",
+    project: 'app',
+    error: NOT_A_MODULE,
+  },
+  {
     rule: 'Rapier on the page',
     file: 'src/app/violation-rapier.ts',
     text: "import RAPIER from '@dimforge/rapier3d-compat';\nexport const r = RAPIER;",
