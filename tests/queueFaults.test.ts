@@ -5,6 +5,8 @@
  */
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
+import type { AddressInfo } from 'node:net';
+import { createServer } from 'node:net';
 import { join } from 'node:path';
 import { Queue } from 'bullmq';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -112,6 +114,22 @@ describe('a queue nobody serves, and one nobody can reach', () => {
         /^error: --queue: cannot reach Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+ \(connect ECONNREFUSED 127\.0\.0\.1:\d+\) \(run with --help for the options\)\n$/,
       );
       expect(stderr).not.toContain('topsecret');
+    }
+  });
+
+  it('a server that answers but not as Redis is said so, exit code 2', async () => {
+    const http = createServer((socket) => socket.once('data', () => socket.end('HTTP/1.1 400 Bad Request\r\n\r\n')));
+    await new Promise<void>((resolve) => http.listen(0, '127.0.0.1', resolve));
+    try {
+      const port = (http.address() as AddressInfo).port;
+      const { code, stderr } = await runCommand('queue', ['status', '--queue', `redis://127.0.0.1:${port}`]);
+      expect(code).toBe(2);
+      expect(stderr).toMatch(
+        new RegExp(`^error: --queue: cannot reach Redis at redis://127\\.0\\.0\\.1:${port} \\(what answers there does not speak Redis: `),
+      );
+      expect(stderr.split('\n')).toHaveLength(2);
+    } finally {
+      await new Promise((resolve) => http.close(resolve));
     }
   });
 });

@@ -79,7 +79,10 @@ export async function checkReachable(address: QueueAddress, option = 'queue'): P
     await probe.connect();
     await probe.ping();
   } catch (e) {
-    throw new UsageError(`--${option}: cannot reach Redis at ${address.shown} (${errorMessage(cause ?? e)})`);
+    const why = errorMessage(cause ?? e);
+    // ioredis's words for a server that answers, but not in Redis's protocol (an HTTP server, a proxy).
+    const notRedis = /Unknown RESP type/.test(why) ? 'what answers there does not speak Redis: ' : '';
+    throw new UsageError(`--${option}: cannot reach Redis at ${address.shown} (${notRedis}${why})`);
   } finally {
     probe.disconnect();
   }
