@@ -61,6 +61,9 @@ interface BuildPools {
   readonly waiting: ((pool: EvaluatorPool) => void)[];
 }
 
+/** How often a worker that served something says how much (ms). */
+const REPORT_MS = 60_000;
+
 /** A reason a worker must not serve: it would compute otherwise than the coordinator. */
 class RefusalError extends EngineUnavailableError {}
 
@@ -146,6 +149,8 @@ runMain(USAGE, async () => {
   });
   const client = commandConnection(address);
   let stopping = false;
+  /** Evaluations this worker has served. */
+  let evaluations = 0;
   const published = await client.hget(REFERENCE_KEY, referenceField(defaultBuild, fingerprint));
   if (published !== null && published !== mine) {
     await shutDown();
@@ -198,6 +203,7 @@ runMain(USAGE, async () => {
     if (logJobs) process.stdout.write(`started ${job.id}\n`);
     const { outcome, steps } = await simulate(build, data.burst, data.propagation, genome);
     void client.hincrby(SERVED_KEY, name, 1).catch(() => {});
+    evaluations++;
     if (logJobs) process.stdout.write(`finished ${job.id}\n`);
     return encodeExact({ genomeHash: genomeHash(genome), outcome, steps });
   }
@@ -214,6 +220,14 @@ runMain(USAGE, async () => {
         ? `no coordinator has published a reference for ${defaultBuild} yet: each job's is checked before it is served`
         : `the reference outcome on ${defaultBuild} agrees with the coordinator's (${mine})`),
   );
+  // A line a minute for whoever watches this machine's terminal, while it has work.
+  let reported = 0;
+  setInterval(() => {
+    if (evaluations === reported) return;
+    const rate = (evaluations - reported) / (REPORT_MS / 1000);
+    console.log(`served ${evaluations - reported} evaluations in the last minute (${rate.toFixed(2)}/s), ${evaluations} in all`);
+    reported = evaluations;
+  }, REPORT_MS).unref();
   void worker.run();
 });
 
