@@ -8,7 +8,7 @@ import { tmpdir } from 'node:os';
 import type { AddressInfo } from 'node:net';
 import { createServer } from 'node:net';
 import { join } from 'node:path';
-import { Queue } from 'bullmq';
+import { Queue, Worker } from 'bullmq';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { DEFAULT_BURST } from '../src/core/body';
 import { SIMD_ENGINE } from '../src/core/run';
@@ -19,6 +19,7 @@ import {
   QUEUE_NAME,
   REFERENCE_KEY,
   encodeExact,
+  genomeHash,
   modelFingerprint,
   referenceField,
   referenceGenome,
@@ -221,5 +222,49 @@ describe('a Redis that speaks TLS only', () => {
     const plain = await runCommand('queue', ['status', '--queue', `redis://127.0.0.1:${redis.port}`], trusted);
     expect(plain.code).toBe(2);
     expect(plain.stderr).toMatch(/^error: --queue: cannot reach Redis at redis:\/\/127\.0\.0\.1:\d+ \(/);
+  });
+});
+
+describe('a worker that answers for another genome', () => {
+  let redis: RedisServer;
+
+  beforeAll(async () => {
+    redis = await startRedis();
+  });
+
+  afterAll(async () => {
+    await redis?.stop();
+  });
+
+  it('the coordinator checks the genome hash of every result and stops, naming the job', async () => {
+    // A worker of the test's own that answers every job at once, for a genome it was not sent.
+    const impostor = new Worker<EvaluationJobData, string>(
+      QUEUE_NAME,
+      async () =>
+        encodeExact({ genomeHash: genomeHash([1, 2, 3]), outcome: { fitness: 0, status: 'rest', seconds: 1, bodies: [] }, steps: 0 }),
+      { connection: { host: '127.0.0.1', port: redis.port, maxRetriesPerRequest: null }, concurrency: 4 },
+    );
+    try {
+      const { code, stderr } = await runCommand('evolve', [
+        '--seed',
+        '9',
+        '--population',
+        '4',
+        '--max-generations',
+        '1',
+        '--queue',
+        redis.url,
+      ]);
+      expect(code).toBe(1);
+      const errors = stderr.split('\n').filter((l) => l.startsWith('error:'));
+      expect(errors).toHaveLength(1);
+      expect(errors[0]).toMatch(
+        new RegExp(
+          `^error: run seed 9 \\(paper, (seed9-[0-9a-f]{12})\\), generation 1, skeleton \\d: the result of job \\1\\.g1\\.s\\d is for another genome \\(${genomeHash([1, 2, 3])}\\)$`,
+        ),
+      );
+    } finally {
+      await impostor.close();
+    }
   });
 });
