@@ -186,6 +186,9 @@ describe('runs through the queue with two worker processes', () => {
     for (const n of served) expect(n).toBeGreaterThan(0);
     const completed = Number(/(\d+) completed/.exec(stdout)![1]);
     expect(served[0]! + served[1]!).toBe(completed);
+    const reference = await redis.client.hget(REFERENCE_KEY, referenceField(SIMD_ENGINE, FINGERPRINT));
+    expect(stdout).toMatch(/^references published: 1$/m);
+    expect(stdout).toContain(`  ${SIMD_ENGINE}, model ${FINGERPRINT}: outcome hash ${reference}\n`);
   });
 
   it('a worker fails a malformed job with a message and goes on serving', async () => {

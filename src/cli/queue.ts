@@ -7,7 +7,7 @@
 import { Queue } from 'bullmq';
 import { UsageError, describeOptions, parseArgs, runMain } from './args';
 import { checkReachable } from './queueEvaluator';
-import { QUEUE_NAME, SERVED_KEY, commandConnection, connectionOptions, parseQueueUrl } from './queueJobs';
+import { QUEUE_NAME, REFERENCE_KEY, SERVED_KEY, commandConnection, connectionOptions, parseQueueUrl } from './queueJobs';
 
 const OPTIONS = [{ name: 'queue', kind: 'value', value: 'redis://HOST:PORT[/DB]', description: 'the Redis of the queue' }] as const;
 const USAGE = `usage: npm run queue -- status --queue URL\n${describeOptions([], OPTIONS)}`;
@@ -24,6 +24,7 @@ runMain(USAGE, async () => {
     const counts = await queue.getJobCounts('waiting', 'active', 'completed', 'failed', 'delayed');
     const workers = await queue.getWorkers();
     const served = await commands.hgetall(SERVED_KEY);
+    const references = await commands.hgetall(REFERENCE_KEY);
     console.log(`queue ${QUEUE_NAME} at ${address.shown}`);
     console.log(
       `jobs: ${counts.waiting ?? 0} waiting, ${counts.active ?? 0} active, ${counts.completed ?? 0} completed (kept), ` +
@@ -34,6 +35,12 @@ runMain(USAGE, async () => {
       // BullMQ names a worker's connection `<prefix>:<queue>:w:<worker name>`.
       const name = /:w:(.*)$/.exec(w.rawname ?? '')?.[1] ?? '(unnamed)';
       console.log(`  ${name} at ${w.addr ?? '?'}, connected ${w.age ?? '?'} s, ${served[name] ?? 0} evaluations served`);
+    }
+    // What workers compare themselves with: a coordinator's reference outcome per build and model.
+    console.log(`references published: ${Object.keys(references).length}`);
+    for (const [field, hash] of Object.entries(references).sort()) {
+      const [build, fingerprint] = field.split(' ');
+      console.log(`  ${build}, model ${fingerprint}: outcome hash ${hash}`);
     }
   } finally {
     await queue.close();

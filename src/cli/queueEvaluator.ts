@@ -162,9 +162,16 @@ export class QueueEvaluator implements CliEvaluator {
     });
     this.events = new QueueEvents(queueName, { connection });
     this.commands = commandConnection(address);
-    // ioredis reconnects on its own; an error event without a listener would end the process.
-    this.queue.on('error', () => {});
-    this.events.on('error', () => {});
+    // ioredis reconnects on its own (an error event without a listener would end the process):
+    // a person is told once per change of cause, not at every attempt.
+    let lastWarning = '';
+    const warn = (e: Error) => {
+      const warning = `warning: Redis at ${address.shown}: ${errorMessage(e)}\n`;
+      if (warning !== lastWarning) process.stderr.write(warning);
+      lastWarning = warning;
+    };
+    this.queue.on('error', warn);
+    this.events.on('error', warn);
     this.events.on('completed', ({ jobId, returnvalue }) => this.settle(jobId, { value: String(returnvalue) }));
     this.events.on('failed', ({ jobId, failedReason }) => this.settle(jobId, { error: failedReason }));
     this.events.on('stalled', ({ jobId }) => {
