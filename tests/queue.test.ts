@@ -29,6 +29,7 @@ import {
   validateJob,
 } from '../src/cli/queueJobs';
 import { UsageError } from '../src/cli/args';
+import { TEST_CORRUPT_JOB_VARIABLE } from '../src/cli/queueEvaluator';
 import type { RedisServer, Watched } from './redisServer';
 import { TINY, command, runCommand, startRedis, startWorker, stopWorker } from './redisServer';
 
@@ -239,17 +240,40 @@ describe('runs through the queue with two worker processes', () => {
     }
   });
 
-  it('a coordinator whose job is refused names the run and skeleton and stops, exit code 1', async () => {
-    const { code, stderr } = await runCommand('evolve', ['--seed', '5', ...TINY, '--queue', redis.url], {
-      STANDUP_TEST_CORRUPT_SKELETON: '2',
+  it('a coordinator whose job is refused names the run and skeleton, saves the run so far and stops; --resume finishes it', async () => {
+    const settings = ['--strategy', 'cmaes', '--seed', '5', ...TINY];
+    const local = join(dir, 'refused-pool.json');
+    const saved = join(dir, 'refused-queue.json');
+    const resumed = join(dir, 'refused-resumed.json');
+    const pool = await runCommand('evolve', [...settings, '--workers', '2', '--out', local]);
+    expect(pool.code, pool.stderr).toBe(0);
+    const { code, stderr } = await runCommand('evolve', [...settings, '--queue', redis.url, '--out', saved], {
+      [TEST_CORRUPT_JOB_VARIABLE]: '2:2',
     });
     expect(code).toBe(1);
     const errors = stderr.split('\n').filter((l) => l.startsWith('error:'));
     expect(errors).toHaveLength(1);
     expect(errors[0]).toMatch(
-      /^error: run seed 5 \(paper, seed5-[0-9a-f]{12}\), generation 1, skeleton 2: the job failed on a worker: gene 1 is not a finite number \(NaN\)$/,
+      /^error: run seed 5 \(cmaes, seed5-[0-9a-f]{12}\), generation 2, skeleton 2: the job failed on a worker: gene 1 is not a finite number \(NaN\)$/,
     );
+    expect(stderr).toContain(`wrote the run up to generation 1 to ${saved} (continue it with --resume)\n`);
+    expect(JSON.parse(readFileSync(saved, 'utf8')).generations).toBe(1);
     for (const w of workers) expect(w.child.exitCode).toBeNull();
+    // Resumed, the refused job is sent anew (the failed one is not its answer): the undisturbed run.
+    const again = await runCommand('evolve', [
+      '--resume',
+      saved,
+      '--max-generations',
+      '2',
+      '--quiet',
+      '--queue',
+      redis.url,
+      '--out',
+      resumed,
+    ]);
+    expect(again.code, again.stderr).toBe(0);
+    const read = (file: string) => JSON.parse(readFileSync(file, 'utf8'));
+    expect(read(resumed)).toEqual(read(local));
   });
 
   it('a worker killed mid-evaluation loses nothing: its job returns, the other completes it, the same run file', async () => {

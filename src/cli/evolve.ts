@@ -4,7 +4,7 @@
  * Runs the paper's evolution headless and prints one Table 2 row per generation.
  */
 import { readFileSync } from 'node:fs';
-import { RunFileError, burstForSettings, checkEngineRuns, errorMessage, parseRunFile, runEvolution } from '../core/run';
+import { EvaluationError, RunFileError, burstForSettings, checkEngineRuns, errorMessage, parseRunFile, runEvolution } from '../core/run';
 import type { EngineBuild, Evaluator, RunResult } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount, engineFor, runtimeHasSimd } from './nodePool';
 import { QueueEvaluator, createQueueEvaluator } from './queueEvaluator';
@@ -150,12 +150,31 @@ runMain(USAGE, async () => {
   if (resume && !quiet) {
     for (const record of resume.history) console.log(formatGenerationRow(record, s.populationSize));
   }
-  const result = await runEvolution(s, runEvaluator, {
-    resume,
-    onGeneration: ({ record }) => {
-      if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
-    },
-  });
+  // The run as of its last finished generation: what --out gets if an evaluation fails.
+  const soFar: { last: { readonly generation: number; readonly result: () => RunResult } | null } = { last: null };
+  let result: RunResult;
+  try {
+    result = await runEvolution(s, runEvaluator, {
+      resume,
+      onGeneration: ({ record, result: snapshot }) => {
+        soFar.last = { generation: record.generation, result: snapshot };
+        if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
+      },
+    });
+  } catch (e) {
+    const out = args.values.get('out');
+    if (e instanceof EvaluationError && out !== undefined && soFar.last !== null) {
+      // Saved so that the run goes on with --resume once the cause is fixed; the error stays the command's answer.
+      const { generation, result: snapshot } = soFar.last;
+      const written = writeOutput(out, `${JSON.stringify(snapshot(), null, 1)}\n`);
+      process.stderr.write(
+        written.path
+          ? `wrote the run up to generation ${generation} to ${written.path} (continue it with --resume)\n`
+          : `${describeOutputFailure('out', out, written, 'the run so far')}\n`,
+      );
+    }
+    throw e;
+  }
   const seconds = (performance.now() - started) / 1000;
   console.log(formatSummary(result, seconds));
   // The run first: it is what took the time. A file that cannot be written where asked goes

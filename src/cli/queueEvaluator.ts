@@ -46,10 +46,11 @@ import {
 } from './queueJobs';
 
 /**
- * Test hook, an environment variable: `STANDUP_TEST_CORRUPT_SKELETON=N` makes the coordinator
- * send skeleton N's first job with its first gene NaN (a malformed payload a worker must refuse).
+ * Test hook, an environment variable: `STANDUP_TEST_CORRUPT_JOB=G:S` makes the coordinator send
+ * the job of generation G, skeleton S (the first it sends) with its first gene NaN: a malformed
+ * payload a worker must refuse.
  */
-export const TEST_CORRUPT_SKELETON_VARIABLE = 'STANDUP_TEST_CORRUPT_SKELETON';
+export const TEST_CORRUPT_JOB_VARIABLE = 'STANDUP_TEST_CORRUPT_JOB';
 
 /** How often the coordinator looks for connected workers while a generation is out (ms). */
 const WORKER_WATCH_MS = 2000;
@@ -145,7 +146,8 @@ export class QueueEvaluator implements CliEvaluator {
   private lastWorkerCount: number | null = null;
   /** The jobs sent and not yet back, by id: settled by the queue's completed and failed events. */
   private readonly pending = new Map<string, Deferred>();
-  private corruptSkeleton: number | null;
+  /** The test hook's job, `generation:skeleton`, until it is sent. */
+  private corruptJob: string | null;
 
   private constructor(address: QueueAddress, setup: PoolSetup, local: InProcessEvaluator, reference: string, queueName: string) {
     this.address = address;
@@ -178,8 +180,10 @@ export class QueueEvaluator implements CliEvaluator {
       if (this.pending.has(jobId)) this.onStalled(jobId);
     });
     this.session = { key: `session-${hostname()}-${process.pid}-${Date.now()}`, label: 'evaluations outside a run' };
-    const raw = process.env[TEST_CORRUPT_SKELETON_VARIABLE];
-    this.corruptSkeleton = raw === undefined ? null : Number(raw);
+    const raw = process.env[TEST_CORRUPT_JOB_VARIABLE];
+    if (raw !== undefined && !/^\d+:\d+$/.test(raw))
+      throw new Error(`${TEST_CORRUPT_JOB_VARIABLE}: expected GENERATION:SKELETON, got "${raw}"`);
+    this.corruptJob = raw ?? null;
   }
 
   /**
@@ -224,12 +228,14 @@ export class QueueEvaluator implements CliEvaluator {
     const ids = requests.map((r) => jobId(run.key, generation, r.index));
     // Waiting before sending: no completion can come before its waiter.
     const results = ids.map((id) => this.waitFor(id));
-    const watch = this.watchWorkers(() => this.settleFinished(ids.filter((id) => this.pending.has(id))));
+    const watch = this.watchWorkers(() => this.settleFinished(ids.filter((id) => this.pending.has(id))).then(() => {}));
     try {
+      // A job sent before under the same id that failed (a malformed payload, fixed since) is
+      // sent again; one that completed is its result, and the queue ignores it being added again.
+      for (const id of await this.settleFinished(ids, true)) await this.queue.remove(id);
       await this.queue.addBulk(
         requests.map((r, k) => ({ name: 'evaluate', data: this.jobData(run, generation, r), opts: { jobId: ids[k]! } })),
       );
-      await this.settleFinished(ids);
       return await Promise.all(
         results.map(async (returned, k) => {
           const request = requests[k]!;
@@ -269,27 +275,31 @@ export class QueueEvaluator implements CliEvaluator {
   }
 
   /**
-   * Settles the jobs that have finished without an event this coordinator read: jobs that had
-   * finished before they were sent (the same job sent twice: a resumed coordinator's
-   * generation), or whose event was trimmed from the stream unread. One look at each job's
-   * hash, in one round trip.
+   * Settles the jobs that have finished without an event this coordinator read: before they are
+   * sent, the jobs of a generation sent before (a resumed coordinator's); while they are out,
+   * those whose event was trimmed from the stream unread. One look at each job's hash, in one
+   * round trip. Before sending (`failedAsNew`), a failed job is not settled but its id returned,
+   * to be sent anew; otherwise its failure is the result.
    */
-  private async settleFinished(ids: readonly string[]): Promise<void> {
+  private async settleFinished(ids: readonly string[], failedAsNew = false): Promise<string[]> {
     const replies = await this.commands
       .pipeline(ids.map((id) => ['hmget', this.queue.toKey(id), 'finishedOn', 'returnvalue', 'failedReason']))
       .exec();
+    const failed: string[] = [];
     replies?.forEach(([error, fields], k) => {
       const [finishedOn, returnvalue, failedReason] = (error ? [] : fields) as (string | null)[];
       if (finishedOn === null || finishedOn === undefined) return;
       if (returnvalue !== null && returnvalue !== undefined) this.settle(ids[k]!, { value: String(JSON.parse(returnvalue)) });
+      else if (failedAsNew) failed.push(ids[k]!);
       else this.settle(ids[k]!, { error: failedReason ?? 'the job failed' });
     });
+    return failed;
   }
 
   private jobData(run: RunIdentity, generation: number, request: EvaluationRequest): EvaluationJobData {
     let genome: readonly number[] = request.genome;
-    if (this.corruptSkeleton === request.index + 1) {
-      this.corruptSkeleton = null;
+    if (this.corruptJob === `${generation}:${request.index + 1}`) {
+      this.corruptJob = null;
       genome = [Number.NaN, ...genome.slice(1)];
     }
     return {
