@@ -293,7 +293,10 @@ describe('runs through the queue with two worker processes', () => {
     // The job the victim never finished was finished by the survivor.
     expect(victim.stdout()).not.toContain(`finished ${killedJob}\n`);
     expect(survivor.stdout()).toContain(`finished ${killedJob}\n`);
-    // And the coordinator said so as it happened.
+    // And the coordinator said so as it happened: the worker gone, then its job back in the queue.
+    expect(coordinator.stderr()).toMatch(
+      /^1 worker connected \(fewer: a job a lost worker held goes back to the queue when its lock expires\)$/m,
+    );
     expect(coordinator.stderr()).toContain(
       `warning: job ${killedJob} lost its worker (its lock expired); it is back in the queue for another\n`,
     );

@@ -8,10 +8,11 @@ import { tmpdir } from 'node:os';
 import type { AddressInfo } from 'node:net';
 import { createServer } from 'node:net';
 import { join } from 'node:path';
-import { Queue, Worker } from 'bullmq';
+import { Queue, QueueEvents, Worker } from 'bullmq';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { DEFAULT_BURST } from '../src/core/body';
-import { SIMD_ENGINE } from '../src/core/run';
+import { SCALAR_ENGINE, SIMD_ENGINE } from '../src/core/run';
+import { TEST_NO_SIMD_VARIABLE } from '../src/cli/nodePool';
 import type { EvaluationJobData } from '../src/cli/queueJobs';
 import {
   JOB_FORMAT,
@@ -51,6 +52,42 @@ describe('a queue nobody serves, and one nobody can reach', () => {
     } finally {
       await stopWorker(worker);
     }
+  });
+
+  it('a worker that cannot load a job’s build fails it naming the build, and goes on serving', async () => {
+    const worker = startWorker(redis.url, { [TEST_NO_SIMD_VARIABLE]: '1' });
+    const queue = new Queue(QUEUE_NAME, { connection: { host: '127.0.0.1', port: redis.port } });
+    const events = new QueueEvents(QUEUE_NAME, { connection: { host: '127.0.0.1', port: redis.port } });
+    try {
+      await worker.line(new RegExp(`^worker .*: serving .* on ${SCALAR_ENGINE.replace(/[.@/]/g, '\\$&')}; `));
+      await events.waitUntilReady();
+      const data: EvaluationJobData = {
+        format: JOB_FORMAT,
+        run: 'no-simd-here',
+        generation: 1,
+        index: 0,
+        build: SIMD_ENGINE,
+        fingerprint: FINGERPRINT,
+        reference: 'not-looked-at',
+        burst: DEFAULT_BURST,
+        propagation: 'subtree',
+        genome: encodeExact(referenceGenome(DEFAULT_BURST)),
+      };
+      const job = await queue.add('evaluate', data, { jobId: 'no-simd-here' });
+      const failure = await job.waitUntilFinished(events).then(
+        () => 'completed',
+        (e: Error) => e.message,
+      );
+      expect(failure).toBe(
+        `this worker cannot load engine build ${SIMD_ENGINE} (it serves ${SCALAR_ENGINE}; this runtime has no WebAssembly SIMD)`,
+      );
+      expect(worker.child.exitCode).toBeNull();
+    } finally {
+      await events.close();
+      await queue.close();
+      await stopWorker(worker);
+    }
+    expect(worker.child.exitCode).toBe(0);
   });
 
   it('a worker handed a job of another model hands it back untouched and stops, saying why', async () => {

@@ -194,9 +194,9 @@ export const FAST_RECOVERY = { [LOCK_VARIABLE]: '3000', [STALLED_VARIABLE]: '100
 /** A run small enough for the tier: 4 skeletons, 2 generations. */
 export const TINY = ['--population', '4', '--max-generations', '2', '--quiet'];
 
-/** An `npm run worker` of one evaluation at once that logs its jobs, with FAST_RECOVERY. */
-export function startWorker(url: string): Watched {
-  return command('queueWorker', ['--queue', url, '--concurrency', '1', '--log-jobs'], FAST_RECOVERY);
+/** An `npm run worker` of one evaluation at once that logs its jobs, with FAST_RECOVERY (and `env`). */
+export function startWorker(url: string, env: NodeJS.ProcessEnv = {}): Watched {
+  return command('queueWorker', ['--queue', url, '--concurrency', '1', '--log-jobs'], { ...FAST_RECOVERY, ...env });
 }
 
 /** Stops a worker with SIGTERM (if it still runs) and waits for its end. */
