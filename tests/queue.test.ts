@@ -7,7 +7,7 @@
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { Queue, QueueEvents } from 'bullmq';
+import { Queue, QueueEvents, Worker } from 'bullmq';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { DEFAULT_BURST, genomeLength } from '../src/core/body';
 import { SIMD_ENGINE } from '../src/core/run';
@@ -29,7 +29,7 @@ import {
   validateJob,
 } from '../src/cli/queueJobs';
 import { UsageError } from '../src/cli/args';
-import { TEST_CORRUPT_JOB_VARIABLE } from '../src/cli/queueEvaluator';
+import { QueueEvaluator, TEST_CORRUPT_JOB_VARIABLE } from '../src/cli/queueEvaluator';
 import type { RedisServer, Watched } from './redisServer';
 import { TINY, command, runCommand, startRedis, startWorker, stopWorker } from './redisServer';
 
@@ -300,5 +300,69 @@ describe('runs through the queue with two worker processes', () => {
     expect(coordinator.stderr()).toContain(
       `warning: job ${killedJob} lost its worker (its lock expired); it is back in the queue for another\n`,
     );
+  });
+});
+
+describe('the order of results', () => {
+  let redis: RedisServer;
+
+  beforeAll(async () => {
+    redis = await startRedis();
+  });
+
+  afterAll(async () => {
+    await redis?.stop();
+  });
+
+  it('results come back in request order whatever order the jobs finish in', async () => {
+    const queueName = 'standup-order-test';
+    const count = 4;
+    // A stand-in worker that takes all the jobs at once, then finishes them last first, each
+    // answering with its skeleton index as the fitness.
+    const arrived: { index: number; finish: () => void; done: Promise<void> }[] = [];
+    const finishedOrder: number[] = [];
+    const standIn = new Worker<EvaluationJobData, string>(
+      queueName,
+      async (job) => {
+        let finish!: () => void;
+        const done = new Promise<void>((resolve) => {
+          finish = resolve;
+        });
+        arrived.push({ index: job.data.index, finish, done });
+        if (arrived.length === count) {
+          const lastFirst = [...arrived].sort((a, b) => b.index - a.index);
+          void (async () => {
+            for (const a of lastFirst) {
+              a.finish();
+              await new Promise((resolve) => setImmediate(resolve));
+            }
+          })();
+        }
+        await done;
+        finishedOrder.push(job.data.index);
+        const genome = decodeExact(job.data.genome) as number[];
+        return encodeExact({
+          genomeHash: genomeHash(genome),
+          outcome: { fitness: job.data.index, status: 'rest', seconds: 1, bodies: [] },
+          steps: 0,
+        });
+      },
+      { connection: { host: '127.0.0.1', port: redis.port, maxRetriesPerRequest: null }, concurrency: count },
+    );
+    const evaluator = await QueueEvaluator.connect(
+      parseQueueUrl(redis.url),
+      { engine: SIMD_ENGINE, burst: DEFAULT_BURST, propagation: 'subtree' },
+      queueName,
+    );
+    try {
+      evaluator.onWorkers = () => {};
+      const genome = referenceGenome(DEFAULT_BURST);
+      const outcomes = await evaluator.evaluate(Array.from({ length: count }, (_, index) => ({ index, genome })));
+      expect(finishedOrder).toEqual([3, 2, 1, 0]);
+      expect(outcomes.map((o) => o.fitness)).toEqual([0, 1, 2, 3]);
+    } finally {
+      await evaluator.close();
+      await standIn.close();
+    }
   });
 });
