@@ -293,6 +293,7 @@ export function validateJob(data: EvaluationJobData): Genome {
     if (typeof v !== 'number' || !Number.isFinite(v) || v < 0)
       throw new MalformedJobError(`burst ${field} must be a finite number ≥ 0, got ${String(v)}`);
   }
+  // Runs use 10 impulses a burst; the bound keeps a hostile payload from asking for a huge genome.
   if (!Number.isInteger(burst.count) || (burst.count as number) < 1 || (burst.count as number) > 100) {
     throw new MalformedJobError(`burst count must be an integer from 1 to 100, got ${String(burst.count)}`);
   }
