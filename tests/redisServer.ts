@@ -63,6 +63,12 @@ export function watch(child: ChildProcess): Watched {
     err += d.toString();
     check();
   });
+  // A program that cannot be started (redis-server not installed) fails the test at once, saying so.
+  child.on('error', (e) => {
+    ended ??= -1;
+    for (const w of waiters.splice(0)) w.reject(new Error(`cannot run ${child.spawnfile}: ${e.message}`));
+    for (const resolve of exitWaiters.splice(0)) resolve(ended);
+  });
   child.on('exit', (code, signal) => {
     ended = code ?? signal ?? -1;
     check();
