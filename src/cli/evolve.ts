@@ -4,9 +4,10 @@
  * Runs the paper's evolution headless and prints one Table 2 row per generation.
  */
 import { readFileSync } from 'node:fs';
-import { RunFileError, burstForSettings, checkEngineRuns, errorMessage, parseRunFile, runEvolution } from '../core/run';
-import type { EngineBuild, RunResult } from '../core/run';
+import { EvaluationError, RunFileError, burstForSettings, checkEngineRuns, errorMessage, parseRunFile, runEvolution } from '../core/run';
+import type { EngineBuild, Evaluator, RunResult } from '../core/run';
 import { createCliEvaluator, defaultWorkerCount, engineFor, runtimeHasSimd } from './nodePool';
+import { QueueEvaluator, createQueueEvaluator } from './queueEvaluator';
 import {
   ENGINE_OPTION,
   OutputError,
@@ -37,6 +38,12 @@ const EXTRA: OptionSpec[] = [
     kind: 'value',
     value: 'file',
     description: 'continue a run saved with --out (its settings; --max-generations may raise the limit)',
+  },
+  {
+    name: 'queue',
+    kind: 'value',
+    value: 'redis://HOST:PORT[/DB]',
+    description: 'send each evaluation as a job to Redis, served by `npm run worker` processes, instead of the local pool (--workers)',
   },
   { ...ENGINE_OPTION, description: `${ENGINE_OPTION.description}; --resume uses the build the run was made with` },
   { name: 'quiet', kind: 'switch', description: 'print only the final summary' },
@@ -123,24 +130,51 @@ runMain(USAGE, async () => {
     if (path !== undefined) checkOutputPath(option, path, extension);
   }
   const holdSeconds = parseCount(args.values.get('hold'), 'hold', 0, 0, 3600);
-  const { evaluator, close } = await createCliEvaluator(workers, { engine, burst: burstForSettings(s), propagation: s.propagation });
+  const setup = { engine, burst: burstForSettings(s), propagation: s.propagation };
+  const queueUrl = args.values.get('queue');
+  if (queueUrl !== undefined && args.values.has('workers'))
+    throw new UsageError('--workers: the local pool is not used with --queue (the workers say how many evaluations they run at once)');
+  const { evaluator, close } =
+    queueUrl !== undefined ? await createQueueEvaluator(queueUrl, setup) : await createCliEvaluator(workers, setup);
+  // Through the queue, the run's jobs are named after it and its generation (a resumed run counts on from its last).
+  const runEvaluator: Evaluator = evaluator instanceof QueueEvaluator ? evaluator.forRun(s, resume?.history.length ?? 0) : evaluator;
   const quiet = args.switches.has('quiet');
   const started = performance.now();
   if (!quiet) {
     console.log(
       `seed ${s.seed}, ${s.populationSize} skeletons, up to ${s.maxGenerations} generations, σ ${s.sigma}, ` +
-        `replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}`,
+        `replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}` +
+        (evaluator instanceof QueueEvaluator ? `, through the queue at ${evaluator.shownAddress}` : ''),
     );
   }
   if (resume && !quiet) {
     for (const record of resume.history) console.log(formatGenerationRow(record, s.populationSize));
   }
-  const result = await runEvolution(s, evaluator, {
-    resume,
-    onGeneration: ({ record }) => {
-      if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
-    },
-  });
+  // The run as of its last finished generation: what --out gets if an evaluation fails.
+  const soFar: { last: { readonly generation: number; readonly result: () => RunResult } | null } = { last: null };
+  let result: RunResult;
+  try {
+    result = await runEvolution(s, runEvaluator, {
+      resume,
+      onGeneration: ({ record, result: snapshot }) => {
+        soFar.last = { generation: record.generation, result: snapshot };
+        if (!quiet) console.log(formatGenerationRow(record, s.populationSize));
+      },
+    });
+  } catch (e) {
+    const out = args.values.get('out');
+    if (e instanceof EvaluationError && out !== undefined && soFar.last !== null) {
+      // Saved so that the run goes on with --resume once the cause is fixed; the error stays the command's answer.
+      const { generation, result: snapshot } = soFar.last;
+      const written = writeOutput(out, `${JSON.stringify(snapshot(), null, 1)}\n`);
+      process.stderr.write(
+        written.path
+          ? `wrote the run up to generation ${generation} to ${written.path} (continue it with --resume)\n`
+          : `${describeOutputFailure('out', out, written, 'the run so far')}\n`,
+      );
+    }
+    throw e;
+  }
   const seconds = (performance.now() - started) / 1000;
   console.log(formatSummary(result, seconds));
   // The run first: it is what took the time. A file that cannot be written where asked goes
@@ -169,6 +203,6 @@ runMain(USAGE, async () => {
     if (bvh) save('bvh', bvh, writeBvh(motion), 'the BVH', `: ${what} (offsets in centimetres)`);
     if (glb) save('glb', glb, new Uint8Array(await writeGlb(motion)), 'the glTF', `: ${what} (metres)`);
   }
-  close();
+  await close();
   if (failures.length) throw new OutputError(failures.join('; '));
 });
