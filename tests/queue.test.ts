@@ -4,7 +4,7 @@
  * byte; a run sent again is not simulated again; a worker killed mid-evaluation loses nothing;
  * malformed jobs are refused with a message (tests/queueFaults.test.ts has the rest).
  */
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { Queue, QueueEvents, Worker } from 'bullmq';
@@ -150,6 +150,30 @@ describe('runs through the queue with two worker processes', () => {
     const runJobs = new RegExp(`^finished seed${seed}-[0-9a-f]{12}\\.g[12]\\.s[1-4]$`, 'm');
     for (const w of workers) expect(w.stdout()).toMatch(/^finished seed\d+-/m);
     expect(workers.some((w) => runJobs.test(w.stdout()))).toBe(true);
+  });
+
+  it("an experiment through the queue, several runs at once, gives the local pool's run files, table and JSON", async () => {
+    const args = ['--seeds', '1..2', '--strategy', 'paper,cmaes', '--population', '3', '--max-evaluations', '6', '--json', '--quiet'];
+    const runs = (where: string) => {
+      const runsDir = join(dir, `experiment-${where}`);
+      mkdirSync(runsDir);
+      return runsDir;
+    };
+    const [poolDir, queueDir] = [runs('pool'), runs('queue')];
+    const pool = await runCommand('experiment', [...args, '--workers', '2', '--runs-dir', poolDir]);
+    expect(pool.code, pool.stderr).toBe(0);
+    const queue = await runCommand('experiment', [...args, '--queue', redis.url, '--concurrent-runs', '4', '--runs-dir', queueDir]);
+    expect(queue.code, queue.stderr).toBe(0);
+    expect(queue.stderr).toMatch(/4 runs at once, through the queue at redis:\/\/127\.0\.0\.1:\d+/);
+    const report = (stdout: string) => {
+      const r = JSON.parse(stdout);
+      for (const strategy of r.strategies) delete strategy.wallSeconds;
+      return r;
+    };
+    expect(report(queue.stdout)).toEqual(report(pool.stdout));
+    const files = readdirSync(poolDir).sort();
+    expect(files).toHaveLength(4);
+    for (const file of files) expect(readFileSync(join(queueDir, file)).equals(readFileSync(join(poolDir, file))), file).toBe(true);
   });
 
   it('a run sent again is the same jobs: nothing is simulated again, the same run file', async () => {

@@ -24,6 +24,7 @@ import {
 import type {
   BlockDiversity,
   Estimate,
+  Evaluator,
   GenerationSummary,
   ExperimentSummary,
   MotionDiversity,
@@ -37,6 +38,7 @@ import type { MotionReport } from '../physics/audit';
 import type { StrategyName } from '../core/search';
 import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../core/search';
 import type { CliEvaluator } from './nodePool';
+import { QueueEvaluator, createQueueEvaluator } from './queueEvaluator';
 import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
 import type { OptionSpec } from './args';
 import {
@@ -59,6 +61,12 @@ import { join } from 'node:path';
 import type { ArmProgress } from './progress';
 import { ProgressLine, estimateRemainingSeconds, formatExperimentProgress } from './progress';
 
+/**
+ * Runs at once through the queue unless --concurrent-runs says: a run's generation is about nine
+ * evaluations, so 16 runs keep about 140 evaluations in flight, enough for every core of a few
+ * machines (docs/command-line.md, "Running across machines").
+ */
+const QUEUE_CONCURRENT_RUNS = 16;
 const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   {
@@ -109,8 +117,15 @@ const EXTRA: OptionSpec[] = [
     name: 'concurrent-runs',
     kind: 'value',
     value: 'integer 1..64',
-    default: 'the workers',
+    default: `the workers; with --queue ${QUEUE_CONCURRENT_RUNS}`,
     description: 'runs simulated at once, the workers shared out between them (the table is the same whatever it is)',
+  },
+  {
+    name: 'queue',
+    kind: 'value',
+    value: 'redis://HOST:PORT[/DB]',
+    description:
+      'send each evaluation as a job to Redis, served by `npm run worker` processes on any machine, instead of the local pool (--workers)',
   },
   { name: 'quiet', kind: 'switch', description: 'no progress line on stderr (there is none when stderr is not a terminal either)' },
 ];
@@ -390,25 +405,37 @@ runMain(USAGE, async () => {
     else console.log(line);
   };
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
+  const queueUrl = args.values.get('queue');
+  if (queueUrl !== undefined && args.values.has('workers'))
+    throw new UsageError('--workers: the local pool is not used with --queue (the workers say how many evaluations they run at once)');
   const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
   const runs = arms.length * seeds.length;
-  const concurrentRuns = Math.min(runs, parseConcurrentRuns(args.values.get('concurrent-runs'), workers));
-  // Each run at once gets its own evaluator, the workers shared out between them: a run's generation
-  // waits for its slowest skeleton, so runs side by side keep every worker busy.
-  const setup = { engine, burst: burstForSettings(base), propagation: base.propagation };
-  const slots = await Promise.all(
-    Array.from({ length: concurrentRuns }, () =>
-      createCliEvaluator(concurrentRuns === 1 ? workers : Math.max(1, Math.floor(workers / concurrentRuns)), setup, {
-        threads: concurrentRuns > 1,
-      }),
-    ),
+  const concurrentRuns = Math.min(
+    runs,
+    parseConcurrentRuns(args.values.get('concurrent-runs'), queueUrl === undefined ? workers : QUEUE_CONCURRENT_RUNS),
   );
-  const close = () => {
+  const setup = { engine, burst: burstForSettings(base), propagation: base.propagation };
+  // Through the queue every run sends its jobs, named after it, to the one queue. Locally each run at
+  // once gets its own evaluator, the workers shared out between them: a run's generation waits for
+  // its slowest skeleton, so runs side by side keep every worker busy.
+  const queue = queueUrl === undefined ? null : await createQueueEvaluator(queueUrl, setup);
+  const slots: { evaluator: CliEvaluator; close: () => void }[] = queue
+    ? Array.from({ length: concurrentRuns }, () => ({ evaluator: queue.evaluator, close: () => {} }))
+    : await Promise.all(
+        Array.from({ length: concurrentRuns }, () =>
+          createCliEvaluator(concurrentRuns === 1 ? workers : Math.max(1, Math.floor(workers / concurrentRuns)), setup, {
+            threads: concurrentRuns > 1,
+          }),
+        ),
+      );
+  const close = async () => {
     for (const slot of slots) slot.close();
+    await queue?.close();
   };
   print(
     `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}` +
-      (concurrentRuns > 1 ? `, ${concurrentRuns} runs at once` : ''),
+      (concurrentRuns > 1 ? `, ${concurrentRuns} runs at once` : '') +
+      (queue ? `, through the queue at ${queue.evaluator.shownAddress}` : ''),
   );
   print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
   const began = performance.now();
@@ -453,7 +480,9 @@ runMain(USAGE, async () => {
     };
     let spent = 0;
     showProgress(seed, 0);
-    const run = await runEvolution(settings, evaluator, {
+    // Through the queue, the run's jobs are named after it and its generation.
+    const runEvaluator: Evaluator = evaluator instanceof QueueEvaluator ? evaluator.forRun(settings) : evaluator;
+    const run = await runEvolution(settings, runEvaluator, {
       maxEvaluations,
       onGeneration: ({ record, evaluated }) => {
         spent += evaluated.length;
@@ -519,7 +548,7 @@ runMain(USAGE, async () => {
       blocks: seeds.length > DIVERSITY_BLOCK ? motionDiversityByBlock(motions, seeds, DIVERSITY_BLOCK) : [],
     };
   });
-  close();
+  await close();
   print('');
   print(formatSummary(rows, maxEvaluations));
   print(formatWallTime(rows, (performance.now() - began) / 1000, concurrentRuns));
