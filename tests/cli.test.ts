@@ -61,7 +61,7 @@ describe('command-line parsing', () => {
     [['--replace', '10'], /--replace: must be below the population/],
     [['--propagation', 'up'], /--propagation: expected one of subtree, bone/],
     [['--seed'], /--seed needs a value/],
-    [['--strategy', 'bfgs'], /--strategy: expected one of paper, random, es, cmaes, sep-cmaes, got "bfgs"/],
+    [['--strategy', 'bfgs'], /--strategy: expected one of paper, paper-strict, random, es, cmaes, sep-cmaes, got "bfgs"/],
     [
       ['--strategy', 'cmaes', '--replace', '2'],
       /--replace: strategy cmaes resamples every skeleton each generation; only "all" applies, got 2/,
@@ -450,7 +450,7 @@ describe('npm run experiment', () => {
         .filter((line) => !/^wall time per evaluation|^wrote /.test(line))
         .map((line) => line.replace(/, \d+ runs at once$/, '').replace(/ \| [\d.]+$/, ''));
     expect(untimed(three.stderr)).toEqual(untimed(one.stderr));
-    expect(untimed(one.stderr).filter((line) => /^(paper|random search) \| [12] \|/.test(line))).toHaveLength(4);
+    expect(untimed(one.stderr).filter((line) => /^(paper|random search) \| [12] \| (yes|no) \|/.test(line))).toHaveLength(4);
     const report = (stdout: string) => {
       const r = JSON.parse(stdout);
       for (const s of r.strategies) delete s.wallSeconds;
