@@ -19,7 +19,8 @@ import { EvaluationError, errorMessage } from '../core/run';
 import type { EngineBuild, EvaluationOutcome, EvaluationRequest, Evaluator, RunSettings } from '../core/run';
 import type { Probe, ProbeReport } from '../physics/audit';
 import { InProcessEvaluator } from '../physics/inProcessEvaluator';
-import type { RecordExtras } from '../worker/pool';
+import type { Deferred, RecordExtras } from '../worker/pool';
+import { deferred } from '../worker/pool';
 import { UsageError } from './args';
 import type { CliEvaluator, PoolSetup } from './nodePool';
 import { runtimeHasSimd } from './nodePool';
@@ -89,24 +90,6 @@ export async function checkReachable(address: QueueAddress, option = 'queue'): P
   }
 }
 
-interface Deferred {
-  readonly promise: Promise<string>;
-  readonly resolve: (value: string) => void;
-  readonly reject: (error: Error) => void;
-}
-
-function deferred(): Deferred {
-  let resolve!: (value: string) => void;
-  let reject!: (error: Error) => void;
-  const promise = new Promise<string>((res, rej) => {
-    resolve = res;
-    reject = rej;
-  });
-  // Marked handled: when one job of a generation fails, nobody waits for the others.
-  promise.catch(() => undefined);
-  return { promise, resolve, reject };
-}
-
 /** What a run's jobs are sent under: its key and a description for messages. */
 interface RunIdentity {
   readonly key: string;
@@ -145,7 +128,7 @@ export class QueueEvaluator implements CliEvaluator {
   private sessionBatches = 0;
   private lastWorkerCount: number | null = null;
   /** The jobs sent and not yet back, by id: settled by the queue's completed and failed events. */
-  private readonly pending = new Map<string, Deferred>();
+  private readonly pending = new Map<string, Deferred<string>>();
   /** The test hook's job, `generation:skeleton`, until it is sent. */
   private corruptJob: string | null;
 
@@ -261,7 +244,8 @@ export class QueueEvaluator implements CliEvaluator {
   }
 
   private waitFor(id: string): Promise<string> {
-    const waiter = deferred();
+    // Marked handled: when one job of a generation fails, nobody waits for the others.
+    const waiter = deferred<string>();
     this.pending.set(id, waiter);
     return waiter.promise;
   }

@@ -104,13 +104,14 @@ interface Slot {
   readonly memoryWaiters: ((reply: WorkerMemory) => void)[];
 }
 
-interface Deferred<T> {
+/** A promise with its resolve and reject, marked handled (a rejection nobody waits for is no unhandled rejection). */
+export interface Deferred<T> {
   readonly promise: Promise<T>;
   readonly resolve: (value: T) => void;
   readonly reject: (error: Error) => void;
 }
 
-function deferred<T>(): Deferred<T> {
+export function deferred<T>(): Deferred<T> {
   let resolve!: (value: T) => void;
   let reject!: (error: Error) => void;
   const promise = new Promise<T>((res, rej) => {
