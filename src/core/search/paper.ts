@@ -356,8 +356,11 @@ export function paperEntry(
   rescue: SeatedTrapRescue,
   description: Omit<StrategyDescription, 'table2'>,
 ): StrategyEntry<PaperState> {
+  const share = rescue.immigrantShare === 0.5 ? 'half' : `${Math.round(100 * rescue.immigrantShare)} %`;
+  const immigrants =
+    rescue.immigrantShare > 0 ? ` Until a skeleton first stands, the worse ${share} of the replaced get fresh random genomes instead.` : '';
   return {
-    description: { ...description, table2: PAPER_TABLE2 },
+    description: { ...description, table2: `${PAPER_TABLE2}${immigrants}` },
     resamplesEveryone: false,
     create: (settings, seed) => PaperStrategy.create({ ...settings, rescue }, seed, kind),
     fromState: (settings, state) => PaperStrategy.fromState({ ...settings, rescue }, state),
