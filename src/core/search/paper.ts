@@ -157,6 +157,9 @@ export function mutationSigma(sigma: number, schedule: SigmaSchedule, progress: 
  * sits back on its seat (Ψ about 1.5, better than any fall), and every clone of it sits or falls:
  * some seeds never leave that seat (docs/model.md, "The seated trap"). Each part is off at its
  * neutral value; all of them stop at the first stand, after which the operators are the paper's.
+ * `paper` uses the immigrants alone (PAPER_RESCUE); the restart and the widening were measured
+ * against them and lost, and stay so that the comparison can be run again (a `paperEntry` with
+ * them, as the docs' measurement did).
  */
 export interface SeatedTrapRescue {
   /** Share (0 to 1) of the replaced skeletons, taken in replacement order, that get a fresh genome uniform in [α_j, β_j] (random immigrants) instead of a mutated clone. */
