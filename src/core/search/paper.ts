@@ -183,7 +183,7 @@ export const NO_RESCUE: SeatedTrapRescue = { immigrantShare: 0, restartAfter: 0,
  * a share of 0.5 or 1, none, the first stander after a median of 15 or 13 evaluations (the two
  * shares better on 9 and 8 seeds each, a tie: 0.5 keeps the paper's cloning and mutation working
  * beside them); a restart after 3 stagnant generations and σ widening did worse. 200 mutants at
- * σ 0.3 of each of two trapped bests: none stood, where about 5 % of random genomes do.
+ * σ 0.3 of each of two trapped bests: 1 of the 400 stood, where about 5 % of random genomes do.
  */
 export const PAPER_RESCUE: SeatedTrapRescue = { ...NO_RESCUE, immigrantShare: 0.5 };
 
