@@ -6,7 +6,9 @@ import { promisify } from 'node:util';
 import { describe, expect, it } from 'vitest';
 import { HELP_HINT, UsageError, checkOutputPath, describeOutputFailure, parseArgs, writeOutput } from '../src/cli/args';
 import { formatFitness, formatSummary } from '../src/cli/format';
-import { estimateRemainingSeconds, formatDuration, formatExperimentProgress } from '../src/cli/progress';
+import { EvaluationRate, estimateRemainingSeconds, formatDuration, formatExperimentProgress } from '../src/cli/progress';
+import { WRITE_INTERVAL_VARIABLE, readProgressFile } from '../src/cli/experimentProgress';
+import { command, runCommand } from './redisServer';
 import { TEST_ENGINE_FAILURES_VARIABLE, TEST_NO_SIMD_VARIABLE } from '../src/cli/nodePool';
 import { SCALAR_ENGINE, SIMD_ENGINE, parseRunFile } from '../src/core/run';
 import { BONE_NAMES } from '../src/core/body';
@@ -113,6 +115,69 @@ describe('command-line output', () => {
     const fresh = { runs: 4, runsDone: 0, evaluations: 0, seconds: 0, evaluationsInProgress: 0 };
     expect(estimateRemainingSeconds([paper, cmaes, fresh], 100)).toBeCloseTo(135 + 400 * (77 / 180), 9);
     expect(estimateRemainingSeconds([fresh], 100)).toBeNull();
+  });
+
+  it('shows the workers and the evaluations per second of the last 30 s, and says when it waits for workers', () => {
+    const line = { runsDone: 3, runs: 20, seed: 4, generation: 2, maxGenerations: 10, elapsedSeconds: 75, remainingSeconds: 300 };
+    expect(formatExperimentProgress({ ...line, workers: 3, evaluationsPerSecond: 6.25 })).toBe(
+      'run 4 of 20 (seed 4), generation 2/10, 3 workers, 6.3 evaluations/s, 1m15s elapsed, about 5m00s left',
+    );
+    expect(formatExperimentProgress({ ...line, workers: 0, evaluationsPerSecond: 0 })).toBe(
+      'run 4 of 20 (seed 4), generation 2/10, waiting for workers (0 connected), 0.0 evaluations/s, 1m15s elapsed, about 5m00s left',
+    );
+    const rate = new EvaluationRate(30);
+    expect(rate.perSecond(5)).toBeNull();
+    rate.add(10, 5);
+    // Since the start (0 s) while it is younger than the window.
+    expect(rate.perSecond(10)).toBeCloseTo(1, 12);
+    rate.add(20, 40);
+    // The window (10 s to 40 s) holds only the 20 of 40 s: a worker lost shows within 30 s.
+    expect(rate.perSecond(40)).toBeCloseTo(20 / 30, 12);
+    expect(rate.perSecond(75)).toBe(0);
+  });
+});
+
+describe("an experiment's progress file", () => {
+  const write = (value: unknown) => {
+    const file = join(mkdtempSync(join(tmpdir(), 'progress-')), 'progress.json');
+    writeFileSync(file, typeof value === 'string' ? value : JSON.stringify(value));
+    return file;
+  };
+  const header = { kind: 'standup-experiment-progress', formatVersion: 1, arguments: ['--seeds', '1..2'], engine: SIMD_ENGINE, model: 'm' };
+  const outcome = {
+    seed: 1,
+    solved: false,
+    evaluationsToAllStanding: null,
+    evaluationsToFirstStander: 4,
+    evaluations: 9,
+    generations: 4,
+    standingAtEnd: 1,
+  };
+
+  it.each([
+    ['{"kind": "standup-exp', /is not JSON \(.*\): it is not an experiment's progress file, or it was cut short/],
+    [{ ...header, kind: 'run' }, /kind: expected "standup-experiment-progress"/],
+    [{ ...header, engine: 'rapier-9', finished: [], inProgress: [] }, /engine: unknown engine build "rapier-9"/],
+    [
+      {
+        ...header,
+        finished: [{ label: 'paper', seed: 1, outcome: { ...outcome, evaluations: -1 }, seconds: 1, motion: null }],
+        inProgress: [],
+      },
+      /finished\[0\]\.outcome\.evaluations: expected an integer from 0/,
+    ],
+    [
+      { ...header, finished: [{ label: 'paper', seed: 2, outcome, seconds: 1, motion: null }], inProgress: [] },
+      /finished\[0\]\.outcome\.seed: differs from the run's seed 2/,
+    ],
+    [
+      { ...header, finished: [], inProgress: [{ label: 'paper', seed: 1, seconds: 1, run: { formatVersion: 5 } }] },
+      /inProgress\[0\]\.run\.settings: expected an object/,
+    ],
+  ])('refuses %j naming what is wrong', (value, message) => {
+    const file = write(value);
+    expect(() => readProgressFile(file)).toThrowError(message);
+    expect(() => readProgressFile(file)).toThrowError(new RegExp(`^${file.replace(/[.]/g, '\\.')}`));
   });
 });
 
@@ -415,8 +480,8 @@ describe('npm run experiment', () => {
   it('shows its progress on a terminal: run k of n, the generation, elapsed time and what remains', async () => {
     // `script` gives the command a terminal; its output is the terminal's.
     const { stdout } = await run('script', ['-qec', `npx tsx ${args.join(' ')}`, '/dev/null']);
-    expect(stdout).toMatch(/run 1 of 2 \(seed 1\), generation 0\/1, \d+s elapsed/);
-    expect(stdout).toMatch(/run 2 of 2 \(seed 2\), generation 1\/1, \d+s elapsed, about \d+s left/);
+    expect(stdout).toMatch(/run 1 of 2 \(seed 1\), generation 0\/1, 1 worker, \d+s elapsed/);
+    expect(stdout).toMatch(/run 2 of 2 \(seed 2\), generation 1\/1, 1 worker, \d+\.\d evaluations\/s, \d+s elapsed, about \d+s left/);
     expect(stdout).toMatch(/^paper \| \d\/2 /m);
   });
 
@@ -470,6 +535,74 @@ describe('npm run experiment', () => {
       );
       expect(reported.runs.find((r: { seed: number }) => r.seed === saved.seed).evaluations).toBe(saved.evaluations);
     }
+  });
+
+  it('a killed experiment goes on from its progress file: nothing done is evaluated again, the tables are the uninterrupted ones', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'resume-'));
+    const options = ['--seeds', '1..3', '--population', '2', '--max-evaluations', '6', '--strategy', 'paper', '--json'];
+    const machine = ['--workers', '2', '--concurrent-runs', '1', '--quiet'];
+    const whole = await runCommand('experiment', [...options, ...machine]);
+    expect(whole.code, whole.stderr).toBe(0);
+    const file = join(dir, 'progress.json');
+    const killed = command('experiment', [...options, ...machine, '--progress', file], { [WRITE_INTERVAL_VARIABLE]: '0' });
+    let ended = false;
+    const exited = killed.exited().then((code) => {
+      ended = true;
+      return code;
+    });
+    // Killed once a run has finished and another has a generation saved (waiting on the file, not on time).
+    let saved: {
+      finished: { outcome: { evaluations: number } }[];
+      inProgress: { run: { evaluations: number; generations: number } }[];
+    } | null = null;
+    while (!ended) {
+      try {
+        const state = JSON.parse(readFileSync(file, 'utf8'));
+        if (state.finished.length >= 1 && state.inProgress.length >= 1) {
+          killed.child.kill('SIGKILL');
+          saved = state;
+          break;
+        }
+      } catch {
+        // Not written yet.
+      }
+      await new Promise((resolve) => setTimeout(resolve, 10));
+    }
+    expect(saved, 'the experiment ended before it could be killed').not.toBeNull();
+    expect(await exited).toBe('SIGKILL');
+    // The file read is the last one written (a write is a rename: a kill leaves the old or the new).
+    saved = JSON.parse(readFileSync(file, 'utf8'));
+    const doneBefore =
+      saved!.finished.reduce((sum, f) => sum + f.outcome.evaluations, 0) + saved!.inProgress.reduce((sum, r) => sum + r.run.evaluations, 0);
+    const resumed = await runCommand('experiment', ['--resume', file, ...machine]);
+    expect(resumed.code, resumed.stderr).toBe(0);
+    expect(resumed.stderr).toContain(
+      `resuming ${file}: ${saved!.finished.length} of 3 runs finished, ${saved!.inProgress.length} to continue from their last generation`,
+    );
+    const report = (stdout: string) => {
+      const r = JSON.parse(stdout);
+      for (const s of r.strategies) delete s.wallSeconds;
+      return r;
+    };
+    expect(report(resumed.stdout)).toEqual(report(whole.stdout));
+    // Only what was not done was simulated: every run's evaluations, less those saved.
+    const total = report(whole.stdout)
+      .strategies.flatMap((s: { runs: { evaluations: number }[] }) => s.runs)
+      .reduce((sum: number, r: { evaluations: number }) => sum + r.evaluations, 0);
+    expect(resumed.stderr).toMatch(
+      new RegExp(`^wall time per evaluation: [\\d.]+ s overall \\(${total - doneBefore} evaluations in `, 'm'),
+    );
+    // A resumed experiment is the one its file began: its own options cannot be given again.
+    const again = await runCommand('experiment', ['--resume', file, '--seeds', '1..5']);
+    expect(again.code).toBe(2);
+    expect(again.stderr).toContain(
+      `error: --seeds: a resumed experiment keeps the options it began with (those in ${file}); only --workers, --concurrent-runs, --queue, --quiet may be given beside --resume`,
+    );
+    // And a progress file is never overwritten by another experiment.
+    const other = await runCommand('experiment', [...options, '--progress', file]);
+    expect(other.code).toBe(2);
+    expect(other.stderr).toContain(`error: --progress: ${file} exists; continue its experiment with --resume ${file}, or give a new file`);
+    expect(readProgressFile(file).finished).toHaveLength(3);
   });
 
   it('a bad option prints one line and exits 2', async () => {

@@ -300,6 +300,43 @@ describe('runs through the queue with two worker processes', () => {
     expect(read(resumed)).toEqual(read(local));
   });
 
+  it('an experiment whose job is refused stops that run with its state saved, the others go on; --resume finishes it as the local pool', async () => {
+    const options = ['--seeds', '3..4', '--strategy', 'paper', '--population', '3', '--max-evaluations', '6', '--json', '--quiet'];
+    const pool = await runCommand('experiment', [...options, '--workers', '2']);
+    expect(pool.code, pool.stderr).toBe(0);
+    const file = join(dir, 'refused-experiment.json');
+    const refused = await runCommand('experiment', [...options, '--queue', redis.url, '--concurrent-runs', '2', '--progress', file], {
+      [TEST_CORRUPT_JOB_VARIABLE]: '2:2',
+    });
+    expect(refused.code).toBe(1);
+    const errors = refused.stderr.split('\n').filter((l) => l.startsWith('error:'));
+    expect(errors).toHaveLength(2);
+    const [, seed] =
+      /^error: run seed (\d) \(paper, seed\d-[0-9a-f]{12}\), generation 2, skeleton 2: the job failed on a worker: gene 1 is not a finite number \(NaN\)$/.exec(
+        errors[0]!,
+      )!;
+    const other = seed === '3' ? '4' : '3';
+    expect(refused.stderr).toContain(`paper seed ${seed} stopped after generation 1, saved in ${file}; the other runs go on`);
+    expect(refused.stderr).toMatch(new RegExp(`^paper \\| ${seed} \\| failed \\| 1 \\| - \\| - \\| 3 \\|`, 'm'));
+    expect(refused.stderr).toMatch(new RegExp(`^paper \\| ${other} \\| (yes|no) \\|`, 'm'));
+    expect(refused.stderr).toContain(`incomplete: 1 of 2 runs failed (paper seed ${seed}); the tables count the 1 that finished`);
+    expect(errors[1]).toBe(
+      `error: 1 of 2 runs failed (the errors above); their runs so far are in ${file}: once the cause is fixed, npm run experiment -- --resume ${file} finishes them without running the others again`,
+    );
+    expect(JSON.parse(refused.stdout).failedRuns).toEqual([expect.objectContaining({ label: 'paper', seed: Number(seed) })]);
+    for (const w of workers) expect(w.child.exitCode).toBeNull();
+    // Resumed, the refused job is sent anew: the local pool's report.
+    const resumed = await runCommand('experiment', ['--resume', file, '--queue', redis.url, '--quiet']);
+    expect(resumed.code, resumed.stderr).toBe(0);
+    expect(resumed.stderr).toContain(`resuming ${file}: 1 of 2 runs finished, 1 to continue from their last generation, 0 to begin`);
+    const report = (stdout: string) => {
+      const r = JSON.parse(stdout);
+      for (const strategy of r.strategies) delete strategy.wallSeconds;
+      return r;
+    };
+    expect(report(resumed.stdout)).toEqual(report(pool.stdout));
+  });
+
   it('a worker killed mid-evaluation loses nothing: its job returns, the other completes it, the same run file', async () => {
     const settings = ['--seed', '6', ...TINY];
     const local = join(dir, 'killed-pool.json');

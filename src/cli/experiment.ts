@@ -6,10 +6,16 @@
  * evaluations to all standing and to the first stander, with bootstrap 95 % intervals (marked
  * when fewer than 5 runs got there); optionally writes the ECDF of evaluations to
  * all standing as SVG and everything as one JSON object.
+ *
+ * With --progress FILE it keeps its progress in FILE as it goes, and `--resume FILE` continues a
+ * stopped or killed experiment without evaluating a finished run or generation again. A run whose
+ * evaluation fails (a job a worker refuses) stops with its state saved; the other runs go on.
  */
 import {
   DEFAULT_BOOTSTRAP,
   MIN_BOOTSTRAP_SAMPLE,
+  EvaluationError,
+  SCALAR_ENGINE,
   burstForSettings,
   errorMessage,
   motionDiversity,
@@ -38,8 +44,11 @@ import type { MotionReport } from '../physics/audit';
 import type { StrategyName } from '../core/search';
 import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../core/search';
 import type { CliEvaluator } from './nodePool';
-import { QueueEvaluator, createQueueEvaluator } from './queueEvaluator';
+import { QueueEvaluator, createQueueEvaluator, stalledLine, workersLine } from './queueEvaluator';
 import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
+import { modelFingerprint } from './queueJobs';
+import type { ExperimentProgressFile, FinishedRun, RunKey } from './experimentProgress';
+import { ProgressFileError, ProgressWriter, readProgressFile, runKeyText } from './experimentProgress';
 import type { OptionSpec } from './args';
 import {
   ENGINE_OPTION,
@@ -57,9 +66,11 @@ import {
   writeOutput,
 } from './args';
 import { ecdfSvg } from './ecdfPlot';
+import { existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { ArmProgress } from './progress';
-import { ProgressLine, estimateRemainingSeconds, formatExperimentProgress } from './progress';
+import { EvaluationRate, ProgressLine, estimateRemainingSeconds, formatExperimentProgress } from './progress';
 
 /**
  * Runs at once through the queue unless --concurrent-runs says: a run's generation is about nine
@@ -127,8 +138,25 @@ const EXTRA: OptionSpec[] = [
     description:
       'send each evaluation as a job to Redis, served by `npm run worker` processes on any machine, instead of the local pool (--workers)',
   },
+  {
+    name: 'progress',
+    kind: 'value',
+    value: 'file.json',
+    description:
+      "keep the experiment's progress in this new file as it goes (runs finished, and every run in progress after its last generation), so that --resume can continue it",
+  },
+  {
+    name: 'resume',
+    kind: 'value',
+    value: 'file.json',
+    description: `continue the experiment of this progress file with its own options (only ${'--workers, --concurrent-runs, --queue, --quiet'} may be given beside it); what was done is not evaluated again, and the tables are the uninterrupted experiment's`,
+  },
   { name: 'quiet', kind: 'switch', description: 'no progress line on stderr (there is none when stderr is not a terminal either)' },
 ];
+/** The options that say where and how the experiment runs, not what it computes: the ones --resume takes anew. */
+const MACHINE_OPTIONS = ['workers', 'concurrent-runs', 'queue', 'quiet'];
+/** Options that are not the experiment's own (not kept in its progress file). */
+const SESSION_OPTIONS = [...MACHINE_OPTIONS, 'progress', 'resume'];
 const USAGE = `usage: npm run experiment -- [options]\n${describeOptions(SETTINGS, EXTRA)}\n\n${SLOW_STRATEGIES}`;
 
 /** The paper's claim is of runs "successful in less than 50 iterations": the generation count the report checks. */
@@ -320,9 +348,10 @@ function formatWallTime(
   rows: readonly { readonly arm: Arm; readonly outcomes: readonly RunOutcome[]; readonly wallSeconds: number }[],
   elapsedSeconds: number,
   concurrentRuns: number,
+  sessionEvaluations: number,
 ): string {
   const evaluationsOf = (outcomes: readonly RunOutcome[]) => outcomes.reduce((sum, o) => sum + o.evaluations, 0);
-  const all = rows.reduce((sum, r) => sum + evaluationsOf(r.outcomes), 0);
+  const all = sessionEvaluations;
   const parts = rows.map(({ arm, outcomes, wallSeconds }) => {
     const evaluations = evaluationsOf(outcomes);
     const perEvaluation = evaluations > 0 ? `${(wallSeconds / concurrentRuns / evaluations).toFixed(3)} s` : '-';
@@ -378,8 +407,54 @@ function parseConcurrentRuns(raw: string | undefined, workers: number): number {
   return Number(raw);
 }
 
+/** The command line cut into options, each with its tokens (`--name value`, `--name=value` or a switch). */
+function optionTokens(argv: readonly string[]): { readonly name: string; readonly tokens: readonly string[] }[] {
+  const options: { name: string; tokens: string[] }[] = [];
+  for (let i = 0; i < argv.length; i++) {
+    const arg = argv[i]!;
+    const eq = arg.indexOf('=');
+    const name = arg.slice(2, eq >= 0 ? eq : undefined);
+    const isSwitch = specByName(name)?.value.kind === 'switch' || EXTRA.some((o) => o.name === name && o.kind === 'switch');
+    const tokens = [arg];
+    if (eq < 0 && !isSwitch && argv[i + 1] !== undefined && !argv[i + 1]!.startsWith('--')) tokens.push(argv[++i]!);
+    options.push({ name, tokens });
+  }
+  return options;
+}
+
+/**
+ * The command line to run: as given, or with --resume the progress file's options and the
+ * machine options given now. Anything else given beside --resume is refused: the resumed
+ * experiment is the one the file began.
+ */
+function commandLine(argv: readonly string[]): { readonly argv: readonly string[]; readonly resumed: ExperimentProgressFile | null } {
+  const options = optionTokens(argv);
+  const resumeOption = options.find((o) => o.name === 'resume');
+  if (resumeOption === undefined) return { argv, resumed: null };
+  const path = parseArgs(resumeOption.tokens, [], EXTRA).values.get('resume')!;
+  const other = options.find((o) => !MACHINE_OPTIONS.includes(o.name) && o.name !== 'resume');
+  if (other !== undefined) {
+    throw new UsageError(
+      `--${other.name}: a resumed experiment keeps the options it began with (those in ${path}); only --${MACHINE_OPTIONS.join(', --')} may be given beside --resume`,
+    );
+  }
+  let resumed: ExperimentProgressFile;
+  try {
+    resumed = readProgressFile(path);
+  } catch (e) {
+    if (e instanceof ProgressFileError) throw new UsageError(`--resume: ${e.message}`);
+    throw e;
+  }
+  return { argv: [...resumed.arguments, ...options.flatMap((o) => (o.name === 'resume' ? [] : o.tokens))], resumed };
+}
+
 runMain(USAGE, async () => {
-  const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
+  const given = process.argv.slice(2);
+  const { argv, resumed } = commandLine(given);
+  const resumePath = resumed
+    ? parseArgs(optionTokens(given).find((o) => o.name === 'resume')!.tokens, [], EXTRA).values.get('resume')!
+    : null;
+  const args = parseArgs(argv, SETTINGS, EXTRA);
   const seeds = parseSeeds(args.values.get('seeds') ?? '1..20');
   const base = args.settings;
   const arms = armsOf(
@@ -397,6 +472,13 @@ runMain(USAGE, async () => {
     join(runsDir!, `${arm.label.toLowerCase().replace(/[^a-z0-9.]+/g, '-')}-seed-${seed}.json`);
   // Checked before anything is simulated, as every output is: the directory must take a new file.
   if (runsDir !== undefined) checkOutputPath('runs-dir', runFileName(arms[0]!, seeds[0]!), '.json');
+  const progressPath = args.values.get('progress');
+  if (progressPath !== undefined) {
+    if (existsSync(progressPath)) {
+      throw new UsageError(`--progress: ${progressPath} exists; continue its experiment with --resume ${progressPath}, or give a new file`);
+    }
+    checkOutputPath('progress', progressPath, '.json');
+  }
   const json = args.switches.has('json');
   const progress = new ProgressLine(process.stderr.isTTY === true && !args.switches.has('quiet'));
   const print = (line: string) => {
@@ -405,6 +487,23 @@ runMain(USAGE, async () => {
     else console.log(line);
   };
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
+  const model = modelFingerprint(burstForSettings(base), base.propagation);
+  if (resumed && resumed.model !== model) {
+    throw new UsageError(
+      `--resume: ${resumePath} was made by a version of this project with another model (fingerprint ${resumed.model}, this one's ${model}): its runs would not continue as they began`,
+    );
+  }
+  // The experiment's own options, the build made explicit (auto could choose another elsewhere).
+  const experimentArguments = [
+    ...optionTokens(argv).flatMap((o) => (SESSION_OPTIONS.includes(o.name) || o.name === 'engine' ? [] : o.tokens)),
+    '--engine',
+    engine === SCALAR_ENGINE ? 'scalar' : 'simd',
+  ];
+  const saved = new ProgressWriter(
+    resumePath ?? progressPath ?? null,
+    { arguments: experimentArguments, engine, model },
+    resumed ?? undefined,
+  );
   const queueUrl = args.values.get('queue');
   if (queueUrl !== undefined && args.values.has('workers'))
     throw new UsageError('--workers: the local pool is not used with --queue (the workers say how many evaluations they run at once)');
@@ -438,37 +537,101 @@ runMain(USAGE, async () => {
       (queue ? `, through the queue at ${queue.evaluator.shownAddress}` : ''),
   );
   print('strategy | seed | solved | generations | first stander (evaluations) | standing | evaluations | seconds');
+  // Lines for a person on stderr (whatever --json says): they are not part of the report.
+  const note = (line: string) => {
+    progress.clear();
+    process.stderr.write(`${line}\n`);
+  };
+  // Workers serving: the local pool's threads, or those BullMQ sees connected to the queue.
+  let connectedWorkers: number | null = queue ? null : workers;
+  if (queue) {
+    queue.evaluator.onWorkers = (connected, before) => {
+      connectedWorkers = connected;
+      note(workersLine(connected, before));
+      showProgress(null, null);
+    };
+    queue.evaluator.onStalled = (jobId) => note(stalledLine(jobId));
+  }
   const began = performance.now();
+  const rate = new EvaluationRate();
   let runsDone = 0;
+  // Evaluations simulated by this session (a resumed experiment's earlier ones are in its file).
+  let sessionEvaluations = 0;
   // The progress line counts a run's generations against the generations its evaluation limit allows.
   const generationsAllowed = Math.ceil(maxEvaluations / base.populationSize);
   // Each strategy's measured cost so far (finished runs plus the runs in progress), for the estimate.
   const costs: ArmProgress[] = arms.map(() => ({ runs: seeds.length, runsDone: 0, evaluations: 0, seconds: 0, evaluationsInProgress: 0 }));
-  const showProgress = (seed: number, generation: number) => {
+  // The line shows the run and generation last reported; a change of workers redraws it as it was.
+  let shown = { seed: seeds[0]!, generation: 0 };
+  const showProgress = (seed: number | null, generation: number | null) => {
+    if (seed !== null && generation !== null) shown = { seed, generation };
     const remaining = estimateRemainingSeconds(costs, maxEvaluations);
+    const now = (performance.now() - began) / 1000;
     progress.show(
       formatExperimentProgress({
         runsDone,
         runs,
-        seed,
-        generation,
+        seed: shown.seed,
+        generation: shown.generation,
         maxGenerations: generationsAllowed,
-        elapsedSeconds: (performance.now() - began) / 1000,
+        elapsedSeconds: now,
         // Runs side by side share the wall time the estimate adds up run by run.
         remainingSeconds: remaining === null ? null : remaining / concurrentRuns,
+        workers: connectedWorkers,
+        evaluationsPerSecond: rate.perSecond(now),
       }),
     );
   };
-  interface Finished {
-    readonly outcome: RunOutcome;
+  type Finished = Omit<FinishedRun, 'label' | 'seed'>;
+  /** A run stopped by an evaluation that failed: the error, and the generations it has (kept in the progress file). */
+  interface Failed {
+    readonly error: string;
+    readonly generations: number;
+    readonly evaluations: number;
     readonly seconds: number;
-    readonly motion: StanderMotion | null;
   }
-  const tasks = arms.flatMap((arm, a) => seeds.map((seed) => ({ arm, a, seed })));
+  const tasks = arms.flatMap((arm, a) => seeds.map((seed) => ({ arm, a, seed, key: { label: arm.label, seed } as RunKey })));
   const finished: (Finished | null)[] = tasks.map(() => null);
+  const failed: (Failed | null)[] = tasks.map(() => null);
+  // What a resumed experiment had done: its finished runs are not run again, its runs in progress go on.
+  const resumedFinished = new Map(resumed?.finished.map((f) => [runKeyText(f), f]));
+  const resumedInProgress = new Map(resumed?.inProgress.map((r) => [runKeyText(r), r]));
+  tasks.forEach((task, t) => {
+    const done = resumedFinished.get(runKeyText(task.key));
+    if (!done) return;
+    finished[t] = done;
+    runsDone++;
+    const c = costs[task.a]!;
+    costs[task.a] = {
+      ...c,
+      runsDone: c.runsDone + 1,
+      evaluations: c.evaluations + done.outcome.evaluations,
+      seconds: c.seconds + done.seconds,
+    };
+  });
+  if (resumed) {
+    const continuing = tasks.filter((task) => resumedInProgress.has(runKeyText(task.key))).length;
+    note(
+      `resuming ${resumePath}: ${runsDone} of ${runs} runs finished, ${continuing} to continue from their last generation, ${runs - runsDone - continuing} to begin`,
+    );
+  }
   let printed = 0;
+  const printInOrder = () => {
+    // The per-run lines come in the order of the runs, whichever finishes first.
+    while (printed < tasks.length && (finished[printed] || failed[printed])) {
+      const { arm, seed } = tasks[printed]!;
+      const done = finished[printed];
+      const stopped = failed[printed];
+      if (done) print(formatRun(arm, done.outcome, base.populationSize, done.seconds));
+      else if (stopped)
+        print([arm.label, seed, 'failed', stopped.generations, '-', '-', stopped.evaluations, stopped.seconds.toFixed(1)].join(' | '));
+      printed++;
+    }
+  };
+  printInOrder();
   const runTask = async (t: number, evaluator: CliEvaluator) => {
-    const { arm, a, seed } = tasks[t]!;
+    const { arm, a, seed, key } = tasks[t]!;
+    if (finished[t]) return;
     const started = performance.now();
     const settings: RunSettings = {
       ...base,
@@ -478,25 +641,57 @@ runMain(USAGE, async () => {
       sigma: arm.sigma,
       maxGenerations: NO_GENERATION_LIMIT,
     };
-    let spent = 0;
-    showProgress(seed, 0);
-    // Through the queue, the run's jobs are named after it and its generation.
-    const runEvaluator: Evaluator = evaluator instanceof QueueEvaluator ? evaluator.forRun(settings) : evaluator;
-    const run = await runEvolution(settings, runEvaluator, {
-      maxEvaluations,
-      onGeneration: ({ record, evaluated }) => {
-        spent += evaluated.length;
-        const c = costs[a]!;
-        costs[a] = {
-          ...c,
-          evaluations: c.evaluations + evaluated.length,
-          evaluationsInProgress: c.evaluationsInProgress + evaluated.length,
-        };
-        showProgress(seed, Math.min(record.generation, generationsAllowed));
-      },
-    });
+    const before = resumedInProgress.get(runKeyText(key));
+    const secondsBefore = before?.seconds ?? 0;
+    // Evaluations this run has spent (a resumed run's earlier ones included), for the estimate.
+    let spent = before?.run.evaluations ?? 0;
+    let generations = before?.run.history.length ?? 0;
+    if (spent > 0) {
+      const c = costs[a]!;
+      costs[a] = { ...c, evaluations: c.evaluations + spent, evaluationsInProgress: c.evaluationsInProgress + spent };
+    }
+    showProgress(seed, generations);
+    // Through the queue, the run's jobs are named after it and its generation (a resumed run counts on from its last).
+    const runEvaluator: Evaluator = evaluator instanceof QueueEvaluator ? evaluator.forRun(settings, generations) : evaluator;
+    let run: RunResult;
+    try {
+      run = await runEvolution(settings, runEvaluator, {
+        maxEvaluations,
+        resume: before?.run,
+        onGeneration: ({ record, evaluated, result }) => {
+          spent += evaluated.length;
+          sessionEvaluations += evaluated.length;
+          generations = record.generation;
+          const now = (performance.now() - began) / 1000;
+          rate.add(evaluated.length, now);
+          saved.generation({ ...key, seconds: secondsBefore + (performance.now() - started) / 1000 }, result());
+          const c = costs[a]!;
+          costs[a] = {
+            ...c,
+            evaluations: c.evaluations + evaluated.length,
+            evaluationsInProgress: c.evaluationsInProgress + evaluated.length,
+          };
+          showProgress(seed, Math.min(record.generation, generationsAllowed));
+        },
+      });
+    } catch (e) {
+      // A job refused or answered wrongly stops this run only: its last generation stays saved.
+      if (!(e instanceof EvaluationError)) throw e;
+      const seconds = secondsBefore + (performance.now() - started) / 1000;
+      failed[t] = { error: e.message, generations, evaluations: spent, seconds };
+      const c = costs[a]!;
+      costs[a] = { ...c, runs: c.runs - 1, evaluations: c.evaluations - spent, evaluationsInProgress: c.evaluationsInProgress - spent };
+      if (saved.file === null) saved.saveTo(join(tmpdir(), `standup-experiment-${process.pid}.json`));
+      else saved.failed();
+      note(`error: ${e.message}`);
+      note(
+        `${runKeyText(key)} stopped after generation ${generations}, saved in ${saved.file}; the other runs go on (--resume ${saved.file} continues it once the cause is fixed)`,
+      );
+      printInOrder();
+      return;
+    }
     const outcome = outcomeOf(run);
-    const seconds = (performance.now() - started) / 1000;
+    const seconds = secondsBefore + (performance.now() - started) / 1000;
     if (runsDir !== undefined) {
       const path = runFileName(arm, seed);
       const written = writeOutput(path, `${JSON.stringify(run, null, 1)}\n`);
@@ -520,21 +715,29 @@ runMain(USAGE, async () => {
       motion = { seed, ...report! };
     }
     finished[t] = { outcome, seconds, motion };
-    // The per-run lines come in the order of the runs, whichever finishes first.
-    while (printed < tasks.length && finished[printed]) {
-      const done = finished[printed]!;
-      print(formatRun(tasks[printed]!.arm, done.outcome, base.populationSize, done.seconds));
-      printed++;
-    }
+    saved.finish({ ...key, outcome, seconds, motion });
+    if (saved.writeFailure !== null) note(`warning: --progress: could not write ${saved.file} (${saved.writeFailure})`);
+    printInOrder();
   };
+  // Ctrl-C or a kill: what is pending is written, and the file continues the experiment.
+  const stopOn = (signal: NodeJS.Signals) =>
+    process.once(signal, () => {
+      saved.close();
+      note(`stopped (${signal})${saved.file === null ? '' : `; continue with npm run experiment -- --resume ${saved.file}`}`);
+      process.exit(130);
+    });
+  stopOn('SIGINT');
+  stopOn('SIGTERM');
   let next = 0;
   await Promise.all(
     slots.map(async ({ evaluator }) => {
       while (next < tasks.length) await runTask(next++, evaluator);
     }),
   );
+  saved.close();
+  const failures = tasks.flatMap((task, t) => (failed[t] ? [{ ...task.key, error: failed[t]!.error }] : []));
   const rows = arms.map((arm, a) => {
-    const mine = finished.filter((_, t) => tasks[t]!.a === a) as Finished[];
+    const mine = finished.filter((f, t) => f !== null && tasks[t]!.a === a) as Finished[];
     const outcomes = mine.map((f) => f.outcome);
     const motions = mine.flatMap((f) => (f.motion ? [f.motion] : []));
     return {
@@ -550,8 +753,13 @@ runMain(USAGE, async () => {
   });
   await close();
   print('');
+  if (failures.length) {
+    print(
+      `incomplete: ${failures.length} of ${runs} runs failed (${failures.map(runKeyText).join(', ')}); the tables count the ${runs - failures.length} that finished`,
+    );
+  }
   print(formatSummary(rows, maxEvaluations));
-  print(formatWallTime(rows, (performance.now() - began) / 1000, concurrentRuns));
+  print(formatWallTime(rows, (performance.now() - began) / 1000, concurrentRuns, sessionEvaluations));
   print('');
   print(formatGenerations(rows));
   print('');
@@ -579,6 +787,7 @@ runMain(USAGE, async () => {
       engine,
       settings,
       bootstrap: DEFAULT_BOOTSTRAP,
+      ...(failures.length ? { failedRuns: failures } : {}),
       strategies: rows.map(({ arm, outcomes, summary, generations, wallSeconds, motions, motion, blocks }) => ({
         ...arm,
         summary,
@@ -593,4 +802,9 @@ runMain(USAGE, async () => {
     console.log(JSON.stringify(report, null, 1));
   }
   if (plotFailure !== null) throw new OutputError(plotFailure);
+  if (failures.length) {
+    throw new EvaluationError(
+      `${failures.length} of ${runs} runs failed (the errors above); their runs so far are in ${saved.file}: once the cause is fixed, npm run experiment -- --resume ${saved.file} finishes them without running the others again`,
+    );
+  }
 });

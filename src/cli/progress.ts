@@ -60,16 +60,60 @@ export interface ExperimentProgress {
   readonly elapsedSeconds: number;
   /** Seconds still needed (estimateRemainingSeconds), or null when nothing is measured yet. */
   readonly remainingSeconds: number | null;
+  /** Workers serving (the local pool's threads, or those connected to the queue), or null before they are known. */
+  readonly workers?: number | null;
+  /** Evaluations per second lately (EvaluationRate), or null before any. */
+  readonly evaluationsPerSecond?: number | null;
 }
 
-/** The line: run k of n (its seed), the generation, elapsed time and the estimate of what remains. */
+/** Evaluations per second as `12.3` below 100, whole above. */
+const perSecond = (v: number) => (v < 100 ? v.toFixed(1) : String(Math.round(v)));
+
+/**
+ * The line: run k of n (its seed), the generation, the workers and evaluations per second,
+ * elapsed time and the estimate of what remains; with no worker connected it says it waits.
+ */
 export function formatExperimentProgress(p: ExperimentProgress): string {
+  const workers =
+    p.workers === 0
+      ? 'waiting for workers (0 connected), '
+      : p.workers === undefined || p.workers === null
+        ? ''
+        : `${p.workers} worker${p.workers === 1 ? '' : 's'}, `;
+  const speed =
+    p.evaluationsPerSecond === undefined || p.evaluationsPerSecond === null ? '' : `${perSecond(p.evaluationsPerSecond)} evaluations/s, `;
   return (
-    `run ${Math.min(p.runsDone + 1, p.runs)} of ${p.runs} (seed ${p.seed}), generation ${p.generation}/${p.maxGenerations}, ` +
+    `run ${Math.min(p.runsDone + 1, p.runs)} of ${p.runs} (seed ${p.seed}), generation ${p.generation}/${p.maxGenerations}, ${workers}${speed}` +
     `${formatDuration(p.elapsedSeconds)} elapsed${p.remainingSeconds === null ? '' : `, about ${formatDuration(p.remainingSeconds)} left`}`
   );
 }
 
+/**
+ * Evaluations per second over the last `windowSeconds` (or since `start`, when that is more
+ * recent): what the workers deliver now, so a worker lost or joined shows within the window.
+ * Times are seconds on one clock the caller keeps (the experiment's: seconds since it began).
+ */
+export class EvaluationRate {
+  private readonly events: { readonly at: number; readonly count: number }[] = [];
+
+  constructor(
+    private readonly windowSeconds = 30,
+    private readonly start = 0,
+  ) {}
+
+  /** `count` evaluations finished at time `at` (s). */
+  add(count: number, at: number): void {
+    this.events.push({ at, count });
+    while (this.events.length && this.events[0]!.at <= at - this.windowSeconds) this.events.shift();
+  }
+
+  /** Evaluations per second up to `now` (s), or null before any finished. */
+  perSecond(now: number): number | null {
+    const span = Math.min(this.windowSeconds, now - this.start);
+    if (!this.events.length || span <= 0) return null;
+    return this.events.reduce((sum, e) => sum + (e.at > now - this.windowSeconds ? e.count : 0), 0) / span;
+  }
+}
 /** Writes progress lines over each other on a terminal; does nothing when `enabled` is false. */
 export class ProgressLine {
   private shown = false;

@@ -96,24 +96,28 @@ interface RunIdentity {
   readonly label: string;
 }
 
+/** What a person is told when the connected workers change: 0 means nothing is being evaluated. */
+export function workersLine(connected: number, before: number | null): string {
+  const lost =
+    before !== null && connected < before ? ' (fewer: a job a lost worker held goes back to the queue when its lock expires)' : '';
+  return connected === 0 ? `waiting for workers (0 connected)${lost}` : `${connected} worker${connected === 1 ? '' : 's'} connected${lost}`;
+}
+
+/** What a person is told when a job lost its worker. */
+export function stalledLine(jobId: string): string {
+  return `warning: job ${jobId} lost its worker (its lock expired); it is back in the queue for another`;
+}
+
 export class QueueEvaluator implements CliEvaluator {
   readonly engine: EngineBuild;
   /** Physics steps the workers simulated for this coordinator (for benchmarks). */
   steps = 0;
   /** Called when the connected-worker count seen while waiting changes: 0 means nothing is being evaluated. */
-  onWorkers: (connected: number, before: number | null) => void = (connected, before) => {
-    const lost =
-      before !== null && connected < before ? ' (fewer: a job a lost worker held goes back to the queue when its lock expires)' : '';
-    process.stderr.write(
-      connected === 0
-        ? `waiting for workers (0 connected)${lost}\n`
-        : `${connected} worker${connected === 1 ? '' : 's'} connected${lost}\n`,
-    );
-  };
+  onWorkers: (connected: number, before: number | null) => void = (connected, before) =>
+    process.stderr.write(`${workersLine(connected, before)}\n`);
 
   /** Called when a job of this coordinator's lost its worker (its lock expired) and went back to the queue. */
-  onStalled: (jobId: string) => void = (jobId) =>
-    process.stderr.write(`warning: job ${jobId} lost its worker (its lock expired); it is back in the queue for another\n`);
+  onStalled: (jobId: string) => void = (jobId) => process.stderr.write(`${stalledLine(jobId)}\n`);
 
   private readonly address: QueueAddress;
   private readonly setup: PoolSetup;
