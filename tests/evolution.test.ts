@@ -7,6 +7,8 @@ import {
   PaperStrategy,
   Rng,
   SIGMA_SCHEDULE,
+  cloneMakeup,
+  cloneMakeupOf,
   mutate,
   mutationSigma,
   parsePaperState,
@@ -239,6 +241,59 @@ describe('the rescue before the first stand (this project adds it; paper-strict 
     const stood = s.tell([0, 2, 3, 4, 5, 6]);
     // σ is 0 after the stand too (0 × the schedule): every replaced skeleton is a copy of the stander.
     expect(split(s, stood.best, stood.replaced)).toEqual({ clones: 5, fresh: 0 });
+  });
+
+  it('reads what a generation is made of back from Table 2: its clones, their parents and the immigrants', () => {
+    const r = rescue({ immigrantShare: 0.4 });
+    const s = PaperStrategy.create(settings({ sigma: 0.01, rescue: r }), 3);
+    const { min, max } = geneBounds(DEFAULT_BURST);
+    /** RMS distance of two genomes, each gene over its range. */
+    const apart = (a: Genome, b: Genome) =>
+      Math.sqrt(a.reduce((sum, v, k) => sum + ((v - b[k]!) / (max[k]! - min[k]! || 1)) ** 2, 0) / a.length);
+    const history: GenerationRecord[] = [];
+    const generations = [copy(s.ask())];
+    // Nothing stands, then two stand (tied as best: clones of each in turn), then three.
+    for (const fitness of [
+      [1, 2, 3, 4, 5, 6],
+      [1.5, 0, 3, 0, 5, 6],
+      [0, 0, 0, 4, 5, 6],
+    ]) {
+      history.push(s.tell(fitness));
+      generations.push(copy(s.ask()));
+    }
+    expect(cloneMakeup(r, history, 1)).toBeNull();
+    expect(cloneMakeup(r, history, 5)).toBeNull();
+    const seen = [2, 3, 4].map((g) => {
+      const made = cloneMakeup(r, history, g)!;
+      const before = generations[g - 2]!;
+      const now = generations[g - 1]!;
+      // σ 0.01: a clone lies within a few σ of its parent, its nearest genome of the generation
+      // before; a fresh genome, uniform in the intervals, some 0.4 of the ranges from any.
+      const parentsCopied = new Set<number>();
+      let clones = 0;
+      for (const i of history[g - 2]!.replaced) {
+        const distances = before.map((genome) => apart(genome, now[i - 1]!));
+        const nearest = distances.indexOf(Math.min(...distances));
+        if (distances[nearest]! < 0.05) {
+          clones++;
+          parentsCopied.add(nearest + 1);
+        }
+      }
+      expect(made.clones).toBe(clones);
+      expect(made.immigrants).toBe(history[g - 2]!.replaced.length - clones);
+      expect(made.parents).toEqual([...parentsCopied].sort((a, b) => a - b));
+      expect(made.parentGeneration).toBe(g - 1);
+      return made;
+    });
+    expect(seen.map((m) => [m.clones, m.immigrants, m.parents.length, m.parentsStand])).toEqual([
+      [3, 2, 1, false],
+      [4, 0, 2, true],
+      [3, 0, 3, true],
+    ]);
+    // paper's share is a half: of 5 replaced, 3 (2.5 rounded) are fresh.
+    expect(cloneMakeupOf('paper', history, 2)).toMatchObject({ immigrants: 3, clones: 2 });
+    expect(cloneMakeupOf('paper-strict', history, 2)).toMatchObject({ immigrants: 0, clones: 5 });
+    expect(cloneMakeupOf('cmaes', history, 2)).toBeNull();
   });
 
   it('restart: after k generations in a row without the best improving, every replaced skeleton is fresh once', () => {

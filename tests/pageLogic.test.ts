@@ -6,7 +6,8 @@ import { describe, expect, it } from 'vitest';
 import { MAX_PLAYED_GAP_SECONDS, STILLNESS_CHECK_SPEED, Timeline, WallClock } from '../src/app/playbackClock';
 import { STILLNESS_SECONDS, stillPartOf } from '../src/app/replay';
 import type { PackedFrames } from '../src/core/body';
-import { describeActivity, stateOf } from '../src/app/pageState';
+import type { Activity } from '../src/app/pageState';
+import { describeActivity, describeProgress, describeStanding, stateOf } from '../src/app/pageState';
 import {
   changedRunSettings,
   parsePageSettings,
@@ -190,6 +191,15 @@ describe('the page settings', () => {
       'Replaying generation 2 (the run is paused: Resume goes on)',
     );
     expect(describeActivity({ kind: 'replaying', what: 'generation 2' }, false)).toBe('Replaying generation 2');
+  });
+
+  it('counts the standing in what the scene shows: a replay its end, a held playback its drawn pose, else the last result', () => {
+    const replay: Activity = { kind: 'replaying', what: 'generation 2', end: '3 of 10 standing at its end' };
+    expect(describeStanding(replay, 10, 7, 10)).toBe('3 of 10 standing at its end');
+    expect(describeStanding({ kind: 'paused', at: { playback: 4 } }, 2, 9, 10)).toBe('9/10 standing as drawn');
+    expect(describeStanding({ kind: 'paused', at: { result: 4 } }, 2, 2, 10)).toBe('2/10 standing');
+    expect(describeStanding({ kind: 'playing', generation: 4, speed: '1' }, 2, 5, 10)).toBe('2/10 standing');
+    expect(describeProgress(5, 50, '10/10 standing', 1)).toBe('5 of at most 50 generations done · 10/10 standing · seed 1');
   });
 
   it('writes only what differs from the defaults into the URL', () => {

@@ -14,7 +14,8 @@ export type Activity =
   | { readonly kind: 'simulating'; readonly generation: number; readonly done: number; readonly total: number; readonly unchanged: number }
   | { readonly kind: 'playing'; readonly generation: number; readonly speed: string }
   | { readonly kind: 'replay-simulating'; readonly what: string; readonly done: number; readonly total: number }
-  | { readonly kind: 'replaying'; readonly what: string }
+  /** `end`: how the replayed generation (or skeleton) ended, e.g. "3 of 10 standing at its end". */
+  | { readonly kind: 'replaying'; readonly what: string; readonly end?: string }
   /**
    * Paused; `at`: on the result of a generation (its final poses on screen, nothing half-played)
    * or in the playback of one.
@@ -81,13 +82,22 @@ export function describeActivity(a: Activity, canResume = true): string {
   }
 }
 
-/** The facts after the activity: generations done, how many stand, the seed. */
-export function describeProgress(
-  generationsDone: number,
-  maxGenerations: number,
-  standing: number,
-  population: number,
-  seed: number,
-): string {
-  return `${generationsDone} of at most ${maxGenerations} generations done · ${standing}/${population} standing · seed ${seed}`;
+/**
+ * The facts after the activity: generations done, how many stand, the seed. `standing` says
+ * how many stand in what the scene shows: the last generation's result, the pose drawn when paused
+ * in a playback, or a replayed generation's end.
+ */
+export function describeProgress(generationsDone: number, maxGenerations: number, standing: string, seed: number): string {
+  return `${generationsDone} of at most ${maxGenerations} generations done · ${standing} · seed ${seed}`;
+}
+
+/**
+ * How many stand, said of what the scene shows: in a replay the replayed generation's end; paused
+ * in a playback the pose drawn (all three boxes green: the rule Ψ = 0 of a generation's result);
+ * otherwise the last generation shown.
+ */
+export function describeStanding(shown: Activity, standing: number, drawnStanding: number, population: number): string {
+  if (shown.kind === 'replaying' && shown.end !== undefined) return shown.end;
+  if (shown.kind === 'paused' && shown.at && 'playback' in shown.at) return `${drawnStanding}/${population} standing as drawn`;
+  return `${standing}/${population} standing`;
 }

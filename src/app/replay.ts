@@ -111,9 +111,10 @@ export class ReplayPlayer {
 
   /**
    * Simulates generation `g` again (its `genomes`; only skeleton `only` when given) and starts
-   * playing it; rejects as `live` does when the run is dropped meanwhile.
+   * playing it (`end`: how it ended, for the status); rejects as `live` does when the run is
+   * dropped meanwhile.
    */
-  async start(genomes: readonly Genome[], g: number, only: number | null): Promise<void> {
+  async start(genomes: readonly Genome[], g: number, only: number | null, end?: string): Promise<void> {
     const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
     const indices = only === null ? genomes.map((_, k) => k) : [only];
     const motions = new Map<number, PackedFrames>();
@@ -134,7 +135,7 @@ export class ReplayPlayer {
     this.stopButton.hidden = false;
     this.last = { generation: g, skeleton: only, fitness };
     document.body.dataset.replay = only === null ? String(g) : `${g}:${only + 1}`;
-    this.deps.setActivity({ kind: 'replaying', what: only === null ? what : `${what} alone` });
+    this.deps.setActivity({ kind: 'replaying', what: only === null ? what : `${what} alone`, end });
   }
 
   /** Simulated seconds the replay's recordings last (its timeline adds a hold of its last pose). */

@@ -9,7 +9,7 @@
 import type { EvaluationOutcome, EvaluationRequest, Evaluator, GenerationEvent, RunResult, RunSettings } from '../core/run';
 import { burstForSettings, errorMessage, runEvolution } from '../core/run';
 import type { GenerationRecord } from '../core/search';
-import { rank } from '../core/search';
+import { cloneMakeupOf, rank } from '../core/search';
 import type { BodyPose, Genome, PackedFrames } from '../core/body';
 import { INTRO_SECONDS, STEP_SECONDS, introPose } from '../core/body';
 import type { EvaluatorPool } from '../worker/pool';
@@ -103,8 +103,13 @@ export class RunSession implements RunFacts, FrameContent {
   private picked: number | null = null;
   /** The run so far, as a saved run. */
   private current: (() => RunResult) | null = null;
+  /** The run's own banner ("All 10 skeletons stand…"), or null; a replay's banner takes its place while it plays. */
+  private runBanner: string | null = null;
+  private replayBanner: string | null = null;
   readonly replays: ReplayPlayer;
   private readonly playbackTime = document.querySelector('#playback-time') as HTMLElement;
+  /** The label over the scene that says when most of the row are mutated copies of one best. */
+  private readonly clonesLabel = document.querySelector('#clones-label') as HTMLElement;
 
   constructor(private readonly deps: SessionDependencies) {
     this.settings = deps.settings().run;
@@ -133,6 +138,15 @@ export class RunSession implements RunFacts, FrameContent {
     return this.history.at(-1)?.standing ?? 0;
   }
 
+  get drawnStanding(): number {
+    let count = 0;
+    for (let i = 0; i < this.settings.populationSize; i++) {
+      const hold = this.deps.view.boxesHold(i);
+      if (hold.feet && hold.hips && hold.head) count++;
+    }
+    return count;
+  }
+
   /** Table 2 so far: one record per generation shown. */
   get records(): readonly GenerationRecord[] {
     return this.history;
@@ -153,8 +167,9 @@ export class RunSession implements RunFacts, FrameContent {
     this.playback?.done();
     this.intro?.done();
     this.replays.stop();
-    // The label belongs to the page: the next run's session starts with it hidden.
+    // The labels belong to the page: the next run's session starts with them hidden.
     this.showStillnessLabel(null, 1);
+    this.showClonesLabel(null);
   }
 
   /**
@@ -221,8 +236,8 @@ export class RunSession implements RunFacts, FrameContent {
       await this.live(this.playbackEnded);
       this.isFinished = true;
       if (result.solved) {
-        ui.banner.hidden = false;
-        ui.banner.textContent = `All ${n} skeletons stand after ${result.generations} generations!`;
+        this.runBanner = `All ${n} skeletons stand after ${result.generations} generations!`;
+        this.showBanner();
         status.setRun({ kind: 'solved' });
       } else {
         ui.showMessage(`Generation limit reached: ${this.standing}/${n} standing.`);
@@ -308,8 +323,17 @@ export class RunSession implements RunFacts, FrameContent {
     still: StillPart | null,
     motions: ReadonlyMap<number, PackedFrames>,
   ): Promise<void> {
+    this.showClonesLabel(generation);
     return new Promise<void>((done) => {
-      this.playback = { generation, timeline: new Timeline(duration, still), motions, done };
+      this.playback = {
+        generation,
+        timeline: new Timeline(duration, still),
+        motions,
+        done: () => {
+          this.showClonesLabel(null);
+          done();
+        },
+      };
     });
   }
 
@@ -429,9 +453,55 @@ export class RunSession implements RunFacts, FrameContent {
 
   private endReplay(): void {
     this.replays.stop();
+    this.afterReplay();
+    this.showStillnessLabel(null, 1);
+  }
+
+  /** A replay has ended: the run's poses, balloons and banner come back. */
+  private afterReplay(): void {
+    this.showClonesLabel(this.playback?.generation ?? null);
     this.drawFinals();
     this.showBalloons(this.fitnessOnScreen);
-    this.showStillnessLabel(null, 1);
+    this.replayBanner = null;
+    this.showBanner();
+  }
+
+  /**
+   * The banner over the scene: a replay's while one is on (the run's "all stand" would speak
+   * over crouching skeletons), else the run's own, else none.
+   */
+  private showBanner(): void {
+    const banner = this.deps.ui.banner;
+    const text = this.replayBanner ?? this.runBanner;
+    banner.hidden = text === null;
+    if (text !== null && banner.textContent !== text) banner.textContent = text;
+  }
+
+  /**
+   * Says over the scene, while generation g plays (null: nothing plays), when most of its row are
+   * mutated clones of the generation before's best: from the first stand on σ is small, and the
+   * row rises nearly as one, which is the paper's elitism at work (Help says so too).
+   */
+  private showClonesLabel(g: number | null): void {
+    const made = g === null ? null : cloneMakeupOf(this.settings.strategy, this.history, g);
+    const n = this.settings.populationSize;
+    let text: string | null = null;
+    if (made && made.clones >= n / 2) {
+      const k = made.parents.length;
+      const of = k === 1 ? 'best' : made.parentsStand ? `${k} standing skeletons` : `${k} tied best`;
+      const sigma = made.sigma === undefined ? '' : ` (σ ${Number(made.sigma.toPrecision(2))})`;
+      text = `${made.clones} of ${n} are mutated copies of generation ${made.parentGeneration}'s ${of}${sigma}`;
+    }
+    this.clonesLabel.hidden = text === null;
+    if (text !== null && this.clonesLabel.textContent !== text) this.clonesLabel.textContent = text;
+  }
+
+  /** How generation g (or its skeleton `only`) ended, as Table 2 has it, or undefined before its row is shown. */
+  private endOf(g: number, only: number | null): string | undefined {
+    const record = this.history[g - 1];
+    if (!record) return undefined;
+    if (only !== null) return record.fitness[only] === 0 ? 'standing at its end' : 'not standing at its end';
+    return `${record.standing} of ${this.settings.populationSize} standing at its end`;
   }
 
   /** The reader stopped the replay: the run's own view (and status) come back, the run stays paused. */
@@ -454,8 +524,13 @@ export class RunSession implements RunFacts, FrameContent {
     if (!genomes || (only !== null && !genomes[only])) return;
     this.pause();
     this.replays.stop();
+    const end = this.endOf(g, only);
+    const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
+    this.replayBanner = end === undefined ? `Replaying ${what}` : `Replaying ${what} (${end})`;
+    this.showBanner();
     try {
-      await this.replays.start(genomes, g, only);
+      await this.replays.start(genomes, g, only, end);
+      this.showClonesLabel(only === null ? g : null);
       // The replayed generation is on screen: its balloons, as its Table 2 row ranks it.
       this.showBalloons(this.history[g - 1]?.fitness ?? null);
     } catch (e) {
@@ -548,13 +623,15 @@ export class RunSession implements RunFacts, FrameContent {
       if (finished) this.intro.done();
     } else if (this.replays.playing) {
       const speed = this.replaySpeed();
-      if (this.replays.advance(wallSeconds, speed, this.deps.settings().skipStill, n, this.finals)) {
-        this.drawFinals();
-        this.showBalloons(this.fitnessOnScreen);
+      const timeline = this.replays.timeline;
+      const recorded = this.replays.recordedSeconds;
+      const ended = this.replays.advance(wallSeconds, speed, this.deps.settings().skipStill, n, this.finals);
+      this.showReplayTime(timeline, recorded);
+      if (ended) {
+        this.afterReplay();
         this.deps.status.set(this.deps.status.runActivity);
       }
       this.showStillnessLabel(this.replays.timeline, speed);
-      this.showReplayTime(this.replays.timeline, this.replays.recordedSeconds);
     } else if (this.playback) {
       const timeline = this.playback.timeline;
       const speed = this.speedFactor();
@@ -571,11 +648,20 @@ export class RunSession implements RunFacts, FrameContent {
     }
   }
 
-  /** The replay's simulated time in the playback time readout (its hold at the end shown as its end). */
+  /**
+   * The replay's simulated time in the playback time readout (its hold at the end shown as its
+   * end), and for automation in the dataset, its generation given as `replay:g` (`replay:g:i` for
+   * skeleton i alone), so that it is never taken for the run's own playback.
+   */
   private showReplayTime(timeline: Timeline | null, end: number): void {
     if (!timeline) return;
-    const text = `replay ${Math.min(timeline.time, end).toFixed(1)} of ${end.toFixed(1)} s`;
+    const time = Math.min(timeline.time, end);
+    const text = `replay ${time.toFixed(1)} of ${end.toFixed(1)} s`;
     if (this.playbackTime.textContent !== text) this.playbackTime.textContent = text;
+    const data = document.body.dataset;
+    data.playbackTime = time.toFixed(2);
+    const replayed = this.replays.last;
+    if (replayed) data.playbackGeneration = `replay:${replayed.generation}${replayed.skeleton === null ? '' : `:${replayed.skeleton + 1}`}`;
     // The run's playback is written again when it goes on.
     this.shownTimeline = null;
   }

@@ -4,7 +4,7 @@
  */
 import type { RunSettings } from '../core/run';
 import type { Activity } from './pageState';
-import { describeActivity, describeProgress, stateOf } from './pageState';
+import { describeActivity, describeProgress, describeStanding, stateOf } from './pageState';
 import type { StandupUi } from './ui';
 
 /** What the status says of the run on the page. */
@@ -16,6 +16,8 @@ export interface RunFacts {
   readonly generation: number;
   /** Skeletons standing in the last generation shown. */
   readonly standing: number;
+  /** Skeletons drawn standing now (all three boxes green), whatever is drawn. */
+  readonly drawnStanding: number;
   /**
    * Where the run is paused: on the result of its last generation shown (its final poses on
    * screen, as after a step), in the playback of a generation (its number), or null (not paused,
@@ -58,19 +60,21 @@ export class StatusLine {
     const facts = this.facts();
     const run = facts.settings;
     const state = stateOf(activity, facts.paused);
+    const shown: Activity =
+      state === 'paused' && !isReplay(activity) && activity.kind !== 'limit'
+        ? { kind: 'paused', at: facts.pausedAt ?? undefined }
+        : activity;
     const body = document.body.dataset;
     body.state = state;
-    body.activity = activity.kind;
+    // What the scene does: a playback held by Pause is paused, whatever the run's activity was.
+    body.activity = shown.kind;
     body.generation = String(facts.generation);
     body.standing = String(facts.standing);
     const over = state === 'solved' || state === 'error' || (state === 'paused' && facts.finished);
     this.ui.pauseButton.disabled = over;
     this.ui.stepButton.disabled = over;
-    const shown: Activity =
-      state === 'paused' && !isReplay(activity) && activity.kind !== 'limit'
-        ? { kind: 'paused', at: facts.pausedAt ?? undefined }
-        : activity;
-    const text = `${describeActivity(shown, !over)} · ${describeProgress(facts.generation, run.maxGenerations, facts.standing, run.populationSize, run.seed)}`;
+    const standing = describeStanding(shown, facts.standing, facts.drawnStanding, run.populationSize);
+    const text = `${describeActivity(shown, !over)} · ${describeProgress(facts.generation, run.maxGenerations, standing, run.seed)}`;
     if (this.ui.status.textContent !== text) this.ui.status.textContent = text;
   }
 

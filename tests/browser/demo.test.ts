@@ -383,7 +383,18 @@ describe('the live demo', { timeout: 900_000 }, () => {
   it('puts the balloons over the best and worst of the generation on screen: in its playback and in a replay', async () => {
     // Seed 14, 4 skeletons (as `npm run evolve` gives it): generation 1's best is skeleton 4,
     // generation 2's skeleton 1, and generation 3 stands: a balloon of another generation shows.
-    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&speed=1`);
+    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&speed=1`, {
+      // The clones label as each playback and replay showed it.
+      initScript: `window.clonesSeen = {};
+        const frame = () => {
+          const label = document.querySelector('#clones-label');
+          const replay = document.body.dataset.replay;
+          const playing = replay !== undefined ? 'replay:' + replay : window.standup?.playbackGeneration();
+          if (label && !label.hidden && playing != null) window.clonesSeen[playing] = label.textContent;
+          requestAnimationFrame(frame);
+        };
+        requestAnimationFrame(frame);`,
+    });
     progress('waiting for the playback of generation 2');
     const inPlayback = await balloonsOnceInPage(page, 'window.standup.playbackGeneration() === 2');
     await waitFor(page, "document.body.dataset.state === 'solved'");
@@ -397,13 +408,52 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(inPlayback).toEqual(marks[1]);
     const balloons = () => page.evaluate('window.standup.balloonSkeletons()') as Promise<Marks>;
     expect(await balloons()).toEqual(marks[2]);
+    const solvedBanner = 'All 4 skeletons stand after 3 generations!';
+    expect(await page.locator('#banner').textContent()).toBe(solvedBanner);
     // Replaying Table 2's row 1 after the run: generation 1's while it plays, the last one's after.
     const inReplay = balloonsOnceInPage(page, "document.body.dataset.replay === '1'");
     await page.locator('#table2 tbody tr[data-generation="1"]').click();
     expect(await inReplay).toEqual(marks[0]);
+    // The page says what the scene shows: the banner and the status give generation 1's end, not
+    // the run's, and the playback time moves, named as the replay's.
+    const standingAtEnd = table[0]!.fitness.filter((f) => f === 0).length;
+    const replayed = () =>
+      page.evaluate(() => ({
+        banner: document.querySelector('#banner')!.textContent,
+        bannerShown: !(document.querySelector('#banner') as HTMLElement).hidden,
+        status: document.querySelector('#status')!.textContent,
+        time: Number(document.body.dataset.playbackTime),
+        of: document.body.dataset.playbackGeneration,
+      }));
+    await waitFor(page, "document.body.dataset.playbackGeneration === 'replay:1'");
+    const first = await replayed();
+    await waitFor(page, `Number(document.body.dataset.playbackTime) > ${first.time} || document.body.dataset.replay === undefined`);
+    const later = await replayed();
+    progress(`in the replay: "${first.banner}"; time ${first.time} then ${later.time} s`);
+    expect(first.bannerShown).toBe(true);
+    expect(first.banner).toBe(`Replaying generation 1 (${standingAtEnd} of 4 standing at its end)`);
+    expect(first.status).toMatch(
+      new RegExp(`^Replaying generation 1 · 3 of at most \\d+ generations done · ${standingAtEnd} of 4 standing at its end · seed 14$`),
+    );
+    expect(first.of).toBe('replay:1');
+    expect(later.time).toBeGreaterThan(first.time);
     await page.locator('#stop-replay').click();
     await waitFor(page, "document.body.dataset.replay === undefined && document.body.dataset.activity === 'solved'");
     expect(await balloons()).toEqual(marks[2]);
+    expect(await page.locator('#banner').textContent()).toBe(solvedBanner);
+    expect(await page.locator('#status').textContent()).toMatch(/ · 4\/4 standing · /);
+    // From the first stand (generation 1) the replaced are mutated copies of the stander, at
+    // σ 0.3 × 0.15: the label says so while generation 2 plays, not in generation 1 (all random)
+    // nor in the replay of generation 1.
+    const stander = table[0]!.fitness.indexOf(0) + 1;
+    expect(table[0]!.best).toBe(stander);
+    const copies = table[0]!.replaced.length;
+    expect(copies).toBeGreaterThanOrEqual(2);
+    const seen = (await page.evaluate('window.clonesSeen')) as Record<string, string>;
+    progress(`clones label: ${JSON.stringify(seen)}`);
+    expect(seen['2']).toBe(`${copies} of 4 are mutated copies of generation 1's best (σ 0.045)`);
+    expect(seen['1']).toBeUndefined();
+    expect(seen['replay:1']).toBeUndefined();
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -421,6 +471,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     });
     await waitFor(page, "document.body.dataset.state === 'paused'");
     expect(await page.locator('#status').textContent()).toMatch(/^Paused in the playback of generation 1 · /);
+    expect(await page.evaluate(() => document.body.dataset.activity)).toBe('paused');
     for (const generation of [1, 2]) {
       await page.locator('#step').click();
       await waitFor(page, `/^Paused on the result of generation ${generation} /.test(document.querySelector('#status').textContent)`);
@@ -443,6 +494,29 @@ describe('the live demo', { timeout: 900_000 }, () => {
       expect(seen.drawn).toBe(seen.standing);
       expect(seen.playing).toBeNull();
     }
+    // Paused by the page in generation 3's playback at a frame whose drawn pose differs from
+    // generation 2's result: the status counts what is drawn, as the boxes show it.
+    await page.evaluate(`(() => {
+      const pauseWhenDrawnDiffers = () => {
+        if (window.standup.playbackGeneration() === 3 && document.body.dataset.activity === 'playing'
+          && window.standup.drawnStanding() !== Number(document.body.dataset.standing)) document.querySelector('#pause').click();
+        else requestAnimationFrame(pauseWhenDrawnDiffers);
+      };
+      requestAnimationFrame(pauseWhenDrawnDiffers);
+    })()`);
+    await page.locator('#pause').click();
+    await waitFor(page, "/^Paused in the playback of generation 3 · /.test(document.querySelector('#status').textContent)");
+    const held = (await page.evaluate(`({ status: document.querySelector('#status').textContent, activity: document.body.dataset.activity,
+      drawn: window.standup.drawnStanding(), standing: Number(document.body.dataset.standing) })`)) as {
+      status: string;
+      activity: string;
+      drawn: number;
+      standing: number;
+    };
+    progress(`paused in generation 3's playback: ${held.status}`);
+    expect(held.drawn).not.toBe(held.standing);
+    expect(held.status).toMatch(new RegExp(` · ${held.drawn}/4 standing as drawn · seed 14$`));
+    expect(held.activity).toBe('paused');
     expect(errors).toEqual([]);
     await page.context().close();
   });

@@ -15,6 +15,7 @@ import type { JsonObject } from './json';
 import { arr, bool, int, num, numbers, rngState } from './json';
 import { Rng } from './rng';
 import type {
+  CloneMakeup,
   Genome,
   GenerationRecord,
   ReplaceCount,
@@ -353,6 +354,35 @@ export function parsePaperState(s: JsonObject, path: string, shape: StateShape, 
 const PAPER_TABLE2 =
   'Replaced: the skeletons given a mutated clone of the best (⋈ then ⊗), worst first; passed: those kept unchanged (⊙), the best excluded; a standing skeleton is never replaced.';
 
+/**
+ * What generation g (from 2) of a run of the paper's operators with this rescue is made of, read
+ * from Table 2 as `tell` built it: the generation before's replaced got fresh genomes (the first
+ * `fresh` of them, before any skeleton stood) or mutated clones of the skeletons tied as best, in
+ * turn (cloneParents). Null for generation 1 or when generation g − 1 is not in the history (the
+ * page asks while g plays, before its own row is shown). Only the immigrants are
+ * read back (a restart needs the stagnation, which Table 2 does not hold: null then).
+ */
+export function cloneMakeup(rescue: SeatedTrapRescue, history: readonly GenerationRecord[], g: number): CloneMakeup | null {
+  const before = history[g - 2];
+  if (g < 2 || !before || rescue.restartAfter > 0) return null;
+  const anyStood = history.slice(0, g - 1).some((r) => r.standing > 0);
+  const replaced = before.replaced.length;
+  const fresh = anyStood ? 0 : Math.round(rescue.immigrantShare * replaced);
+  const ranking = rank(before.fitness);
+  const best = before.best - 1;
+  const bests = ranking.filter((i) => i === best || before.fitness[i] === before.fitness[best]);
+  const parents = new Set<number>();
+  for (let k = fresh; k < replaced; k++) parents.add(bests[k % bests.length]! + 1);
+  return {
+    clones: replaced - fresh,
+    immigrants: fresh,
+    parentGeneration: g - 1,
+    parents: [...parents].sort((a, b) => a - b),
+    parentsStand: before.fitness[best] === 0,
+    ...(before.sigma === undefined ? {} : { sigma: before.sigma }),
+  };
+}
+
 /** A registry entry of the paper's operators with a given rescue before the first stand. */
 export function paperEntry(
   kind: PaperKind,
@@ -368,6 +398,7 @@ export function paperEntry(
     create: (settings, seed) => PaperStrategy.create({ ...settings, rescue }, seed, kind),
     fromState: (settings, state) => PaperStrategy.fromState({ ...settings, rescue }, state),
     parseState: (state, path, shape) => parsePaperState(state, path, shape, kind),
+    makeup: kind === 'random' ? undefined : (history, g) => cloneMakeup(rescue, history, g),
   };
 }
 

@@ -15,7 +15,7 @@ import { PAPER, PAPER_STRICT } from './paper';
 import { RANDOM } from './random';
 import { SEP_CMAES } from './sepCmaes';
 import type { GaussianState } from './gaussian';
-import type { StateShape, Strategy, StrategyDescription, StrategyEntry } from './strategy';
+import type { CloneMakeup, GenerationRecord, StateShape, Strategy, StrategyDescription, StrategyEntry } from './strategy';
 
 /** Every strategy, in the order the help and the experiment list them. */
 export const STRATEGIES = {
@@ -45,6 +45,11 @@ export interface SearchSettings extends PaperSettings {
 
 function entry(name: StrategyName): StrategyEntry<StrategyState> {
   return STRATEGIES[name] as unknown as StrategyEntry<StrategyState>;
+}
+
+/** What generation g of a run of this strategy is made of (its clones of the best), or null for a strategy that does not clone. */
+export function cloneMakeupOf(name: StrategyName, history: readonly GenerationRecord[], g: number): CloneMakeup | null {
+  return STRATEGIES[name].makeup?.(history, g) ?? null;
 }
 
 /** Whether a strategy samples a whole new population every generation (es and the CMA-ES variants). */

@@ -101,6 +101,27 @@ export interface StrategyEntry<State extends { readonly kind: string } = { reado
   fromState(settings: StrategySettings, state: State): Strategy<State>;
   /** Reads a saved state (its `kind` already checked) from untrusted JSON; errors name the field. */
   parseState(state: JsonObject, path: string, shape: StateShape): State;
+  /** For a strategy that clones (the paper's ⋈): what generation g is made of, from Table 2 (`cloneMakeup`). */
+  readonly makeup?: (history: readonly GenerationRecord[], g: number) => CloneMakeup | null;
+}
+
+/**
+ * What a generation of a cloning strategy is made of, for the reader: how many of its skeletons
+ * are mutated clones of the generation before's best (or, when several tie as best, as standing
+ * skeletons do, of those in turn), how many are fresh random genomes, and the σ of the mutation.
+ */
+export interface CloneMakeup {
+  /** Skeletons that are mutated clones. */
+  readonly clones: number;
+  /** Fresh random genomes (the rescue's immigrants, before the first stand). */
+  readonly immigrants: number;
+  /** The generation the parents belong to (g − 1), and their indices in it (1-based). */
+  readonly parentGeneration: number;
+  readonly parents: readonly number[];
+  /** Whether the parents stand (Ψ = 0). */
+  readonly parentsStand: boolean;
+  /** The mutation σ, as a fraction of each gene's range (absent in runs saved before it was recorded). */
+  readonly sigma?: number;
 }
 
 /**
