@@ -7,6 +7,7 @@ import { MAX_PLAYED_GAP_SECONDS, STILLNESS_CHECK_SPEED, Timeline, WallClock } fr
 import { STILLNESS_SECONDS, stillPartOf } from '../src/app/replay';
 import type { PackedFrames } from '../src/core/body';
 import type { Activity } from '../src/app/pageState';
+import { GenerationRecordings } from '../src/app/recordings';
 import { describeActivity, describeProgress, describeStanding, stateOf } from '../src/app/pageState';
 import {
   changedRunSettings,
@@ -204,6 +205,43 @@ describe('the page settings', () => {
 
   it('writes only what differs from the defaults into the URL', () => {
     expect(settingsToQuery({ ...DEFAULT_PAGE_SETTINGS, run: { ...DEFAULT_SETTINGS, seed: 7 }, speed: '4' })).toBe('?seed=7&speed=4');
+  });
+});
+
+describe('the recordings kept for replays', () => {
+  const motion = (bytes: number) => ({ frames: new Float32Array(bytes / 4), frameCount: 1 });
+  it('keeps the latest generations within the budget, counting a recording shared between generations once', () => {
+    const recordings = new GenerationRecordings(1000);
+    const shared = motion(400);
+    recordings.add(1, {
+      motions: new Map([
+        [0, shared],
+        [1, motion(200)],
+      ]),
+      rested: [true, true],
+    });
+    // Generation 2 keeps skeleton 1's recording (unchanged, not simulated again).
+    recordings.add(2, {
+      motions: new Map([
+        [0, shared],
+        [1, motion(200)],
+      ]),
+      rested: [true, false],
+    });
+    expect(recordings.bytes).toBe(800);
+    expect(recordings.generations).toEqual([1, 2]);
+    // 800 + 400 is over the budget: generation 1 goes; the shared recording stays with generation 2.
+    recordings.add(3, { motions: new Map([[0, motion(400)]]), rested: [true] });
+    expect(recordings.generations).toEqual([2, 3]);
+    expect(recordings.bytes).toBe(1000);
+    expect(recordings.get(1)).toBeUndefined();
+    expect(recordings.get(2)!.motions.get(0)).toBe(shared);
+    // A generation larger than the budget alone is kept alone.
+    recordings.add(4, { motions: new Map([[0, motion(2000)]]), rested: [true] });
+    expect(recordings.generations).toEqual([4]);
+    expect(recordings.bytes).toBe(2000);
+    recordings.clear();
+    expect(recordings.bytes).toBe(0);
   });
 });
 

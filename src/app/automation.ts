@@ -23,6 +23,9 @@ export interface AutomationSource {
   readonly playbackGeneration: () => number | null;
   /** Generations simulated so far (one may be waiting to be played). */
   readonly simulatedGeneration: () => number;
+  /** The recordings kept for replays: the generations and their bytes; and a hook that drops them (the next replay is simulated again). */
+  readonly recordings: () => { readonly generations: readonly number[]; readonly bytes: number };
+  readonly forgetRecordings: () => void;
 }
 
 export function exposeForAutomation(source: AutomationSource): void {
@@ -46,6 +49,8 @@ export function exposeForAutomation(source: AutomationSource): void {
     },
     playbackGeneration: () => source.playbackGeneration(),
     simulatedGeneration: () => source.simulatedGeneration(),
+    recordings: () => source.recordings(),
+    forgetRecordings: () => source.forgetRecordings(),
     heads: () => view.heads.map((h) => h.toArray()),
     killWorker: () => evaluator.kill(),
     crashWorker: () => evaluator.crash(),

@@ -124,6 +124,8 @@ class StandupApp {
       activityLog: () => this.status.log,
       playbackGeneration: () => this.session.playbackGeneration,
       simulatedGeneration: () => this.session.simulatedGenerations,
+      recordings: () => ({ generations: this.session.recordings.generations, bytes: this.session.recordings.bytes }),
+      forgetRecordings: () => this.session.recordings.clear(),
     });
     // A short screen (a laptop): the export and gene sections start closed, so that the chart
     // and Table 2 are in view beside the scene; on a phone (the panel under the scene) they would

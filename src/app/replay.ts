@@ -11,6 +11,7 @@ import type { Activity } from './pageState';
 import type { StillPart } from './playbackClock';
 import { Timeline } from './playbackClock';
 import type { StandupView } from './view';
+import type { GenerationRecording } from './recordings';
 
 /** Physics steps per recorded frame: 30 frames per simulated second, interpolated when drawn. */
 export const FRAME_STRIDE = 2;
@@ -102,6 +103,10 @@ export class ReplayPlayer {
   last: ReplayInfo | null = null;
   /** The scene's "Stop the replay" button: shown while a replay plays. */
   private readonly stopButton = document.querySelector('#stop-replay') as HTMLButtonElement;
+  /** The progress bar over the scene while a replay is simulated again (a recent generation's plays at once). */
+  private readonly progress = document.querySelector('#replay-progress') as HTMLElement;
+  private readonly progressBar = document.querySelector('#replay-progress-bar') as HTMLProgressElement;
+  private readonly progressLabel = document.querySelector('#replay-progress-label') as HTMLElement;
 
   constructor(private readonly deps: ReplayDependencies) {}
 
@@ -112,17 +117,38 @@ export class ReplayPlayer {
   /**
    * Simulates generation `g` again (its `genomes`; only skeleton `only` when given) and starts
    * playing it (`end`: how it ended, for the status); rejects as `live` does when the run is
-   * dropped meanwhile.
+   * dropped meanwhile. With `recorded` (its recordings as the run played it, and its Ψ from
+   * Table 2) it plays at once, simulating nothing: the re-simulation would give the same.
    */
-  async start(genomes: readonly Genome[], g: number, only: number | null, end?: string): Promise<void> {
+  async start(
+    genomes: readonly Genome[],
+    g: number,
+    only: number | null,
+    end?: string,
+    recorded?: { readonly recording: GenerationRecording; readonly fitness: readonly number[] },
+  ): Promise<void> {
     const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
     const indices = only === null ? genomes.map((_, k) => k) : [only];
     const motions = new Map<number, PackedFrames>();
     const fitness: Record<number, number> = {};
     const rested = new Set<number>();
     for (const [k, i] of indices.entries()) {
+      const kept = recorded?.recording.motions.get(i);
+      if (recorded && kept) {
+        motions.set(i, kept);
+        fitness[i + 1] = recorded.fitness[i]!;
+        if (recorded.recording.rested[i]) rested.add(i);
+        continue;
+      }
       this.deps.setActivity({ kind: 'replay-simulating', what, done: k, total: indices.length });
-      const { outcome, motion } = await this.deps.live(this.deps.evaluator.record(genomes[i]!, FRAME_STRIDE));
+      this.showProgress(`Simulating ${what} again for its replay: ${k} of ${indices.length}`, k / indices.length);
+      let recordedNow: Awaited<ReturnType<EvaluatorPool['record']>>;
+      try {
+        recordedNow = await this.deps.live(this.deps.evaluator.record(genomes[i]!, FRAME_STRIDE));
+      } finally {
+        this.showProgress(null, 0);
+      }
+      const { outcome, motion } = recordedNow;
       motions.set(i, motion);
       fitness[i + 1] = outcome.fitness;
       if (outcome.status === 'rest') rested.add(i);
@@ -136,6 +162,14 @@ export class ReplayPlayer {
     this.last = { generation: g, skeleton: only, fitness };
     document.body.dataset.replay = only === null ? String(g) : `${g}:${only + 1}`;
     this.deps.setActivity({ kind: 'replaying', what: only === null ? what : `${what} alone`, end });
+  }
+
+  /** The progress bar over the scene: shown with its label and share done, or hidden (null). */
+  private showProgress(label: string | null, done: number): void {
+    this.progress.hidden = label === null;
+    if (label === null) return;
+    this.progressLabel.textContent = label;
+    this.progressBar.value = done;
   }
 
   /** Simulated seconds the replay's recordings last (its timeline adds a hold of its last pose). */

@@ -21,6 +21,7 @@ import type { Activity } from './pageState';
 import type { StillPart } from './playbackClock';
 import { STILLNESS_CHECK_SPEED, Timeline } from './playbackClock';
 import { FRAME_STRIDE, ReplayPlayer, drawMotionsAt, stillPartOf } from './replay';
+import { GenerationRecordings } from './recordings';
 import type { RunFacts, StatusLine } from './statusLine';
 import type { StandupUi } from './ui';
 import type { StandupView } from './view';
@@ -107,6 +108,8 @@ export class RunSession implements RunFacts, FrameContent {
   private runBanner: string | null = null;
   private replayBanner: string | null = null;
   readonly replays: ReplayPlayer;
+  /** The recordings of the generations played, for replays that start at once (bounded). */
+  readonly recordings = new GenerationRecordings();
   private readonly playbackTime = document.querySelector('#playback-time') as HTMLElement;
   /** The label over the scene that says when most of the row are mutated copies of one best. */
   private readonly clonesLabel = document.querySelector('#clones-label') as HTMLElement;
@@ -298,6 +301,7 @@ export class RunSession implements RunFacts, FrameContent {
     if (playSpeed !== 'skip' && frames > 0) {
       // A copy: the pool overwrites its motions as the next generation's results arrive.
       const motions = new Map(evaluator.motions);
+      this.recordings.add(generation, { motions, rested: [...this.rested] });
       const still = stillPartOf(motions, (i) => this.rested[i] === true, FRAME_SECONDS);
       this.playbackEnded = this.playGeneration(generation, frames * FRAME_SECONDS, still, motions);
       // Its balloons from its first frame on: its Ψ are known (Table 2's row follows at its end).
@@ -529,7 +533,9 @@ export class RunSession implements RunFacts, FrameContent {
     this.replayBanner = end === undefined ? `Replaying ${what}` : `Replaying ${what} (${end})`;
     this.showBanner();
     try {
-      await this.replays.start(genomes, g, only, end);
+      const recording = this.recordings.get(g);
+      const fitness = this.history[g - 1]?.fitness;
+      await this.replays.start(genomes, g, only, end, recording && fitness ? { recording, fitness } : undefined);
       this.showClonesLabel(only === null ? g : null);
       // The replayed generation is on screen: its balloons, as its Table 2 row ranks it.
       this.showBalloons(this.history[g - 1]?.fitness ?? null);

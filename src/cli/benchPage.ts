@@ -175,6 +175,7 @@ runMain(USAGE, async () => {
       writeMs: number;
       backend: string;
     };
+    const replayStart = await measureReplayStart(page);
     const scriptMs = ((after.ScriptDuration! - before.ScriptDuration!) * 1000) / frames;
     const taskMs = ((after.TaskDuration! - before.TaskDuration!) * 1000) / frames;
     const figures = {
@@ -188,6 +189,7 @@ runMain(USAGE, async () => {
       renderInfo,
       autosave,
       allocations,
+      replayStart,
     };
     if (args.switches.has('json')) console.log(JSON.stringify(figures));
     else {
@@ -200,6 +202,11 @@ runMain(USAGE, async () => {
       );
       console.log(`draw calls per frame: ${JSON.stringify(renderInfo)}`);
       console.log(
+        `replay of Table 2's row 1 starts ${replayStart.keptSeconds.toFixed(3)} s after the click from its kept recording ` +
+          `(${replayStart.keptGenerations} generation(s), ${(replayStart.keptBytes / 1e6).toFixed(2)} MB kept), ` +
+          `${replayStart.resimulatedSeconds.toFixed(2)} s when simulated again (${(replayStart.resimulatedSeconds / replayStart.keptSeconds).toFixed(0)} times longer)`,
+      );
+      console.log(
         `allocations over ${allocations.frames} frames (${allocations.framesDrawingPlayback} of them drawing a paused generation's playback): ` +
           `${allocations.frameCallbackBytesPerFrame} bytes/frame in the animation-frame callbacks, ` +
           `${allocations.mainThreadBytesPerFrame} bytes/frame on the whole main thread; JS heap after GC grew ${allocations.heapGrowthKB} KB`,
@@ -207,6 +214,35 @@ runMain(USAGE, async () => {
     }
   });
 });
+
+/**
+ * Wall seconds from a click on Table 2's row 1 to the first frame of its replay drawn (timed in
+ * the page: the click, then the wait for the replay to play and for the next animation frame):
+ * once from the recording the page kept as the generation played, once with the recordings
+ * dropped (the test hook), so simulated again on the page's workers, side by side in one run.
+ * Each replay is stopped at once.
+ */
+async function measureReplayStart(page: Page) {
+  const clickAndTime = async () => {
+    const seconds = (await page.evaluate(`new Promise((resolve) => {
+      const started = performance.now();
+      document.querySelector('#table2 tbody tr[data-generation="1"]').click();
+      const wait = () => {
+        if (document.body.dataset.replay === '1') requestAnimationFrame(() => resolve((performance.now() - started) / 1000));
+        else setTimeout(wait, 5);
+      };
+      wait();
+    })`)) as number;
+    await page.locator('#stop-replay').click();
+    await waitForPage(page, 'document.body.dataset.replay === undefined');
+    return seconds;
+  };
+  const kept = (await page.evaluate('window.standup.recordings()')) as { generations: number[]; bytes: number };
+  const keptSeconds = await clickAndTime();
+  await page.evaluate('window.standup.forgetRecordings()');
+  const resimulatedSeconds = await clickAndTime();
+  return { keptSeconds, resimulatedSeconds, keptGenerations: kept.generations.length, keptBytes: kept.bytes };
+}
 
 /**
  * The long-run workload of the page: 2 skeletons, one replaced a generation, a small σ, and a

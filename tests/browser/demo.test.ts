@@ -411,9 +411,19 @@ describe('the live demo', { timeout: 900_000 }, () => {
     const solvedBanner = 'All 4 skeletons stand after 3 generations!';
     expect(await page.locator('#banner').textContent()).toBe(solvedBanner);
     // Replaying Table 2's row 1 after the run: generation 1's while it plays, the last one's after.
+    // Its recording was kept as it played: the replay starts at once, nothing simulated again.
+    const logBefore = ((await page.evaluate('window.standup.activityLog()')) as string[]).length;
     const inReplay = balloonsOnceInPage(page, "document.body.dataset.replay === '1'");
     await page.locator('#table2 tbody tr[data-generation="1"]').click();
     expect(await inReplay).toEqual(marks[0]);
+    const logSince = ((await page.evaluate('window.standup.activityLog()')) as string[]).slice(logBefore);
+    expect(logSince[0]).toBe('replaying');
+    expect(logSince).not.toContain('replay-simulating');
+    expect(await page.evaluate('window.standup.lastReplay()')).toEqual({
+      generation: 1,
+      skeleton: null,
+      fitness: Object.fromEntries(table[0]!.fitness.map((f, i) => [i + 1, f])),
+    });
     // The page says what the scene shows: the banner and the status give generation 1's end, not
     // the run's, and the playback time moves, named as the replay's.
     const standingAtEnd = table[0]!.fitness.filter((f) => f === 0).length;
@@ -797,7 +807,17 @@ describe('the live demo', { timeout: 900_000 }, () => {
       expect(await rows(page)).toEqual(table);
     }
     // The still part played at its own pace, so that each replay lasts 5 s more than its motion.
-    const { page: fresh } = await openPage(browser, `${served.url}?speed=skip&skip-still=0`);
+    // A loaded run has no recordings: its replays are simulated again, a progress bar on the scene.
+    const { page: fresh } = await openPage(browser, `${served.url}?speed=skip&skip-still=0`, {
+      initScript: `window.progressSeen = [];
+        const frame = () => {
+          const bar = document.querySelector('#replay-progress');
+          const text = bar && !bar.hidden ? bar.textContent.trim() : null;
+          if (text && window.progressSeen.at(-1) !== text) window.progressSeen.push(text);
+          requestAnimationFrame(frame);
+        };
+        requestAnimationFrame(frame);`,
+    });
     await fresh.setInputFiles('#load-run', { name: 'run.json', mimeType: 'application/json', buffer: Buffer.from(text) });
     await waitFor(fresh, "document.querySelectorAll('#table2 tbody tr').length === 2 && document.body.dataset.state !== 'intro'");
     expect(await rows(fresh)).toEqual(table);
@@ -822,6 +842,10 @@ describe('the live demo', { timeout: 900_000 }, () => {
       });
     const first = await readAndStop();
     expect(first.playing).toBe('1');
+    const progressSeen = (await fresh.evaluate('window.progressSeen')) as string[];
+    expect(progressSeen.length).toBeGreaterThan(0);
+    for (const text of progressSeen) expect(text).toMatch(/^Simulating generation 1 again for its replay: [0-2] of 3$/);
+    expect(await fresh.locator('#replay-progress').isHidden()).toBe(true);
     expect(first.last).toEqual({
       generation: 1,
       skeleton: null,
