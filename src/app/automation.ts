@@ -68,10 +68,12 @@ export function exposeForAutomation(source: AutomationSource): void {
     seats: () => view.seats(),
     engineHeapBytes: () => evaluator.engineHeapBytes(),
     renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),
-    camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray() }),
+    camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray(), fov: view.camera.fov }),
     cameraSettled: () => view.cameraSettled,
     seatAndTopInView: () => view.seatAndTopInView(),
     rowExtentsInView: () => view.rowExtentsInView(),
+    heightsInView: () => view.heightsInView(),
+    standingHeightsInView: () => view.standingHeightsInView(),
     /** How many skeletons are drawn standing (all three of their boxes green). */
     drawnStanding: () =>
       Array.from({ length: source.populationSize() }, (_, i) => view.boxesHold(i)).filter((h) => h.feet && h.hips && h.head).length,

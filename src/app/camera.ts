@@ -67,9 +67,9 @@ const ROOM_ABOVE = 0.6;
 const RISE_RATE = 6;
 const FALL_RATE = 1.2;
 /** How much farther than the tightest fit a framing stands: a margin round the picture. */
-const FRAME_MARGIN = 1.04;
+const FRAME_MARGIN = 1.015;
 /** Share of a picture's spare height left above the highest point framed (the rest goes to the ground in front). */
-const SKY_SHARE = 0.3;
+const SKY_SHARE = 0.8;
 /** Rate (1/s) of the eased moves between framings (to a skeleton replayed alone, and back). */
 const MOVE_RATE = 4;
 
@@ -85,7 +85,7 @@ function eased(framed: number, needed: number, wallSeconds: number, reduced: boo
 }
 
 export class CameraRig {
-  readonly camera = new THREE.PerspectiveCamera(40, 1, 0.05, 300);
+  readonly camera = new THREE.PerspectiveCamera(22, 1, 0.05, 300);
   readonly controls: OrbitControls;
   private layout: RowLayout | null = null;
   /** The whole row's seats, as a framing takes them. */

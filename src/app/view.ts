@@ -197,24 +197,66 @@ export class StandupView {
   }
 
   /**
-   * Where each row of skeletons falls in the view, for automation: the lowest and highest y
-   * (normalised device coordinates) of its boxes' corners and of its numbers, front row first.
+   * How tall each shown skeleton is drawn, for automation: from the ground under its head to its
+   * highest point, as a share of the view's height (its head's x and z, so that where it stands
+   * in depth does not count).
    */
-  rowExtentsInView(): { bottom: number; top: number }[] {
+  heightsInView(): number[] {
+    const camera = this.rig.camera;
+    camera.updateMatrixWorld();
+    return (this.row?.layout.offsets ?? []).flatMap((_, i) => {
+      if (!this.isShown(i)) return [];
+      const head = this.heads[i]!;
+      const top = new THREE.Vector3(head.x, this.tops[i]!, head.z).project(camera);
+      const ground = new THREE.Vector3(head.x, 0, head.z).project(camera);
+      return [(top.y - ground.y) / 2];
+    });
+  }
+
+  /**
+   * How tall a standing skeleton is drawn on each seat, for automation: from the ground to the
+   * top of its head box (where a standing head must be), at the box's centre, as a share of the
+   * view's height. The framing can be judged before anything stands.
+   */
+  standingHeightsInView(): number[] {
+    const row = this.row;
+    if (!row) return [];
+    const camera = this.rig.camera;
+    camera.updateMatrixWorld();
+    const head = row.layout.boxes.head;
+    const x = (head.min[0] + head.max[0]) / 2;
+    const z = (head.min[2] + head.max[2]) / 2;
+    return row.layout.offsets.map((o) => {
+      const top = new THREE.Vector3(o.x + x, head.max[1], o.z + z).project(camera);
+      const ground = new THREE.Vector3(o.x + x, 0, o.z + z).project(camera);
+      return (top.y - ground.y) / 2;
+    });
+  }
+
+  /**
+   * Where each row of skeletons falls in the view, for automation: the lowest and highest y and
+   * the least and greatest x (normalised device coordinates) of its boxes' corners and of its
+   * numbers, front row first.
+   */
+  rowExtentsInView(): { bottom: number; top: number; left: number; right: number }[] {
     const row = this.row;
     if (!row) return [];
     const camera = this.rig.camera;
     camera.updateMatrixWorld();
     const { boxes, offsets, perRow, rows } = row.layout;
     const up = new THREE.Vector3(0, 1, 0).applyQuaternion(camera.quaternion);
-    const extents: { bottom: number; top: number }[] = [];
+    const extents: { bottom: number; top: number; left: number; right: number }[] = [];
     for (let r = 0; r < rows; r++) {
       let bottom = Number.POSITIVE_INFINITY;
       let top = Number.NEGATIVE_INFINITY;
+      let left = Number.POSITIVE_INFINITY;
+      let right = Number.NEGATIVE_INFINITY;
       const add = (p: THREE.Vector3) => {
         p.project(camera);
         bottom = Math.min(bottom, p.y);
         top = Math.max(top, p.y);
+        left = Math.min(left, p.x);
+        right = Math.max(right, p.x);
       };
       for (const o of offsets.slice(r * perRow, (r + 1) * perRow)) {
         for (const box of [boxes.feet, boxes.hips, boxes.head])
@@ -226,7 +268,7 @@ export class StandupView {
         const label = labelPosition(o, boxes);
         for (const side of [-1, 1]) add(label.clone().addScaledVector(up, side * (LABEL_HEIGHT / 2)));
       }
-      extents.push({ bottom, top });
+      extents.push({ bottom, top, left, right });
     }
     return extents;
   }

@@ -953,6 +953,53 @@ describe('the live demo', { timeout: 900_000 }, () => {
     await page.context().close();
   });
 
+  it('frames the row to fill the stage at every population and aspect: big skeletons, little empty ground, all inside', async () => {
+    // Framed as laid out, before generation 1 is simulated: the framing is that of standing
+    // skeletons from the start (it never frames lower than the head boxes and the balloons).
+    const seen: string[] = [];
+    for (const viewport of [
+      { width: 390, height: 844 },
+      { width: 1280, height: 800 },
+      { width: 2560, height: 1080 },
+    ]) {
+      for (const population of [2, 10, 13, 100]) {
+        const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=${population}&max-generations=1&speed=skip`, {
+          viewport,
+        });
+        await waitFor(page, "document.body.dataset.activity === 'simulating'");
+        const m = (await page.evaluate(`new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve({
+          rows: window.standup.rowExtentsInView(), standing: window.standup.standingHeightsInView() }))))`)) as {
+          rows: { bottom: number; top: number; left: number; right: number }[];
+          standing: number[];
+        };
+        // Shares of the view (normalised device coordinates span 2).
+        const width = Math.max(...m.rows.map((r) => (r.right - r.left) / 2));
+        const height = (m.rows.at(-1)!.top - m.rows[0]!.bottom) / 2;
+        const ground = (m.rows[0]!.bottom + 1) / 2;
+        const tallest = Math.max(...m.standing);
+        seen.push(
+          `${population} at ${viewport.width}x${viewport.height}: ${m.rows.length} rows, standing ${(100 * tallest).toFixed(1)} %, ` +
+            `width ${(100 * width).toFixed(0)} %, height ${(100 * height).toFixed(0)} %, ground in front ${(100 * ground).toFixed(1)} %`,
+        );
+        for (const r of m.rows) {
+          expect(Math.min(r.left, r.bottom)).toBeGreaterThanOrEqual(-1);
+          expect(Math.max(r.right, r.top)).toBeLessThanOrEqual(1);
+        }
+        expect(ground).toBeLessThanOrEqual(0.25);
+        // The width binds (the row fills it), or the height does: then the boxes take most of it,
+        // the rest being the balloons' room above and the numbers' below.
+        expect(width >= 0.85 || height >= 0.6, seen.at(-1)).toBe(true);
+        if (population === 10 && viewport.width === 1280) {
+          expect(tallest).toBeGreaterThanOrEqual(0.22);
+          expect(width).toBeGreaterThanOrEqual(0.9);
+        }
+        expect(errors).toEqual([]);
+        await page.context().close();
+      }
+    }
+    progress(seen.join('; '));
+  });
+
   it('keeps rows of skeletons apart in the picture at the largest population, on a phone and a laptop; the chart a scroll away', async () => {
     for (const [population, viewport] of [
       [100, { width: 390, height: 844 }],
@@ -1187,11 +1234,11 @@ describe('the live demo', { timeout: 900_000 }, () => {
     await waitFor(page, "['paused', 'solved'].includes(document.body.dataset.state)");
     const canvas = page.locator('#scene canvas');
     const rect = (await canvas.boundingBox())!;
-    type CameraState = { position: number[]; target: number[] };
+    type CameraState = { position: number[]; target: number[]; fov: number };
     const cameraState = () => page.evaluate('window.standup.camera()') as Promise<CameraState>;
-    // Where a point of the scene is on the page, through the page's camera (fov 40°, looking at its target).
+    // Where a point of the scene is on the page, through the page's camera (its fov, looking at its target).
     const onScreen = (state: CameraState, point: number[]) => {
-      const camera = new THREE.PerspectiveCamera(40, rect.width / rect.height, 0.05, 300);
+      const camera = new THREE.PerspectiveCamera(state.fov, rect.width / rect.height, 0.05, 300);
       camera.position.fromArray(state.position);
       camera.lookAt(new THREE.Vector3().fromArray(state.target));
       camera.updateMatrixWorld();
@@ -1281,7 +1328,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
       page,
       `document.body.dataset.replay === undefined || (() => { const c = window.standup.camera();
         const inView = window.standup.seatAndTopInView().every(([x, y]) => Math.abs(x) <= 1 && Math.abs(y) <= 1);
-        return inView && c.target[0] > ${(seat.x + before.target[0]!) / 2} && Math.hypot(...c.position.map((p, i) => p - c.target[i])) < ${0.6 * distance(before)}; })()`,
+        return inView && c.target[0] > ${(seat.x + before.target[0]!) / 2} && Math.hypot(...c.position.map((p, i) => p - c.target[i])) < ${0.8 * distance(before)}; })()`,
     );
     expect(await page.evaluate(() => document.body.dataset.replay)).toBe('1:6');
     const during = (await page.evaluate('window.standup.camera()')) as CameraState;
