@@ -46,6 +46,7 @@ import {
 import type { BodyPose, BoneName, Genome } from '../src/core/body';
 import { Rng } from '../src/core/search';
 import { PHYSICS } from '../src/physics/model';
+import { layoutRow } from '../src/app/rowLayout';
 
 let rapier: Rapier;
 let start: StartState;
@@ -152,8 +153,16 @@ describe('impacts behave and bursts lift rather than throw', () => {
     const rng = new Rng(2026);
     const genomes = Array.from({ length: 6 }, () => randomGenome(rng, DEFAULT_BURST));
     genomes.push(strongestGenome(DEFAULT_BURST));
+    // The page's rows (a phone's grid): a body that falls stays clear of the boxes of the rows
+    // in front and behind (the audit checks the longest fall of 100 random genomes).
+    const rows = layoutRow(20, 0.5, start.boxes);
+    const boxFront = Math.max(start.boxes.feet.max[2], start.boxes.head.max[2]);
+    const boxBack = Math.min(start.boxes.feet.min[2], start.boxes.head.min[2]);
     for (const genome of genomes) {
       const r = runProbe(rapier, start, genome, options, { kind: 'invariants' }).report as InvariantsReport;
+      expect(rows.rows).toBeGreaterThan(1);
+      expect(r.reachM.back).toBeLessThan(rows.depth - boxFront);
+      expect(r.reachM.front).toBeLessThan(rows.depth + boxBack);
       expect(r.status).toBe('rest');
       expect(r.maxEnergyGainJ).toBeLessThan(100);
       expect(r.maxJointSeparationM).toBeLessThan(0.05);

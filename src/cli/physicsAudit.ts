@@ -206,6 +206,12 @@ runMain(USAGE, async () => {
     peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },
     strongestBurstHipHeightM: round(strongestReport.peakHipHeightM, 3),
     peakHeightM: round(Math.max(0, ...evaluations.map((e) => e.peakHeightM)), 3),
+    // The longest fall: how far any body's centre went from its seat (the page's row lanes must hold it).
+    reachM: {
+      front: round(Math.max(0, ...evaluations.map((e) => e.reachM.front)), 3),
+      back: round(Math.max(0, ...evaluations.map((e) => e.reachM.back)), 3),
+      side: round(Math.max(0, ...evaluations.map((e) => e.reachM.side)), 3),
+    },
     burstCeilingM: BURST_CEILING,
     reflexAirborne: reflexStarted.filter((e) => e.reflexStartedAirborne).length,
     reflexStarted: reflexStarted.length,
@@ -255,6 +261,9 @@ runMain(USAGE, async () => {
     `peak hip height of random genomes: median ${figures.peakHipHeightM.median} m, 95th percentile ${figures.peakHipHeightM.p95} m, max ${figures.peakHipHeightM.max} m; every impulse at its upper bound: ${figures.strongestBurstHipHeightM} m`,
   );
   console.log(`highest point of any skeleton: ${figures.peakHeightM} m (the page frames up to ${BURST_CEILING} m)`);
+  console.log(
+    `farthest any body centre went from the seat (the world origin): ${figures.reachM.front} m forward, ${figures.reachM.back} m back, ${figures.reachM.side} m to a side (the page's rows are lanes of 4.0 m)`,
+  );
   console.log(
     `reflex started with no foot on the ground: ${figures.reflexAirborne} of ${figures.reflexStarted} random genomes whose reflex started`,
   );

@@ -143,6 +143,12 @@ export interface InvariantsReport {
   readonly peakHipHeightM: number;
   /** Highest point of any collision shape (m): what the page's view must hold. */
   readonly peakHeightM: number;
+  /**
+   * How far any body's centre went from the seat (the world origin) over the motion (m): forward
+   * (+z, the way the skeleton faces), back (−z) and to either side (|x|): the lane a fallen
+   * skeleton needs in the page's rows.
+   */
+  readonly reachM: { readonly front: number; readonly back: number; readonly side: number };
   /** Whether the get-up reflex started with no sole near the ground (null: it never started). */
   readonly reflexStartedAirborne: boolean | null;
   /**
@@ -341,6 +347,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
   let maxPenetrationM = 0;
   let peakHipHeightM = 0;
   let peakHeightM = 0;
+  const reachM = { front: 0, back: 0, side: 0 };
   let reflexStartedAirborne: boolean | null = null;
   let peakMotorPowerBoundW = 0;
   let peakEnergyRateW = 0;
@@ -374,6 +381,12 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
       maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
       peakHipHeightM = Math.max(peakHipHeightM, sw.hipCenterHeight());
       peakHeightM = Math.max(peakHeightM, sw.state.highestPoint());
+      for (const body of bodies.values()) {
+        const [x, , z] = body.position;
+        reachM.front = Math.max(reachM.front, z);
+        reachM.back = Math.max(reachM.back, -z);
+        reachM.side = Math.max(reachM.side, Math.abs(x));
+      }
       if (reflexStartedAirborne === null && sw.muscles.reflexStarted) reflexStartedAirborne = !footNearBefore;
       footNearBefore = feetNearGround(bodies);
     },
@@ -393,6 +406,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
     maxPenetrationM,
     peakHipHeightM,
     peakHeightM,
+    reachM,
     reflexStartedAirborne,
     peakMotorPowerBoundW,
     peakEnergyRateW,
