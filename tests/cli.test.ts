@@ -125,6 +125,10 @@ describe('command-line output', () => {
     expect(formatExperimentProgress({ ...line, workers: 0, evaluationsPerSecond: 0 })).toBe(
       'run 4 of 20 (seed 4), generation 2/10, waiting for workers (0 connected), 0.0 evaluations/s, 1m15s elapsed, about 5m00s left',
     );
+    // Several runs at once: the runs done, and the run last heard from.
+    expect(formatExperimentProgress({ ...line, workers: 3, evaluationsPerSecond: 12, concurrentRuns: 16 })).toBe(
+      '3 of 20 runs done, seed 4 at generation 2/10, 3 workers, 12.0 evaluations/s, 1m15s elapsed, about 5m00s left',
+    );
     const rate = new EvaluationRate(30);
     expect(rate.perSecond(5)).toBeNull();
     rate.add(10, 5);

@@ -579,6 +579,7 @@ runMain(USAGE, async () => {
         remainingSeconds: remaining === null ? null : remaining / concurrentRuns,
         workers: connectedWorkers,
         evaluationsPerSecond: rate.perSecond(now),
+        concurrentRuns,
       }),
     );
   };

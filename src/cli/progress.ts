@@ -64,6 +64,8 @@ export interface ExperimentProgress {
   readonly workers?: number | null;
   /** Evaluations per second lately (EvaluationRate), or null before any. */
   readonly evaluationsPerSecond?: number | null;
+  /** Runs simulated at once (1 when absent): then the line counts the runs done, not "run k of n". */
+  readonly concurrentRuns?: number;
 }
 
 /** Evaluations per second as `12.3` below 100, whole above. */
@@ -82,8 +84,13 @@ export function formatExperimentProgress(p: ExperimentProgress): string {
         : `${p.workers} worker${p.workers === 1 ? '' : 's'}, `;
   const speed =
     p.evaluationsPerSecond === undefined || p.evaluationsPerSecond === null ? '' : `${perSecond(p.evaluationsPerSecond)} evaluations/s, `;
+  // Several runs at once: "run 1 of 3 (seed 3)" would name the third run the first.
+  const run =
+    (p.concurrentRuns ?? 1) > 1
+      ? `${p.runsDone} of ${p.runs} runs done, seed ${p.seed} at generation ${p.generation}/${p.maxGenerations}, `
+      : `run ${Math.min(p.runsDone + 1, p.runs)} of ${p.runs} (seed ${p.seed}), generation ${p.generation}/${p.maxGenerations}, `;
   return (
-    `run ${Math.min(p.runsDone + 1, p.runs)} of ${p.runs} (seed ${p.seed}), generation ${p.generation}/${p.maxGenerations}, ${workers}${speed}` +
+    `${run}${workers}${speed}` +
     `${formatDuration(p.elapsedSeconds)} elapsed${p.remainingSeconds === null ? '' : `, about ${formatDuration(p.remainingSeconds)} left`}`
   );
 }
