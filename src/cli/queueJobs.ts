@@ -41,17 +41,21 @@ const DEFAULT_STALLED_MS = 30_000;
 /** How often a job may stall (its worker gone) and return to the queue before it fails. */
 export const MAX_STALLED = 5;
 /**
- * Finished jobs kept in Redis, so its memory stays bounded over any number of evaluations: a
- * completed job takes about 6.5 KB (its genome and outcome, twice: payload and result), so 500
- * are some 3 MB, and hold the last generations of up to 50 runs of 10 for a resumed coordinator.
+ * Finished jobs kept in Redis, so its memory stays bounded over any number of evaluations. A
+ * completed job holds its genome and outcome twice (payload and result, some 6.5 KB of text);
+ * with its events and Redis's own overheads it costs about 28 KB of used_memory: over the
+ * 5,896-evaluation optimiser table, keeping 500 (and 1,000 events) held Redis 14 MB above its
+ * empty state, over the 10 MB the table may leave. 200 hold the last generation of 20 runs of 10
+ * (16 run at once) for a resumed coordinator, in some 6 MB.
  */
-export const KEEP_COMPLETED = { count: 500, age: 24 * 3600 } as const;
+export const KEEP_COMPLETED = { count: 200, age: 24 * 3600 } as const;
 /**
  * Events kept in the queue's event stream (BullMQ's default is 10,000, each completion carrying
- * its 3 KB result: 30 MB; 1,000 are some 3 MB). The coordinator reads the stream as it comes and also looks at its
- * jobs themselves every few seconds, so an event trimmed before it was read costs only that wait.
+ * its 3 KB result: 30 MB; 400 are some 1.2 MB, two generations of 16 runs of 10 and more). The
+ * coordinator reads the stream as it comes and also looks at its jobs themselves every few
+ * seconds, so an event trimmed before it was read costs only that wait.
  */
-export const EVENTS_KEPT = 1000;
+export const EVENTS_KEPT = 400;
 export const KEEP_FAILED = { count: 1000, age: 7 * 24 * 3600 } as const;
 
 /** A positive integer of milliseconds from the environment, or the default. */
