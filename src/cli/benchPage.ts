@@ -106,7 +106,8 @@ async function measureAllocations(page: Page, cdp: CDPSession) {
     let n = 0;
     let playing = 0;
     const tick = () => {
-      if (document.body.dataset.activity === 'playing') playing++;
+      // Paused in a playback (dataset.activity 'paused'): a generation's playback held and drawn.
+      if (window.standup.playbackGeneration() !== null) playing++;
       if (++n < ${ALLOCATION_FRAMES}) window.__benchRawAnimationFrame(tick); else resolve(playing);
     };
     window.__benchRawAnimationFrame(tick);
