@@ -13,8 +13,8 @@
 import { readFileSync, renameSync, writeFileSync } from 'node:fs';
 import type { EngineBuild, RunOutcome, RunResult, StanderMotion } from '../core/run';
 import { RunFileError, errorMessage, isEngineBuild, validateRunFile } from '../core/run';
-import type { Json } from '../core/search/json';
-import { SchemaError, arr, bool, fail, int, num, obj } from '../core/search/json';
+import type { Json } from '../core/search';
+import { SchemaError, arr, bool, fail, int, num, obj } from '../core/search';
 
 export const PROGRESS_KIND = 'standup-experiment-progress';
 export const PROGRESS_FORMAT = 1;

@@ -373,7 +373,12 @@ describe('the live demo', { timeout: 900_000 }, () => {
       expect(state.balloons.worst).toBeNull();
     }
     expect(await page.locator('#table2 tbody tr.current').count()).toBe(1);
-    expect(await page.locator('#status').textContent()).toMatch(/\d+ of at most 50 generations done · \d+\/4 standing · seed 3/);
+    // Paused in a playback, the status counts the skeletons drawn standing; on a result, Table 2's.
+    expect(await page.locator('#status').textContent()).toMatch(
+      state.playing === null
+        ? /\d+ of at most 50 generations done · \d+\/4 standing · seed 3/
+        : /\d+ of at most 50 generations done · \d+\/4 standing as drawn · seed 3/,
+    );
     mkdirSync('test-results', { recursive: true });
     await page.screenshot({ path: 'test-results/demo.png' });
     expect(errors).toEqual([]);
