@@ -967,7 +967,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
       { width: 1280, height: 800 },
       { width: 2560, height: 1080 },
     ]) {
-      for (const population of [2, 10, 13, 100]) {
+      // 100 (a phone's 7 rows, a laptop's 5) is framed in the next test, which loads it anyway.
+      for (const population of [2, 10, 13]) {
         const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=${population}&max-generations=1&speed=skip`, {
           viewport,
         });
@@ -1019,7 +1020,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
         rows: window.standup.rowExtentsInView(),
         scene: document.querySelector('#scene canvas').getBoundingClientRect().height,
         chartBottom: document.querySelector('#chart-figure').getBoundingClientRect().bottom + scrollY }))))`)) as {
-        rows: { bottom: number; top: number }[];
+        rows: { bottom: number; top: number; left: number; right: number }[];
         scene: number;
         chartBottom: number;
       };
@@ -1031,12 +1032,17 @@ describe('the live demo', { timeout: 900_000 }, () => {
             .join(' ')}`,
       );
       expect(seen.rows.length).toBeGreaterThan(1);
-      // Each row (its boxes and numbers) is above the one in front of it, all inside the frame.
+      // Each row (its boxes and numbers) is above the one in front of it, all inside the frame;
+      // the grid fills the view's width and leaves little ground in front (as the test before).
       for (const [k, row] of seen.rows.entries()) {
         expect(row.bottom).toBeGreaterThanOrEqual(-1);
         expect(row.top).toBeLessThanOrEqual(1);
+        expect(row.left).toBeGreaterThanOrEqual(-1);
+        expect(row.right).toBeLessThanOrEqual(1);
         if (k > 0) expect(row.bottom).toBeGreaterThan(seen.rows[k - 1]!.top);
       }
+      expect(Math.max(...seen.rows.map((r) => (r.right - r.left) / 2))).toBeGreaterThanOrEqual(0.85);
+      expect((seen.rows[0]!.bottom + 1) / 2).toBeLessThanOrEqual(0.25);
       expect(seen.scene).toBeGreaterThanOrEqual(viewport.height / 2);
       expect(seen.chartBottom).toBeLessThanOrEqual(2 * viewport.height);
       expect(errors).toEqual([]);
