@@ -75,7 +75,6 @@ export function exposeForAutomation(source: AutomationSource): void {
     heightsInView: () => view.heightsInView(),
     standingHeightsInView: () => view.standingHeightsInView(),
     /** How many skeletons are drawn standing (all three of their boxes green). */
-    drawnStanding: () =>
-      Array.from({ length: source.populationSize() }, (_, i) => view.boxesHold(i)).filter((h) => h.feet && h.hips && h.head).length,
+    drawnStanding: () => view.drawnStanding(),
   };
 }

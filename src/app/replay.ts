@@ -76,6 +76,11 @@ export function drawMotionsAt(
   }
 }
 
+/** What a replay of generation g (or of its skeleton `only`, 0-based) replays, as the page says it. */
+export function replayedWhat(g: number, only: number | null): string {
+  return only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
+}
+
 /** The last replay: which generation and skeleton (0-based, or null for all) and the Ψ each re-simulation gave (1-based keys). */
 export interface ReplayInfo {
   readonly generation: number;
@@ -127,7 +132,7 @@ export class ReplayPlayer {
     end?: string,
     recorded?: { readonly recording: GenerationRecording; readonly fitness: readonly number[] },
   ): Promise<void> {
-    const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
+    const what = replayedWhat(g, only);
     const indices = only === null ? genomes.map((_, k) => k) : [only];
     const motions = new Map<number, PackedFrames>();
     const fitness: Record<number, number> = {};

@@ -20,7 +20,7 @@ import type { PageSettings } from './pageSettings';
 import type { Activity } from './pageState';
 import type { StillPart } from './playbackClock';
 import { STILLNESS_CHECK_SPEED, Timeline } from './playbackClock';
-import { FRAME_STRIDE, ReplayPlayer, drawMotionsAt, stillPartOf } from './replay';
+import { FRAME_STRIDE, ReplayPlayer, drawMotionsAt, replayedWhat, stillPartOf } from './replay';
 import { GenerationRecordings } from './recordings';
 import type { RunFacts, StatusLine } from './statusLine';
 import type { StandupUi } from './ui';
@@ -142,12 +142,7 @@ export class RunSession implements RunFacts, FrameContent {
   }
 
   get drawnStanding(): number {
-    let count = 0;
-    for (let i = 0; i < this.settings.populationSize; i++) {
-      const hold = this.deps.view.boxesHold(i);
-      if (hold.feet && hold.hips && hold.head) count++;
-    }
-    return count;
+    return this.deps.view.drawnStanding();
   }
 
   /** Table 2 so far: one record per generation shown. */
@@ -529,7 +524,7 @@ export class RunSession implements RunFacts, FrameContent {
     this.pause();
     this.replays.stop();
     const end = this.endOf(g, only);
-    const what = only === null ? `generation ${g}` : `skeleton ${only + 1} of generation ${g}`;
+    const what = replayedWhat(g, only);
     this.replayBanner = end === undefined ? `Replaying ${what}` : `Replaying ${what} (${end})`;
     this.showBanner();
     try {

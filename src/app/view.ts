@@ -385,10 +385,14 @@ export class StandupView {
     return this.row?.skeletons.pick(ray) ?? null;
   }
 
-  /** Box state of a skeleton: which of B1, B2, B3 hold (for automation). */
-  boxesHold(index: number): { feet: boolean; hips: boolean; head: boolean } {
-    const s = this.row?.boxes.state(index) ?? 0;
-    return { feet: (s & FEET_HOLD) !== 0, hips: (s & HIPS_HOLD) !== 0, head: (s & HEAD_HOLD) !== 0 };
+  /** How many skeletons are drawn standing: all three of their boxes green (the rule Ψ = 0, on the pose drawn). */
+  drawnStanding(): number {
+    const row = this.row;
+    if (!row) return 0;
+    const all = FEET_HOLD | HIPS_HOLD | HEAD_HOLD;
+    let count = 0;
+    for (let i = 0; i < row.layout.count; i++) if (row.boxes.state(i) === all) count++;
+    return count;
   }
 
   /** The balloon over the best skeleton and the one over the worst (0-based indices; -1 hides). */

@@ -351,15 +351,14 @@ function formatWallTime(
   sessionEvaluations: number,
 ): string {
   const evaluationsOf = (outcomes: readonly RunOutcome[]) => outcomes.reduce((sum, o) => sum + o.evaluations, 0);
-  const all = sessionEvaluations;
   const parts = rows.map(({ arm, outcomes, wallSeconds }) => {
     const evaluations = evaluationsOf(outcomes);
     const perEvaluation = evaluations > 0 ? `${(wallSeconds / concurrentRuns / evaluations).toFixed(3)} s` : '-';
     return `${arm.label} ${perEvaluation} (${evaluations} evaluations)`;
   });
-  const overall = all > 0 ? `${(elapsedSeconds / all).toFixed(3)} s` : '-';
+  const overall = sessionEvaluations > 0 ? `${(elapsedSeconds / sessionEvaluations).toFixed(3)} s` : '-';
   return (
-    `wall time per evaluation: ${overall} overall (${all} evaluations in ${elapsedSeconds.toFixed(1)} s` +
+    `wall time per evaluation: ${overall} overall (${sessionEvaluations} evaluations in ${elapsedSeconds.toFixed(1)} s` +
     `${concurrentRuns > 1 ? `, ${concurrentRuns} runs at once` : ''}); ${parts.join('; ')}`
   );
 }
@@ -427,10 +426,14 @@ function optionTokens(argv: readonly string[]): { readonly name: string; readonl
  * machine options given now. Anything else given beside --resume is refused: the resumed
  * experiment is the one the file began.
  */
-function commandLine(argv: readonly string[]): { readonly argv: readonly string[]; readonly resumed: ExperimentProgressFile | null } {
+function commandLine(argv: readonly string[]): {
+  readonly argv: readonly string[];
+  readonly resumed: ExperimentProgressFile | null;
+  readonly resumePath: string | null;
+} {
   const options = optionTokens(argv);
   const resumeOption = options.find((o) => o.name === 'resume');
-  if (resumeOption === undefined) return { argv, resumed: null };
+  if (resumeOption === undefined) return { argv, resumed: null, resumePath: null };
   const path = parseArgs(resumeOption.tokens, [], EXTRA).values.get('resume')!;
   const other = options.find((o) => !MACHINE_OPTIONS.includes(o.name) && o.name !== 'resume');
   if (other !== undefined) {
@@ -445,15 +448,11 @@ function commandLine(argv: readonly string[]): { readonly argv: readonly string[
     if (e instanceof ProgressFileError) throw new UsageError(`--resume: ${e.message}`);
     throw e;
   }
-  return { argv: [...resumed.arguments, ...options.flatMap((o) => (o.name === 'resume' ? [] : o.tokens))], resumed };
+  return { argv: [...resumed.arguments, ...options.flatMap((o) => (o.name === 'resume' ? [] : o.tokens))], resumed, resumePath: path };
 }
 
 runMain(USAGE, async () => {
-  const given = process.argv.slice(2);
-  const { argv, resumed } = commandLine(given);
-  const resumePath = resumed
-    ? parseArgs(optionTokens(given).find((o) => o.name === 'resume')!.tokens, [], EXTRA).values.get('resume')!
-    : null;
+  const { argv, resumed, resumePath } = commandLine(process.argv.slice(2));
   const args = parseArgs(argv, SETTINGS, EXTRA);
   const seeds = parseSeeds(args.values.get('seeds') ?? '1..20');
   const base = args.settings;
