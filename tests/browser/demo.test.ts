@@ -452,8 +452,17 @@ describe('the live demo', { timeout: 900_000 }, () => {
     );
     expect(first.of).toBe('replay:1');
     expect(later.time).toBeGreaterThan(first.time);
-    await page.locator('#stop-replay').click();
+    // A busy machine may have played the replay to its end meanwhile (it plays in real time):
+    // stopped or ended, the run's own view comes back. Checked and clicked in one task of the page.
+    const stopped = await page.evaluate(() => {
+      const stop = document.querySelector('#stop-replay') as HTMLButtonElement;
+      if (stop.hidden) return false;
+      stop.click();
+      return true;
+    });
+    progress(stopped ? 'replay stopped' : 'replay had ended on its own');
     await waitFor(page, "document.body.dataset.replay === undefined && document.body.dataset.activity === 'solved'");
+    expect(await page.locator('#stop-replay').isHidden()).toBe(true);
     expect(await balloons()).toEqual(marks[2]);
     expect(await page.locator('#banner').textContent()).toBe(solvedBanner);
     expect(await page.locator('#status').textContent()).toMatch(/ · 4\/4 standing · /);
