@@ -7,10 +7,16 @@
  * (Chrome's sampling heap profiler, garbage included) and its heap growth over them. With
  * --memory-generations, a long run instead: the page's JS heap (after a forced garbage
  * collection), its DOM node count and its workers' Rapier WASM heaps, after generation 10 and at
- * the end.
+ * the end. With --baseline REV|DIR, instead, the frame rate and main-thread cost of this build and
+ * another (a built app's directory, or a git revision built into a temporary worktree) side by
+ * side in one run, over rounds that alternate between the two.
  */
 import type { CDPSession, Page } from 'playwright-core';
-import { launch, servePreview, waitForPage } from './browser';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync, symlinkSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { type Served, launch, servePreview, waitForPage } from './browser';
 import type { OptionSpec } from './args';
 import { ENGINE_OPTION, UsageError, describeOptions, parseArgs, parseEngineOption, runMain } from './args';
 
@@ -19,6 +25,19 @@ const EXTRA: OptionSpec[] = [
   { name: 'seconds', kind: 'value', value: 'number', default: '6', description: 'measured window in seconds' },
   { name: 'json', kind: 'switch', description: 'print the figures as one JSON object' },
   { ...ENGINE_OPTION, description: `${ENGINE_OPTION.description} (the page's engine setting; auto asks the browser)` },
+  {
+    name: 'baseline',
+    kind: 'value',
+    value: 'REV|DIR',
+    description: "instead, compare the frame rate with another build (a git revision, or a built app's directory) in one run",
+  },
+  {
+    name: 'rounds',
+    kind: 'value',
+    value: 'integer 1..20',
+    default: '2',
+    description: 'with --baseline: measured windows for each build, alternating',
+  },
   {
     name: 'memory-generations',
     kind: 'value',
@@ -141,6 +160,13 @@ runMain(USAGE, async () => {
     return pageMemory(generations, args.switches.has('json'));
   }
   const engine = parseEngineOption(args.values.get('engine'));
+  const baseline = args.values.get('baseline');
+  if (baseline !== undefined) {
+    const rounds = Number(args.values.get('rounds') ?? 2);
+    if (!Number.isInteger(rounds) || rounds < 1 || rounds > 20) throw new UsageError('--rounds: expected an integer from 1 to 20');
+    return compareBuilds(baseline, { population, seconds, rounds, engine, json: args.switches.has('json') });
+  }
+  if (args.values.has('rounds')) throw new UsageError('--rounds: only with --baseline');
   await withAppPage(`?population=${population}&seed=1&engine=${engine}`, { initScript: FRAME_WRAPPER_SCRIPT }, async (page) => {
     // Generation 1's simulation on the page's workers: from the status saying so to its playback
     // (polled every 50 ms; 100 skeletons take a minute or more on two cores).
@@ -314,4 +340,143 @@ function pageMemory(generations: number, json: boolean): Promise<void> {
       console.log(`  DOM nodes: ${atTen.domNodes} -> ${atEnd.domNodes} (Table 2 keeps one row per generation)`);
     }
   });
+}
+
+/** Frames drawn and Chrome's main-thread script and task time over a window of `seconds`. */
+async function measureFrames(page: Page, cdp: CDPSession, seconds: number) {
+  const metrics = async () => {
+    const { metrics: list } = (await cdp.send('Performance.getMetrics')) as { metrics: { name: string; value: number }[] };
+    return Object.fromEntries(list.map((m) => [m.name, m.value]));
+  };
+  const before = await metrics();
+  // A string, not a function: tsx would wrap a function with helpers the page does not have.
+  const frames = (await page.evaluate(`new Promise((resolve) => {
+    let n = 0;
+    const end = performance.now() + ${seconds * 1000};
+    const tick = () => { n++; if (performance.now() < end) requestAnimationFrame(tick); else resolve(n); };
+    requestAnimationFrame(tick);
+  })`)) as number;
+  const after = await metrics();
+  return {
+    frames,
+    framesPerSecond: frames / seconds,
+    scriptMsPerFrame: ((after.ScriptDuration! - before.ScriptDuration!) * 1000) / frames,
+    taskMsPerFrame: ((after.TaskDuration! - before.TaskDuration!) * 1000) / frames,
+  };
+}
+
+/**
+ * The directory of a built app for --baseline: DIR itself when it holds one, otherwise the git
+ * revision REV checked out into a temporary worktree and built there with this checkout's
+ * node_modules (the same toolchain). Returns the directory and a clean-up.
+ */
+function baselineBuild(spec: string): { dir: string; label: string; cleanUp: () => void } {
+  if (existsSync(join(spec, 'index.html'))) return { dir: spec, label: spec, cleanUp: () => {} };
+  const git = (...a: string[]) => execFileSync('git', a, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] }).trim();
+  let commit: string;
+  try {
+    commit = git('rev-parse', '--verify', `${spec}^{commit}`);
+  } catch {
+    throw new UsageError(`--baseline: ${spec} is neither a built app's directory (no index.html) nor a git revision`);
+  }
+  const tree = mkdtempSync(join(tmpdir(), 'standup-baseline-'));
+  const cleanUp = () => {
+    try {
+      git('worktree', 'remove', '--force', tree);
+    } catch {
+      rmSync(tree, { recursive: true, force: true });
+    }
+  };
+  try {
+    git('worktree', 'add', '--detach', tree, commit);
+    symlinkSync(resolve('node_modules'), join(tree, 'node_modules'), 'dir');
+    console.error(`building ${spec} (${commit.slice(0, 10)}) in ${tree}`);
+    execFileSync(process.execPath, [resolve('node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'], {
+      cwd: tree,
+      stdio: 'inherit',
+    });
+  } catch (e) {
+    cleanUp();
+    throw e;
+  }
+  return { dir: join(tree, 'dist'), label: `${spec} (${commit.slice(0, 10)})`, cleanUp };
+}
+
+/**
+ * This build (dist/) and a baseline build side by side: `rounds` times, each build in turn is
+ * opened on a page of its own with `max-generations=1` (so that no later generation is
+ * simulated behind the measurement), its generation 1 simulated and its playback held paused
+ * (every frame still draws every skeleton's recorded pose and renders the scene with its
+ * shadows), measured over `seconds`, and closed. One page at a time: a second page, even frozen
+ * (Chrome's lifecycle state), halved the first one's frame rate here, and alternating lets a
+ * load on the machine fall on both builds alike.
+ */
+async function compareBuilds(
+  baselineSpec: string,
+  o: { population: number; seconds: number; rounds: number; engine: string; json: boolean },
+): Promise<void> {
+  const base = baselineBuild(baselineSpec);
+  const builds = [
+    { label: 'this build (dist/)', dir: 'dist' },
+    { label: base.label, dir: base.dir },
+  ];
+  const served: Served[] = [];
+  const browser = await launch();
+  try {
+    for (const b of builds) served.push(await servePreview(b.dir));
+    const drawn: { triangles: number; calls: number }[] = [];
+    const windows: Awaited<ReturnType<typeof measureFrames>>[][] = builds.map(() => []);
+    for (let r = 0; r < o.rounds; r++) {
+      for (const [k, s] of served.entries()) {
+        const context = await browser.newContext({ viewport: { width: 1400, height: 820 } });
+        const page = await context.newPage();
+        await page.goto(`${s.url}?population=${o.population}&seed=1&engine=${o.engine}&max-generations=1`);
+        await waitForPage(page, "document.body.dataset.activity === 'playing'", { timeout: 900_000, interval: 100 });
+        await page.click('#pause');
+        await waitForPage(page, "document.body.dataset.activity === 'paused'");
+        const cdp = await context.newCDPSession(page);
+        await cdp.send('Performance.enable');
+        windows[k]!.push(await measureFrames(page, cdp, o.seconds));
+        drawn[k] = (await page.evaluate('window.standup.renderInfo()')) as { triangles: number; calls: number };
+        await context.close();
+        console.error(`round ${r + 1} of ${o.rounds}, ${builds[k]!.label}: ${windows[k]!.at(-1)!.framesPerSecond.toFixed(2)} frames/s`);
+      }
+    }
+    const median = (xs: number[]) => {
+      const v = [...xs].sort((a, b) => a - b);
+      const m = Math.floor(v.length / 2);
+      return v.length % 2 ? v[m]! : (v[m - 1]! + v[m]!) / 2;
+    };
+    const figures = builds.map((b, k) => ({
+      build: b.label,
+      triangles: drawn[k]!.triangles,
+      drawCalls: drawn[k]!.calls,
+      framesPerSecond: Number(median(windows[k]!.map((w) => w.framesPerSecond)).toFixed(2)),
+      scriptMsPerFrame: Number(median(windows[k]!.map((w) => w.scriptMsPerFrame)).toFixed(2)),
+      taskMsPerFrame: Number(median(windows[k]!.map((w) => w.taskMsPerFrame)).toFixed(1)),
+      windows: windows[k]!.map((w) => Number(w.framesPerSecond.toFixed(2))),
+    }));
+    const [now, then] = figures as [(typeof figures)[0], (typeof figures)[0]];
+    const ratio = Number((now.framesPerSecond / then.framesPerSecond).toFixed(2));
+    if (o.json)
+      console.log(
+        JSON.stringify({ population: o.population, seconds: o.seconds, rounds: o.rounds, builds: figures, framesPerSecondRatio: ratio }),
+      );
+    else {
+      console.log(
+        `${o.population} skeletons, a paused playback, ${o.rounds} windows of ${o.seconds} s for each build, one page at a time, alternating (software WebGL):`,
+      );
+      for (const f of figures)
+        console.log(
+          `  ${f.build}: ${f.framesPerSecond} frames/s (windows ${f.windows.join(', ')}), ` +
+            `script ${f.scriptMsPerFrame} ms/frame, all main-thread tasks ${f.taskMsPerFrame} ms/frame, ` +
+            `${f.triangles} triangles in ${f.drawCalls} draw calls a frame`,
+        );
+      console.log(`frames per second, this build over the baseline: ${ratio}×`);
+    }
+  } finally {
+    await browser.close();
+    for (const s of served) await s.stop();
+    base.cleanUp();
+  }
 }

@@ -6,6 +6,7 @@
 import { spawn, type ChildProcess } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { createServer } from 'node:net';
+import { resolve } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
 import { chromium } from 'playwright-core';
 
@@ -47,17 +48,45 @@ export interface Served {
   readonly stop: () => Promise<void>;
 }
 
-/** Serves the built app (dist/) with vite preview. */
-export async function servePreview(): Promise<Served> {
-  if (!existsSync('dist/index.html')) throw new Error('dist/ is missing: run `npm run build` before the browser tests');
+/**
+ * Serves a built app with vite preview: dist/, or `outDir` (another build, for a benchmark that
+ * sets two side by side).
+ */
+export async function servePreview(outDir = 'dist'): Promise<Served> {
+  if (!existsSync(`${outDir}/index.html`))
+    throw new Error(
+      outDir === 'dist'
+        ? 'dist/ is missing: run `npm run build` before the browser tests'
+        : `${outDir}: no built app there (no index.html)`,
+    );
   const port = await freePort();
   // The vite binary itself (not npx) in its own process group, so that stop() ends it; the lock
   // bypass lets several previews of this project (parallel test files, a benchmark) coexist.
   const child: ChildProcess = spawn(
     process.execPath,
-    ['node_modules/vite/bin/vite.js', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1', '--bypass-lock'],
-    { stdio: 'ignore', detached: true },
+    [
+      'node_modules/vite/bin/vite.js',
+      'preview',
+      '--outDir',
+      resolve(outDir),
+      '--port',
+      String(port),
+      '--strictPort',
+      '--host',
+      '127.0.0.1',
+      '--bypass-lock',
+    ],
+    { stdio: ['ignore', 'ignore', 'pipe'], detached: true },
   );
+  // What vite says on its way out, for the message when it does not start.
+  let said = '';
+  let exited: number | null = null;
+  child.stderr?.on('data', (chunk: Buffer) => {
+    said = (said + chunk.toString()).slice(-2000);
+  });
+  child.on('exit', (code) => {
+    exited = code ?? -1;
+  });
   const url = `http://127.0.0.1:${port}/`;
   const deadline = Date.now() + 30_000;
   for (;;) {
@@ -67,9 +96,15 @@ export async function servePreview(): Promise<Served> {
     } catch {
       // not up yet
     }
-    if (Date.now() > deadline) throw new Error('vite preview did not start');
+    if (exited !== null || Date.now() > deadline) {
+      if (exited === null && child.pid) process.kill(-child.pid, 'SIGTERM');
+      throw new Error(
+        `vite preview of ${outDir} did not start${exited !== null ? ` (exit ${exited})` : ' within 30 s'}${said.trim() ? `: ${said.trim()}` : ''}`,
+      );
+    }
     await new Promise((r) => setTimeout(r, 200));
   }
+  child.stderr?.resume();
   return {
     url,
     stop: async () => {
