@@ -205,6 +205,19 @@ describe('the page settings', () => {
 
   it('writes only what differs from the defaults into the URL', () => {
     expect(settingsToQuery({ ...DEFAULT_PAGE_SETTINGS, run: { ...DEFAULT_SETTINGS, seed: 7 }, speed: '4' })).toBe('?seed=7&speed=4');
+    expect(settingsToQuery({ ...DEFAULT_PAGE_SETTINGS, antialias: 'on' })).toBe('?antialias=on');
+  });
+
+  it('reads antialias from the URL: auto by default, on or off, anything else named and refused', () => {
+    expect(parsePageSettings(() => null).settings.antialias).toBe('auto');
+    for (const choice of ['auto', 'on', 'off'] as const) {
+      const parsed = parsePageSettings((name) => (name === 'antialias' ? choice : null));
+      expect(parsed.settings.antialias).toBe(choice);
+      expect(parsed.errors).toEqual([]);
+    }
+    const bad = parsePageSettings((name) => (name === 'antialias' ? 'yes' : null));
+    expect(bad.settings.antialias).toBe('auto');
+    expect(bad.errors).toEqual(['antialias: expected one of auto, on, off, got "yes"; using the default auto']);
   });
 });
 

@@ -67,7 +67,16 @@ export function exposeForAutomation(source: AutomationSource): void {
     boxesDrawn: () => Array.from({ length: source.populationSize() }, (_, i) => view.boxesDrawn(i)),
     seats: () => view.seats(),
     engineHeapBytes: () => evaluator.engineHeapBytes(),
-    renderInfo: () => ({ calls: view.renderer.info.render.calls, triangles: view.renderer.info.render.triangles }),
+    /** Where (client px) skeleton `index`'s second trunk body hangs from the first, as last drawn. */
+    spineOnScreen: (index: number) => view.bodyOnScreen(index, 1),
+    /** The skeleton (0-based) a click at client (x, y) would pick, or null: the canvas's own raycast. */
+    skeletonAt: (x: number, y: number) => view.pick(x, y),
+    renderInfo: () => ({
+      calls: view.renderer.info.render.calls,
+      triangles: view.renderer.info.render.triangles,
+      skeletonsPerDetailLevel: view.drawnPerLevel(),
+      antialias: view.renderer.getContextAttributes()?.antialias ?? false,
+    }),
     camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray(), fov: view.camera.fov }),
     cameraSettled: () => view.cameraSettled,
     seatAndTopInView: () => view.seatAndTopInView(),

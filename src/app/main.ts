@@ -20,7 +20,7 @@ import {
 } from '../core/run';
 import { EvaluatorPool } from '../worker/pool';
 import type { StartInfo } from '../worker/protocol';
-import { StandupView } from './view';
+import { StandupView, softwareRendering } from './view';
 import { StandupUi } from './ui';
 import type { PageSettings } from './pageSettings';
 import { changedRunSettings, parsePageSettings, parseSpeed, readPanelRunSettings, settingsToQuery } from './pageSettings';
@@ -37,7 +37,7 @@ import { StatusLine } from './statusLine';
 
 class StandupApp {
   private readonly ui = new StandupUi();
-  private readonly view = new StandupView(document.querySelector('#scene')!);
+  private readonly view: StandupView;
   private settings: PageSettings;
   private readonly evaluator: EvaluatorPool;
   /** This browser has WebAssembly SIMD (the probe module validates; the `test-no-simd` hook says no). */
@@ -58,6 +58,8 @@ class StandupApp {
     const parsed = parsePageSettings((name) => new URLSearchParams(location.search).get(name));
     this.settings = parsed.settings;
     for (const e of parsed.errors) this.ui.showMessage(e);
+    const antialias = this.settings.antialias;
+    this.view = new StandupView(document.querySelector('#scene')!, antialias === 'auto' ? !softwareRendering() : antialias === 'on');
     this.simd = !parsed.testNoSimd && wasmSimdSupported();
     let engine: EngineBuild = SCALAR_ENGINE;
     try {

@@ -39,7 +39,16 @@ export interface PageSettings {
    * build resumes only an autosave made on it.
    */
   readonly engine: EngineChoice;
+  /**
+   * Smoothed edges (URL `antialias`): `auto`, the default, multisamples (MSAA) unless the browser
+   * draws WebGL in software (SwiftShader, llvmpipe: no GPU), where multisampling took half of
+   * each frame at 100 skeletons; `on` or `off` forces it. Read when the page opens.
+   */
+  readonly antialias: AntialiasChoice;
 }
+
+export const ANTIALIAS_CHOICES = ['auto', 'on', 'off'] as const;
+export type AntialiasChoice = (typeof ANTIALIAS_CHOICES)[number];
 
 const cores = typeof navigator !== 'undefined' ? Math.min(16, Math.max(1, navigator.hardwareConcurrency || 2)) : 2;
 
@@ -49,6 +58,7 @@ export const DEFAULT_PAGE_SETTINGS: PageSettings = {
   skipStill: true,
   workers: cores,
   engine: 'auto',
+  antialias: 'auto',
 };
 
 /**
@@ -160,8 +170,14 @@ export function parsePageSettings(get: (name: string) => string | null): ParsedP
       errors.push(`engine: ${errorMessage(e)}; using the default ${engine}`);
     }
   }
+  let antialias: AntialiasChoice = DEFAULT_PAGE_SETTINGS.antialias;
+  const rawAntialias = get('antialias');
+  if (rawAntialias !== null) {
+    if ((ANTIALIAS_CHOICES as readonly string[]).includes(rawAntialias)) antialias = rawAntialias as AntialiasChoice;
+    else errors.push(`antialias: expected one of ${ANTIALIAS_CHOICES.join(', ')}, got "${rawAntialias}"; using the default ${antialias}`);
+  }
   const testNoSimd = get('test-no-simd') === '1';
-  return { settings: { run, speed, skipStill, workers, engine }, testEngineFailures, testNoSimd, errors };
+  return { settings: { run, speed, skipStill, workers, engine, antialias }, testEngineFailures, testNoSimd, errors };
 }
 
 /** A playback speed, or null for anything else. */
@@ -197,6 +213,7 @@ export function settingsToQuery(s: PageSettings): string {
   if (s.skipStill !== DEFAULT_PAGE_SETTINGS.skipStill) params.set('skip-still', s.skipStill ? '1' : '0');
   if (s.workers !== DEFAULT_PAGE_SETTINGS.workers) params.set('workers', String(s.workers));
   if (s.engine !== DEFAULT_PAGE_SETTINGS.engine) params.set('engine', s.engine);
+  if (s.antialias !== DEFAULT_PAGE_SETTINGS.antialias) params.set('antialias', s.antialias);
   const q = params.toString();
   return q ? `?${q}` : '';
 }

@@ -161,6 +161,7 @@ export class ReplayPlayer {
     let frames = 0;
     for (const m of motions.values()) frames = Math.max(frames, m.frameCount);
     this.deps.view.setSolo(only);
+    this.deps.view.bringIntoView();
     const still = stillPartOf(motions, (i) => rested.has(i), this.deps.frameSeconds);
     this.active = { motions, timeline: new Timeline(frames * this.deps.frameSeconds + REPLAY_HOLD_SECONDS, still) };
     this.stopButton.hidden = false;

@@ -15,7 +15,7 @@ import { FEET_HOLD, FitnessBoxLines, HEAD_HOLD, HIPS_HOLD } from './fitnessBoxLi
 import { LABEL_HEIGHT, disposeNumberLabels, numberLabels } from './numberLabels';
 import type { RowLayout } from './rowLayout';
 import { SPACING, layoutRow } from './rowLayout';
-import { SkeletonMeshes, SkeletonParts } from './skeletonMeshes';
+import { DETAIL_LEVELS, SkeletonMeshes, SkeletonParts } from './skeletonMeshes';
 
 /** How far (m) a skeleton reaches past its outermost body's centre: the head's radius. */
 const REACH_ABOVE_CENTRES = 0.1;
@@ -36,6 +36,22 @@ interface Row {
 /** Where skeleton number labels sit: on the ground in front of the feet box's left corner. */
 function labelPosition(seat: { x: number; z: number }, boxes: FitnessBoxes): THREE.Vector3 {
   return new THREE.Vector3(seat.x + boxes.feet.min[0] + 0.15, 0.15, seat.z + boxes.feet.max[2] + 0.2);
+}
+
+/** Renderer names of WebGL drawn on the CPU: Chrome's SwiftShader, Mesa's llvmpipe and softpipe, Windows' basic driver. */
+const SOFTWARE_RENDERERS = /swiftshader|llvmpipe|softpipe|software|basic render driver/i;
+
+/**
+ * Whether this browser draws WebGL in software (no GPU), from the renderer's name on a probe
+ * context that is released at once. False when it cannot tell.
+ */
+export function softwareRendering(): boolean {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  if (!gl) return false;
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return SOFTWARE_RENDERERS.test(name);
 }
 
 export class StandupView {
@@ -61,8 +77,9 @@ export class StandupView {
   /** The one skeleton shown during a replay of it alone, or null: every skeleton shown. */
   private solo: number | null = null;
 
-  constructor(container: HTMLElement) {
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  /** `antialias`: multisampled edges (see the page's `antialias` setting). */
+  constructor(container: HTMLElement, antialias: boolean) {
+    this.renderer = new THREE.WebGLRenderer({ antialias, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
     this.renderer.shadowMap.enabled = true;
     // PCFSoftShadowMap was removed in three r186 (and warns); PCF with a radius softens as well.
@@ -395,6 +412,34 @@ export class StandupView {
     return count;
   }
 
+  /**
+   * Where on the page (client px) the origin of body `k` (BODY_BONES order) of skeleton `index`
+   * was drawn, at the joint it hangs from, for automation: a click there picks the skeleton.
+   */
+  bodyOnScreen(index: number, k: number): { x: number; y: number } | null {
+    const skeletons = this.row?.skeletons;
+    if (!skeletons || index < 0 || index >= this.tops.length) return null;
+    const p = skeletons.bodyPosition(index, k, new THREE.Vector3()).project(this.rig.camera);
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
+  }
+
+  /**
+   * Scrolls the page so that the scene is in view when less than half of it is: on a phone the
+   * scene is above the panel, and a replay started from Table 2 would otherwise play out of sight.
+   */
+  bringIntoView(): void {
+    const scene = this.renderer.domElement.parentElement ?? this.renderer.domElement;
+    const r = scene.getBoundingClientRect();
+    const visible = Math.max(0, Math.min(r.bottom, window.innerHeight) - Math.max(r.top, 0));
+    if (visible < r.height / 2) scene.scrollIntoView({ block: 'nearest' });
+  }
+
+  /** How many skeletons the last frame drew at each level of detail (finest first), for automation. */
+  drawnPerLevel(): number[] {
+    return this.row?.skeletons.drawnPerLevel() ?? new Array<number>(DETAIL_LEVELS).fill(0);
+  }
+
   /** The balloon over the best skeleton and the one over the worst (0-based indices; -1 hides). */
   setBalloons(best: number, worst: number): void {
     this.balloons.set(best, worst);
@@ -414,6 +459,7 @@ export class StandupView {
   render(wallSeconds = 0): void {
     this.balloons.place(this.heads, this.solo);
     this.rig.update(wallSeconds, this.heads[this.balloons.bestSkeleton], this.highestShown(), this.reachShown());
+    this.row?.skeletons.prepare(this.rig.camera, this.renderer.domElement.height);
     this.renderer.render(this.scene, this.rig.camera);
   }
 }

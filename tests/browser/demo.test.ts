@@ -634,10 +634,17 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('names an invalid URL setting, falls back to its default and keeps working', async () => {
-    const { page } = await openPage(browser, `${served.url}?population=abc&sigma=-1&seed=4&max-generations=2&speed=skip`);
+    const { page } = await openPage(browser, `${served.url}?population=abc&sigma=-1&seed=4&max-generations=2&speed=skip&antialias=yes`);
     const messages = page.locator('#messages');
     await expect.poll(() => messages.textContent()).toMatch(/population: expected an integer, got "abc"; using the default 10/);
     expect(await messages.textContent()).toMatch(/sigma: must be between 0 and 1, got -1/);
+    expect(await messages.textContent()).toMatch(/antialias: expected one of auto, on, off, got "yes"; using the default auto/);
+    // auto: this Chromium draws WebGL with SwiftShader, so no multisampling.
+    expect(await page.evaluate('window.standup.renderInfo().antialias')).toBe(false);
+    const { page: forced } = await openPage(browser, `${served.url}?population=2&max-generations=1&speed=skip&antialias=on`);
+    await waitFor(forced, "document.body.dataset.activity === 'simulating' || document.body.dataset.state !== 'intro'");
+    expect(await forced.evaluate('window.standup.renderInfo().antialias')).toBe(true);
+    await forced.context().close();
     await waitForGeneration(page, 1);
     expect(await page.locator('#table2 tbody tr').count()).toBeGreaterThan(0);
     // The field shows the value the run uses, and that value is not marked as wrong.
@@ -963,6 +970,14 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(boxes.panel.width).toBeGreaterThan(380);
     expect(await canvasIsDrawn(page)).toBe(true);
     await expectRowInView(page);
+    // Table 2 is below the scene: a replay started from it brings the scene back into view.
+    const row = page.locator('#table2 tbody tr[data-generation="1"]');
+    await row.scrollIntoViewIfNeeded();
+    const sceneTop = () => page.evaluate(() => document.querySelector('#scene')!.getBoundingClientRect().top);
+    expect(await sceneTop()).toBeLessThan(-844 / 2);
+    await row.click();
+    await waitFor(page, "document.body.dataset.replay === '1'");
+    expect(Math.abs(await sceneTop())).toBeLessThan(1);
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -1041,6 +1056,17 @@ describe('the live demo', { timeout: 900_000 }, () => {
             .join(' ')}`,
       );
       expect(seen.rows.length).toBeGreaterThan(1);
+      // Small on the screen, 100 skeletons are drawn at the smallest level of detail (596
+      // triangles each, against the finest level's 2,916), and a click on one still picks it.
+      // (20 on a laptop: the middle level.)
+      expect(await page.evaluate('window.standup.renderInfo().skeletonsPerDetailLevel')).toEqual(
+        population === 100 ? [0, 0, population] : [0, population, 0],
+      );
+      // (Seated and still while generation 1 simulates: a real click lands where it was read.)
+      const target = population - 3;
+      const at = (await page.evaluate(`window.standup.spineOnScreen(${target})`)) as { x: number; y: number };
+      await page.mouse.click(at.x, at.y);
+      expect(await page.locator('#skeleton-picker').inputValue()).toBe(String(target + 1));
       // Each row (its boxes and numbers) is above the one in front of it, all inside the frame;
       // the grid fills the view's width and leaves little ground in front (as the test before).
       for (const [k, row] of seen.rows.entries()) {
@@ -1351,6 +1377,14 @@ describe('the live demo', { timeout: 900_000 }, () => {
         return inView && c.target[0] > ${(seat.x + before.target[0]!) / 2} && Math.hypot(...c.position.map((p, i) => p - c.target[i])) < ${0.8 * distance(before)}; })()`,
     );
     expect(await page.evaluate(() => document.body.dataset.replay)).toBe('1:6');
+    // Drawn alone and from close up: at the fine level of detail, in the first instance of its
+    // meshes; the canvas's pick at its spine (read in one task of the page, on the pose drawn)
+    // still finds skeleton 6.
+    const levels = () => page.evaluate('window.standup.renderInfo().skeletonsPerDetailLevel') as Promise<number[]>;
+    expect(await levels()).toEqual([1, 0, 0]);
+    expect(
+      await page.evaluate('(() => { const at = window.standup.spineOnScreen(5); return window.standup.skeletonAt(at.x, at.y); })()'),
+    ).toBe(5);
     const during = (await page.evaluate('window.standup.camera()')) as CameraState;
     progress(`whole row seen from ${distance(before).toFixed(2)} m, skeleton 6 alone from ${distance(during).toFixed(2)} m`);
     // Only skeleton 6's balloon, if it has one, is drawn.
@@ -1360,6 +1394,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
     await page.locator('#stop-replay').click();
     await waitFor(page, 'document.body.dataset.replay === undefined');
     expect(await page.evaluate('window.standup.boxesDrawn()')).toEqual([true, true, true, true, true, true]);
+    // The whole row again, each skeleton once, at one level or the other.
+    await waitFor(page, `(() => { const l = window.standup.renderInfo().skeletonsPerDetailLevel; return l[0] + l[1] + l[2] === 6; })()`);
     // Back where it was, eased: looking at the middle of the row again (the eased move ends on it
     // exactly), from where Frame all puts the camera (the scene may have been resized meanwhile,
     // as the status re-wrapped, so the row was framed again before the replay began).
