@@ -202,7 +202,10 @@ export class SkeletonMeshes {
       const tint = i === this.highlighted ? PICKED_TINT : UNPICKED_TINT;
       for (let k = 0; k < this.bodies; k++) {
         const mesh = this.meshes[level * this.bodies + k]!;
-        mesh.instanceMatrix.array.set(this.poses.subarray((i * this.bodies + k) * 16, (i * this.bodies + k + 1) * 16), slot * 16);
+        // Element by element: a subarray view a body would allocate 1,600 objects a frame at 100.
+        const to = mesh.instanceMatrix.array;
+        const from = (i * this.bodies + k) * 16;
+        for (let e = 0; e < 16; e++) to[slot * 16 + e] = this.poses[from + e]!;
         mesh.setColorAt(slot, tint);
       }
     }
