@@ -141,6 +141,7 @@ describe('the scene and the controls', { timeout: 900_000 }, () => {
       );
       // (Seated and still while generation 1 simulates: a real click lands where it was read.)
       const target = population - 3;
+      await waitFor(page, 'window.standup.cameraSettled()');
       const at = (await page.evaluate(`window.standup.spineOnScreen(${target})`)) as { x: number; y: number };
       await page.mouse.click(at.x, at.y);
       expect(await page.locator('#skeleton-picker').inputValue()).toBe(String(target + 1));
