@@ -401,7 +401,15 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(wall / 1000).toBeGreaterThan(recorded - 5);
     // Stopped: the run's view comes back at once.
     await replay();
-    await page.locator('#stop-replay').click();
+    // Checked and clicked in one task of the page, just after the replay began (it lasts 5 s or
+    // more): an actionability wait on a busy machine could otherwise outlast it.
+    const clicked = await page.evaluate(() => {
+      const stop = document.querySelector('#stop-replay') as HTMLButtonElement;
+      if (stop.hidden || document.body.dataset.replay !== '1') return false;
+      stop.click();
+      return true;
+    });
+    expect(clicked).toBe(true);
     expect(await page.evaluate(() => document.body.dataset.replay)).toBeUndefined();
     expect(await page.locator('#stop-replay').isHidden()).toBe(true);
     expect(await page.locator('#status').textContent()).not.toMatch(/^Replaying/);

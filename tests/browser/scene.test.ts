@@ -469,7 +469,12 @@ describe('the scene and the controls', { timeout: 900_000 }, () => {
     const balloons = (await page.evaluate('window.standup.balloons()')) as Record<'best' | 'worst', number[] | null>;
     const over = (await page.evaluate('window.standup.balloonSkeletons()')) as Record<'best' | 'worst', number | null>;
     for (const which of ['best', 'worst'] as const) if (over[which] !== 6) expect(balloons[which]).toBeNull();
-    await page.locator('#stop-replay').click();
+    // Stopped, or ended on its own on a busy machine (it plays in real time): checked and
+    // clicked in one task of the page; either way the row's view comes back.
+    await page.evaluate(() => {
+      const stop = document.querySelector('#stop-replay') as HTMLButtonElement;
+      if (!stop.hidden) stop.click();
+    });
     await waitFor(page, 'document.body.dataset.replay === undefined');
     expect(await page.evaluate('window.standup.boxesDrawn()')).toEqual([true, true, true, true, true, true]);
     // The whole row again, each skeleton once, at one level or the other.
