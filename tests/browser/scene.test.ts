@@ -74,11 +74,20 @@ describe('the scene and the controls', { timeout: 900_000 }, () => {
           viewport,
         });
         await waitFor(page, "document.body.dataset.activity === 'simulating'");
-        const m = (await page.evaluate(`new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve({
-          rows: window.standup.rowExtentsInView(), standing: window.standup.standingHeightsInView() }))))`)) as {
-          rows: { bottom: number; top: number; left: number; right: number }[];
-          standing: number[];
-        };
+        // Read once the canvas's drawing buffer matches its box on the page (a resize the page
+        // has not handled yet would frame for the old shape) and two reads two frames apart agree.
+        const read = `new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => {
+          const c = document.querySelector('#scene canvas');
+          resolve({ sized: c.width === Math.round(c.clientWidth * devicePixelRatio) && c.height === Math.round(c.clientHeight * devicePixelRatio),
+            rows: window.standup.rowExtentsInView(), standing: window.standup.standingHeightsInView() });
+        })))`;
+        type Reading = { sized: boolean; rows: { bottom: number; top: number; left: number; right: number }[]; standing: number[] };
+        let m = (await page.evaluate(read)) as Reading;
+        for (let tries = 0; tries < 20; tries++) {
+          const again = (await page.evaluate(read)) as Reading;
+          if (again.sized && JSON.stringify(again) === JSON.stringify(m)) break;
+          m = again;
+        }
         // Shares of the view (normalised device coordinates span 2).
         const width = Math.max(...m.rows.map((r) => (r.right - r.left) / 2));
         const height = (m.rows.at(-1)!.top - m.rows[0]!.bottom) / 2;
