@@ -178,19 +178,7 @@ runMain(USAGE, async () => {
     const build = (await page.evaluate('document.body.dataset.engine')) as string;
     const cdp = await page.context().newCDPSession(page);
     await cdp.send('Performance.enable');
-    const metrics = async () => {
-      const { metrics: list } = (await cdp.send('Performance.getMetrics')) as { metrics: { name: string; value: number }[] };
-      return Object.fromEntries(list.map((m) => [m.name, m.value]));
-    };
-    const before = await metrics();
-    // A string, not a function: tsx would wrap a function with helpers the page does not have.
-    const frames = (await page.evaluate(`new Promise((resolve) => {
-      let n = 0;
-      const end = performance.now() + ${seconds * 1000};
-      const tick = () => { n++; if (performance.now() < end) requestAnimationFrame(tick); else resolve(n); };
-      requestAnimationFrame(tick);
-    })`)) as number;
-    const after = await metrics();
+    const measured = await measureFrames(page, cdp, seconds);
     const renderInfo = await page.evaluate('window.standup.renderInfo()');
     const allocations = await measureAllocations(page, cdp);
     // The autosave of generation 1, once its playback has ended (the cost recurs every
@@ -203,8 +191,7 @@ runMain(USAGE, async () => {
       backend: string;
     };
     const replayStart = await measureReplayStart(page);
-    const scriptMs = ((after.ScriptDuration! - before.ScriptDuration!) * 1000) / frames;
-    const taskMs = ((after.TaskDuration! - before.TaskDuration!) * 1000) / frames;
+    const { frames, scriptMsPerFrame: scriptMs, taskMsPerFrame: taskMs } = measured;
     const figures = {
       population,
       engine: build,
