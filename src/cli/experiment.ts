@@ -315,13 +315,14 @@ const inSeconds = (v: number | null) => (v === null ? '-' : `${v.toFixed(2)} s`)
  */
 function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly motion: MotionDiversity }[]): string {
   const header =
-    'strategy | standers | final pose: median [max] | rise: median | rise takes: min-max (span) | airborne: median | impulse: median | statically stable: frozen, paused | motor power bound: max';
+    'strategy | standers | final pose: median [max] | rise: median | lift: median | rise takes: min-max (span) | airborne: median | impulse: median | statically stable: frozen, paused | motor power bound: max';
   const lines = rows.map(({ arm, motion: m }) =>
     [
       arm.label,
       m.standers,
       `${inCentimetres(m.finalPoseMedianM)} [${inCentimetres(m.finalPoseMaxM)}]`,
       inCentimetres(m.riseMedianM),
+      inCentimetres(m.liftMedianM),
       m.riseSecondsSpan === null ? '-' : `${inSeconds(m.riseSecondsMin)}-${inSeconds(m.riseSecondsMax)} (${inSeconds(m.riseSecondsSpan)})`,
       inSeconds(m.airborneMedianSeconds),
       m.impulseMedianNs === null ? '-' : `${m.impulseMedianNs.toFixed(0)} N s`,
@@ -331,7 +332,9 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
   );
   const note =
     'Motion diversity over the best stander of each seed: pairwise RMS distance of the trunk, head and leg joints relative to the pelvis ' +
-    '(heading frame, arms left out) at the end, and over 1.5 s of the rise from where the hip centre first passes 0.5 m; ' +
+    '(heading frame, arms left out) at the end, over 1.5 s of the rise from where the muscles begin it (the crouch held, both feet flat), ' +
+    'and over 1.5 s of the lift from where the hip centre first passes 0.5 m (the bursts lifting the body, then the crouch); rise takes: ' +
+    'from that first pass to the hips at their final height; ' +
     'airborne: time with no part touching the ground; statically stable: share of the points every 0.25 s of the get-up at which ' +
     'frozen muscle targets hold the body still for 3 s (frozen), and at which the motion paused there (its key poses held, from the ' +
     'crouch on the balance reflex balancing) comes to rest within 3 s, its hips less than 10 cm lower (paused).';
@@ -388,10 +391,17 @@ function formatGenerations(rows: readonly { readonly arm: Arm; readonly generati
 
 /** Motion diversity per block of DIVERSITY_BLOCK seeds: the floors must hold on every block, not only over all seeds. */
 function formatBlocks(rows: readonly { readonly arm: Arm; readonly blocks: readonly BlockDiversity[] }[]): string {
-  const header = `strategy | seeds | standers | final pose: median | rise: median`;
+  const header = `strategy | seeds | standers | final pose: median | rise: median | lift: median`;
   const lines = rows.flatMap(({ arm, blocks }) =>
     blocks.map((b) =>
-      [arm.label, `${b.firstSeed}..${b.lastSeed}`, b.standers, inCentimetres(b.finalPoseMedianM), inCentimetres(b.riseMedianM)].join(' | '),
+      [
+        arm.label,
+        `${b.firstSeed}..${b.lastSeed}`,
+        b.standers,
+        inCentimetres(b.finalPoseMedianM),
+        inCentimetres(b.riseMedianM),
+        inCentimetres(b.liftMedianM),
+      ].join(' | '),
     ),
   );
   return [header, ...lines].join('\n');
@@ -796,7 +806,7 @@ runMain(USAGE, async () => {
         runs: outcomes,
         motionDiversity: motion,
         motionDiversityByBlock: blocks,
-        standerMotions: motions.map(({ finalPosture: _f, risePostures: _r, ...figures }) => figures),
+        standerMotions: motions.map(({ finalPosture: _f, risePostures: _r, liftPostures: _l, ...figures }) => figures),
       })),
     };
     console.log(JSON.stringify(report, null, 1));

@@ -107,6 +107,7 @@ function motionOf(v: Json, path: string): StanderMotion {
     riseSeconds: nullable(m.riseSeconds, () => n('riseSeconds')),
     finalPosture: numberArray(m.finalPosture, `${path}.finalPosture`),
     risePostures: arr(m.risePostures, `${path}.risePostures`).map((p, i) => numberArray(p, `${path}.risePostures[${i}]`)),
+    liftPostures: arr(m.liftPostures, `${path}.liftPostures`).map((p, i) => numberArray(p, `${path}.liftPostures[${i}]`)),
     stabilityPoints: int(m.stabilityPoints, `${path}.stabilityPoints`, 0, 1e9),
     stablePoints: int(m.stablePoints, `${path}.stablePoints`, 0, 1e9),
     pausedStablePoints: int(m.pausedStablePoints, `${path}.pausedStablePoints`, 0, 1e9),

@@ -168,9 +168,15 @@ export const ENERGY_RATE_WINDOW = 0.1;
 
 /** A skeleton whose lowest collision point is higher than this (m) touches nothing: it is airborne. */
 export const AIRBORNE_CLEARANCE = 0.01;
-/** The rise is aligned where the centre of the hip bones first passes this height (m). */
+/**
+ * The lift is aligned where the centre of the hip bones first passes this height (m): in the
+ * paper's get-up that is the bursts lifting the body off its seat, at about 0.3 s, so 1.5 s from
+ * there cover the lift and the crouch and at most the rise's start (the hips of 20 best standers
+ * were at 0.66-0.96 m at its end, measured). The rise is aligned where the muscles begin it (the
+ * phase `rise`: the crouch held, both feet flat, src/physics/muscles.ts).
+ */
 export const RISE_ALIGN_HEIGHT = 0.5;
-/** The rise compared between motions: this long (s) from the alignment, a posture every RISE_SAMPLE_SECONDS. */
+/** The lift and the rise compared between motions: this long (s) from the alignment, a posture every RISE_SAMPLE_SECONDS. */
 export const RISE_COMPARE_SECONDS = 1.5;
 export const RISE_SAMPLE_SECONDS = 0.1;
 /** The rise ends where the hip centre first comes within this (m) of its height at the end of the evaluation. */
@@ -209,8 +215,10 @@ export interface MotionReport {
   readonly riseSeconds: number | null;
   /** Posture at the end of the evaluation (src/core/body/posture.ts). */
   readonly finalPosture: readonly number[];
-  /** Postures every RISE_SAMPLE_SECONDS over RISE_COMPARE_SECONDS from the alignment (empty: never aligned). */
+  /** Postures every RISE_SAMPLE_SECONDS over RISE_COMPARE_SECONDS from the start of the muscles' rise (empty: it never rose). */
   readonly risePostures: readonly (readonly number[])[];
+  /** The same from the hip centre first passing RISE_ALIGN_HEIGHT (empty: it never passed): the lift and the crouch. */
+  readonly liftPostures: readonly (readonly number[])[];
   /** Points checked for static stability and how many of them held still. */
   readonly stabilityPoints: number;
   readonly stablePoints: number;
@@ -428,6 +436,8 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
   let peakMotorPowerBoundW = 0;
   const hips: number[] = [];
   const risePostures: number[][] = [];
+  const liftPostures: number[][] = [];
+  let risingAt: number | null = null;
   const frozen: { readonly world: WorldSnapshot; readonly muscles: MuscleSnapshot }[] = [];
   const result = evaluateGenome(rapier, start, genome, {
     ...options,
@@ -436,7 +446,11 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
       const hip = sw.hipCenterHeight();
       hips.push(hip);
       if (alignedAt === null && hip > RISE_ALIGN_HEIGHT) alignedAt = step;
-      if (alignedAt !== null && (step - alignedAt) % riseSampleSteps === 0 && risePostures.length <= riseSamples) {
+      if (alignedAt !== null && (step - alignedAt) % riseSampleSteps === 0 && liftPostures.length <= riseSamples) {
+        liftPostures.push([...postureOf(sw.readPose())]);
+      }
+      if (risingAt === null && sw.musclePhase === 'rise') risingAt = step;
+      if (risingAt !== null && (step - risingAt) % riseSampleSteps === 0 && risePostures.length <= riseSamples) {
         risePostures.push([...postureOf(sw.readPose())]);
       }
       if (liftedAt === null && hip > seatedHip + STABILITY_LIFT) liftedAt = step;
@@ -465,6 +479,7 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
     riseSeconds,
     finalPosture: [...postureOf(poseMap(result.bodies))],
     risePostures: risePostures.length > riseSamples ? risePostures : [],
+    liftPostures: liftPostures.length > riseSamples ? liftPostures : [],
     stabilityPoints: frozen.length,
     stablePoints,
     pausedStablePoints,

@@ -14,7 +14,9 @@ export interface StanderMotion {
   readonly totalImpulseNs: number;
   readonly riseSeconds: number | null;
   readonly finalPosture: Posture;
+  /** Postures over the first 1.5 s of the rise (from where the muscles begin it) and of the lift (from where the hips first pass 0.5 m). */
   readonly risePostures: readonly Posture[];
+  readonly liftPostures: readonly Posture[];
   readonly stabilityPoints: number;
   readonly stablePoints: number;
   /** Of the same points, how many came to rest with the motion paused there (from the crouch on, the reflex balancing). */
@@ -28,8 +30,10 @@ export interface MotionDiversity {
   /** Median and largest pairwise RMS distance of the final postures (m). */
   readonly finalPoseMedianM: number | null;
   readonly finalPoseMaxM: number | null;
-  /** Median pairwise RMS distance of the rises, aligned where the hip centre first passes 0.5 m, over 1.5 s (m). */
+  /** Median pairwise RMS distance of the rises, aligned where the muscles begin the rise, over 1.5 s (m). */
   readonly riseMedianM: number | null;
+  /** The same of the lifts, aligned where the hip centre first passes 0.5 m (what the rise figure was before 2026-12-24): the bursts' lift and the crouch (m). */
+  readonly liftMedianM: number | null;
   /** Fastest and slowest rise (s) and the span between them. */
   readonly riseSecondsMin: number | null;
   readonly riseSecondsMax: number | null;
@@ -57,6 +61,8 @@ export function motionDiversity(standers: readonly StanderMotion[]): MotionDiver
   const finals = pairwise(standers, (a, b) => postureDistance(a.finalPosture, b.finalPosture));
   const rising = standers.filter((s) => s.risePostures.length > 0);
   const rises = pairwise(rising, (a, b) => motionDistance(a.risePostures, b.risePostures));
+  const lifted = standers.filter((s) => s.liftPostures.length > 0);
+  const lifts = pairwise(lifted, (a, b) => motionDistance(a.liftPostures, b.liftPostures));
   const durations = standers.flatMap((s) => (s.riseSeconds === null ? [] : [s.riseSeconds]));
   const points = standers.reduce((sum, s) => sum + s.stabilityPoints, 0);
   const stable = standers.reduce((sum, s) => sum + s.stablePoints, 0);
@@ -66,6 +72,7 @@ export function motionDiversity(standers: readonly StanderMotion[]): MotionDiver
     finalPoseMedianM: medianOrNull(finals),
     finalPoseMaxM: finals.length ? Math.max(...finals) : null,
     riseMedianM: medianOrNull(rises),
+    liftMedianM: medianOrNull(lifts),
     riseSecondsMin: durations.length ? Math.min(...durations) : null,
     riseSecondsMax: durations.length ? Math.max(...durations) : null,
     riseSecondsSpan: durations.length ? Math.max(...durations) - Math.min(...durations) : null,
