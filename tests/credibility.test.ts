@@ -112,11 +112,12 @@ describe('standing lasts', () => {
   );
 
   // No stepping is modelled (README, "Physical credibility"): a hard shove must fell it, or the
-  // 20 N s cases would pass just as well for a body that nothing can move.
+  // 20 N s cases would pass just as well for a body that nothing can move. 50 N s: this stander's
+  // wide stance takes 40 N s from its right (measured; some evolved standers take 40 N s sideways too).
   it.each(Object.keys(PUSH_DIRECTIONS) as PushDirection[])(
-    'a stander pushed with 40 N s on the chest, %s, 3 s after its evaluation, falls',
+    'a stander pushed with 50 N s on the chest, %s, 3 s after its evaluation, falls',
     (direction) => {
-      const { report } = runProbe(rapier, start, stander, options, { kind: 'push', impulse: 40, direction, settle: 3, after: 10 });
+      const { report } = runProbe(rapier, start, stander, options, { kind: 'push', impulse: 50, direction, settle: 3, after: 10 });
       expect((report as PushReport).fitnessBefore).toBe(0);
       // Fallen, not wobbling at the edge of a box: Ψ above 1, as for the seated start (about 3 measured).
       expect((report as PushReport).fitness).toBeGreaterThan(1);

@@ -67,6 +67,10 @@ describe('motion genes', () => {
       'stance.knee',
       'stance.lean',
       'rise.trunkLag',
+      'rise.lean',
+      'rise.legLag',
+      'stance.Spine3.x',
+      'stance.Neck.x',
       'rise.seconds',
       'rise.effort',
       'gather.start',
@@ -208,14 +212,34 @@ describe('motion genes', () => {
   });
 
   it('order the rise: the trunk follows the legs by the lag, or leads them, and both arrive together', () => {
-    expect(riseBlends(0.5, 0)).toEqual({ legs: 0.5, trunk: 0.5, rest: 0.5 });
+    expect(riseBlends(0.5, 0)).toEqual({ leftLeg: 0.5, rightLeg: 0.5, trunk: 0.5, rest: 0.5, lean: 1 });
     const legsFirst = riseBlends(0.3, 0.4);
     expect(legsFirst.trunk).toBe(0);
-    expect(legsFirst.legs).toBeCloseTo(smoothstep(0.5), 12);
+    expect(legsFirst.leftLeg).toBeCloseTo(smoothstep(0.5), 12);
+    expect(legsFirst.rightLeg).toBe(legsFirst.leftLeg);
     const trunkFirst = riseBlends(0.3, -0.4);
-    expect(trunkFirst.legs).toBe(0);
+    expect(trunkFirst.leftLeg).toBe(0);
     expect(trunkFirst.trunk).toBeCloseTo(smoothstep(0.5), 12);
-    for (const lag of [-0.4, 0.25, 0.4]) expect(riseBlends(1, lag)).toEqual({ legs: 1, trunk: 1, rest: 1 });
+    for (const lag of [-0.4, 0.25, 0.4]) {
+      for (const legLag of [-0.3, 0, 0.2])
+        expect(riseBlends(1, lag, legLag)).toEqual({ leftLeg: 1, rightLeg: 1, trunk: 1, rest: 1, lean: 0 });
+    }
+  });
+
+  it('order the legs within their part of the rise, and lean the trunk most at its middle', () => {
+    // The legs lead (lag 0.4: they blend over the first 60 %); the right follows the left by 25 % of that.
+    const rightLater = riseBlends(0.15, 0.4, 0.25);
+    expect(rightLater.rightLeg).toBe(0);
+    expect(rightLater.leftLeg).toBeCloseTo(smoothstep(0.15 / 0.45), 12);
+    expect(riseBlends(0.45, 0.4, 0.25).leftLeg).toBe(1);
+    expect(riseBlends(0.45, 0.4, 0.25).rightLeg).toBeCloseTo(smoothstep(0.3 / 0.45), 12);
+    const leftLater = riseBlends(0.15, 0.4, -0.25);
+    expect(leftLater.leftLeg).toBe(0);
+    expect(leftLater.rightLeg).toBe(rightLater.leftLeg);
+    // The lean follows the trunk's blend w as 4 w (1 - w): none before the trunk moves, all of it halfway.
+    expect(riseBlends(0.3, 0.4).lean).toBe(0);
+    expect(riseBlends(0.7, 0.4).lean).toBeCloseTo(1, 12);
+    expect(riseBlends(0.2, 0).lean).toBeCloseTo(4 * smoothstep(0.2) * (1 - smoothstep(0.2)), 12);
   });
 
   it("are what the page's help says they are: every key pose and every group of genes named, balance the one thing not evolved", () => {
@@ -255,13 +279,14 @@ describe('posture distance', () => {
 describe('motion diversity', () => {
   const standing = postureOf(poseBodies(STANDING_POSE, [0, 0.9, 0]));
   const bent = postureOf(poseBodies({ rootRotation: [0, 0, 0], joints: { 'L-Knee': [1, 0, 0], 'R-Knee': [1, 0, 0] } }, [0, 0.9, 0]));
-  const stander = (seed: number, final: typeof standing, riseSeconds: number | null): StanderMotion => ({
+  const stander = (seed: number, final: typeof standing, riseSeconds: number | null, lift = standing): StanderMotion => ({
     seed,
     airborneSeconds: seed / 10,
     totalImpulseNs: 600 + seed,
     riseSeconds,
     finalPosture: final,
     risePostures: [final, final],
+    liftPostures: [lift, lift],
     stabilityPoints: 4,
     stablePoints: seed,
     pausedStablePoints: seed + 1,
@@ -271,7 +296,8 @@ describe('motion diversity', () => {
   it('takes the median of the pairwise distances, the span of the rise times and the shares over all standers', () => {
     const d = motionDiversity([stander(1, standing, 1.2), stander(2, standing, 2.5), stander(3, bent, null)]);
     const apart = postureDistance(standing, bent);
-    // Pairs: (1,2) 0, (1,3) apart, (2,3) apart.
+    // Pairs: (1,2) 0, (1,3) apart, (2,3) apart; the lifts all stand alike.
+    expect(d.liftMedianM).toBe(0);
     expect(d.finalPoseMedianM).toBeCloseTo(apart, 12);
     expect(d.finalPoseMaxM).toBeCloseTo(apart, 12);
     expect(d.riseMedianM).toBeCloseTo(apart, 12);

@@ -10,7 +10,7 @@ import type { StartState } from '../src/physics/evaluate';
 import { applySharedImpulse, evaluateGenome, impulseShares } from '../src/physics/evaluate';
 import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
-import { firstRandomStander } from './standers';
+import { firstRandomStander, motionGeneAt } from './standers';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
 import {
   ACTIVE_BONES,
@@ -32,8 +32,10 @@ import {
   poseMap,
   quatAngleBetween,
   noImpulseGenome,
+  POSTURE_JOINTS,
+  postureOf,
 } from '../src/core/body';
-import type { BodyPose, BoneName } from '../src/core/body';
+import type { BodyPose, BoneName, Posture } from '../src/core/body';
 import { PHYSICS } from '../src/physics/model';
 import { Rng } from '../src/core/search';
 
@@ -273,5 +275,63 @@ describe('standing is real', () => {
     expect(r.status).not.toBe('rest');
     expect(r.fitness).toBe(WORST_FITNESS);
     expect(BONES).toHaveLength(20);
+  });
+});
+
+describe("the rise's lean and order of the legs decide the motion, through the engine", () => {
+  /** Postures every step of the rise (the muscles' phase `rise`) of a stander with some genes set. */
+  function riseOf(genes: Readonly<Record<string, number>>) {
+    const genome = [...firstRandomStander(rapier, start)];
+    for (const [name, value] of Object.entries(genes)) genome[motionGeneAt(name)] = value;
+    const postures: Posture[] = [];
+    const { fitness: psi } = evaluateGenome(rapier, start, genome, {
+      burst,
+      propagation: 'subtree',
+      observer: (_step, sw) => {
+        if (sw.musclePhase === 'rise') postures.push(postureOf(sw.readPose()));
+      },
+    });
+    return Object.assign(postures, { psi });
+  }
+  const point = (p: Posture, joint: string) => {
+    const i = joint === 'head' ? POSTURE_JOINTS.length : POSTURE_JOINTS.findIndex((j) => j.name === joint);
+    return [p[3 * i]!, p[3 * i + 1]!, p[3 * i + 2]!] as const;
+  };
+  /** Hip to ankle (m) of one leg: it lengthens as the knee extends. */
+  const legLength = (p: Posture, side: 'L' | 'R') => {
+    const hip = point(p, `${side}-Hip`);
+    const ankle = point(p, `${side}-Ankle`);
+    return Math.hypot(hip[0] - ankle[0], hip[1] - ankle[1], hip[2] - ankle[2]);
+  };
+
+  it('a lean of 29° carries the head further forward and lower during the rise than none', () => {
+    const upright = riseOf({ 'rise.lean': 0, 'rise.trunkLag': 0.3 });
+    const leaning = riseOf({ 'rise.lean': 0.5, 'rise.trunkLag': 0.3 });
+    expect(upright.length).toBeGreaterThan(10);
+    // Both rise to standing: the lean is a way up, not a fall.
+    expect([upright.psi, leaning.psi]).toEqual([0, 0]);
+    // Step by step over the rise, how much further forward (z) and lower (y) the leaning head is.
+    const steps = Math.min(upright.length, leaning.length);
+    let forward = 0;
+    let lower = 0;
+    for (let i = 0; i < steps; i++) {
+      forward = Math.max(forward, point(leaning[i]!, 'head')[2] - point(upright[i]!, 'head')[2]);
+      lower = Math.max(lower, point(upright[i]!, 'head')[1] - point(leaning[i]!, 'head')[1]);
+    }
+    console.log(`rise lean 29°: the head at most ${(forward * 100).toFixed(1)} cm further forward, ${(lower * 100).toFixed(1)} cm lower`);
+    expect(forward).toBeGreaterThan(0.03);
+    expect(lower).toBeGreaterThan(0.03);
+  });
+
+  it('the leg the genes put first straightens first, and the other catches up', () => {
+    // The larger of the two legs' lead of the left over the right (m), and the smaller, over the rise.
+    const lead = (postures: readonly Posture[]) => postures.map((p) => legLength(p, 'L') - legLength(p, 'R'));
+    const leftFirst = lead(riseOf({ 'rise.legLag': 0.3, 'rise.lean': 0 }));
+    const rightFirst = lead(riseOf({ 'rise.legLag': -0.3, 'rise.lean': 0 }));
+    const together = lead(riseOf({ 'rise.legLag': 0, 'rise.lean': 0 }));
+    const spread = (d: readonly number[]) => Math.max(...d) - Math.min(...d);
+    expect(Math.max(...leftFirst) - Math.max(...together)).toBeGreaterThan(0.02);
+    expect(Math.min(...together) - Math.min(...rightFirst)).toBeGreaterThan(0.02);
+    expect(spread(leftFirst)).toBeGreaterThan(spread(together));
   });
 });

@@ -51,31 +51,6 @@ describe('saved runs', () => {
     expect(sameSettings(reordered, saved.settings)).toBe(true);
   });
 
-  it('a format-4 file of strategy paper (the operators before the rescue) loads as paper-strict and continues exactly', async () => {
-    const strict = { ...settings, strategy: 'paper-strict' as const };
-    const whole = await runEvolution({ ...strict, maxGenerations: 3 }, evaluator);
-    const part = await runEvolution({ ...strict, maxGenerations: 2 }, evaluator);
-    // What format 4 wrote: the strategy's name was paper, and its state had no rescue fields.
-    const format4 = editRunFile((o) => {
-      o.formatVersion = 4;
-      o.settings.strategy = 'paper';
-      o.checkpoint.strategy.kind = 'paper';
-      delete o.checkpoint.strategy.bestSoFar;
-      delete o.checkpoint.strategy.stagnation;
-    })(JSON.stringify(part));
-    const saved = parseRunFile(format4);
-    expect(saved.formatVersion).toBe(5);
-    expect(saved.settings.strategy).toBe('paper-strict');
-    expect(saved.checkpoint.strategy.kind).toBe('paper-strict');
-    const resumed = await runEvolution({ ...saved.settings, maxGenerations: 3 }, evaluator, { resume: saved });
-    const comparable = (r: RunResult) =>
-      JSON.parse(JSON.stringify({ ...r, settings: null, checkpoint: { ...r.checkpoint, strategy: null } }));
-    expect(comparable(resumed)).toEqual(comparable(whole));
-    // The stagnation the old state lacked starts afresh; the strict strategy never reads it.
-    const withoutStagnation = (r: RunResult) => ({ ...r.checkpoint.strategy, bestSoFar: null, stagnation: 0 });
-    expect(withoutStagnation(resumed)).toEqual(withoutStagnation(whole));
-  });
-
   it('has at least ten malformed files to try', () => expect(MALFORMED_RUN_FILES.length).toBeGreaterThanOrEqual(10));
   it.each(MALFORMED_RUN_FILES)('rejects $name with a message naming what is wrong', ({ make, message }) => {
     expect(() => parseRunFile(make(partText))).toThrowError(RunFileError);

@@ -1,7 +1,8 @@
 /**
  * The first uniform random genome of a seed that stands, through the real engine: the physics
- * tests' evolved-free stander (about 1 random genome in 12 stands, so 60 tries find one but
- * for a chance of about 1 in 100; seed 1's is found well before that).
+ * tests' evolved-free stander. Since the rise's lean and order of the legs are genes, about 1
+ * random genome in 70 stands (seed 1's first is its 148th, seed 2's its 54th, measured), so the
+ * default is seed 7, whose 8th stands: 60 tries keep the tests' cost a few evaluations.
  */
 import type { Rapier } from '../src/physics/rapier';
 import type { StartState } from '../src/physics/evaluate';
@@ -12,7 +13,7 @@ import { Rng } from '../src/core/search';
 
 export const RANDOM_STANDER_TRIES = 60;
 
-export function firstRandomStander(rapier: Rapier, start: StartState, seed = 1): Genome {
+export function firstRandomStander(rapier: Rapier, start: StartState, seed = 7): Genome {
   const rng = new Rng(seed);
   for (let k = 0; k < RANDOM_STANDER_TRIES; k++) {
     const genome = randomGenome(rng, DEFAULT_BURST);

@@ -29,11 +29,18 @@ function stanceShift(shift: number): string {
   return ` Its stance put the weight over the toes, so both feet stand ${(shift * 100).toFixed(1)} cm further forward than their genes say.`;
 }
 
-/** The rise's order in words (MotionTiming.riseTrunkLag: a share of the rise). */
-function riseOrder(lag: number): string {
+/** The rise's order in words (MotionTiming.riseTrunkLag: a share of the rise; riseLegLag: a share of the legs' part). */
+function riseOrder(lag: number, legLag: number): string {
   const share = Math.round(Math.abs(lag) * 100);
-  if (share === 0) return 'legs and trunk together';
-  return lag > 0 ? `the trunk ${share} % of it after the legs` : `the trunk ${share} % of it before the legs`;
+  const trunk =
+    share === 0
+      ? 'legs and trunk together'
+      : lag > 0
+        ? `the trunk ${share} % of it after the legs`
+        : `the trunk ${share} % of it before the legs`;
+  const legShare = Math.round(Math.abs(legLag) * 100);
+  const legs = legShare === 0 ? 'both legs together' : `the ${legLag > 0 ? 'right' : 'left'} leg ${legShare} % of theirs after the other`;
+  return `${trunk}, ${legs}`;
 }
 
 function figureSvg(segments: readonly FigureSegment[], caption: string): HTMLElement {
@@ -106,7 +113,7 @@ export class GenePanel {
     this.timing.textContent =
       `Gathers from ${s(t.gatherStart)} over ${s(t.gatherSeconds)} at ${pct(t.gatherEffort)} of its strength; ` +
       `once its weight is over a foot, crouches in ${s(t.crouchSeconds)} at ${pct(t.crouchEffort)}, holds it at least ${s(t.crouchHold)}; ` +
-      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag)}.${stanceShift(plan.stanceFootShift)} Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.`;
+      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag, t.riseLegLag)}, the trunk leaning ${((t.riseLean * 180) / Math.PI).toFixed(0)}° further at its middle.${stanceShift(plan.stanceFootShift)} Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.`;
     this.rows.replaceChildren(
       ...MOTION_GENES.map((gene, i) => {
         const value = genome[offset + i]!;

@@ -49,7 +49,8 @@ enum BalanceRole {
 /** The joints the rise's order moves together (riseBlends). */
 enum RiseGroup {
   Rest,
-  Legs,
+  LeftLeg,
+  RightLeg,
   Trunk,
 }
 
@@ -151,6 +152,8 @@ export class MuscleModel {
   private readonly role: Uint8Array;
   /** Which of the rise's blends an axis follows (RiseGroup, see riseBlends). */
   private readonly riseGroup: Uint8Array;
+  /** How an axis's target moves with the rise's lean (MotionTiming.riseLean): −1 at the hips' flexion axes (flexion is negative), else 0. */
+  private readonly leanSign: Float64Array;
   private readonly anchor: Float64Array;
   /** This step's motor settings before the power governor: target, stiffness, damping, cap (N m). */
   private readonly pending: Float64Array;
@@ -206,9 +209,11 @@ export class MuscleModel {
       if (a.axis === 2) return ankle ? BalanceRole.AnkleLateral : hip ? BalanceRole.HipLateral : BalanceRole.None;
       return BalanceRole.None;
     });
-    this.riseGroup = Uint8Array.from(axes, (a) =>
-      /Knee|Ankle/.test(a.def.name) ? RiseGroup.Legs : /Hip|Spine|Neck/.test(a.def.name) ? RiseGroup.Trunk : RiseGroup.Rest,
-    );
+    this.riseGroup = Uint8Array.from(axes, (a) => {
+      if (/Knee|Ankle/.test(a.def.name)) return a.def.name.startsWith('L-') ? RiseGroup.LeftLeg : RiseGroup.RightLeg;
+      return /Hip|Spine|Neck/.test(a.def.name) ? RiseGroup.Trunk : RiseGroup.Rest;
+    });
+    this.leanSign = Float64Array.from(axes, (a) => (a.axis === 0 && a.def.name.endsWith('Hip') ? -1 : 0));
     this.anchor = new Float64Array(n);
     this.pending = new Float64Array(n * 4);
     this.shortening = new Float64Array(n);
@@ -413,7 +418,7 @@ export class MuscleModel {
       case 'rise':
         effort = t!.riseEffort;
         // The legs and the trunk blend in the order the genes give, the arms over the whole rise.
-        rise = riseBlends(this.riseProgress, t!.riseTrunkLag);
+        rise = riseBlends(this.riseProgress, t!.riseTrunkLag, t!.riseLegLag);
         break;
       default:
         break;
@@ -430,9 +435,12 @@ export class MuscleModel {
         ? Math.max(-b.ankleSagittalMax, Math.min(b.ankleSagittalMax, b.ankleSagittal * sagittal))
         : b.ankleSagittal * sagittal;
     for (let a = 0; a < this.anchor.length; a++) {
-      const group = this.riseGroup[a] as RiseGroup;
-      const w = rise === null ? blend : group === RiseGroup.Legs ? rise.legs : group === RiseGroup.Trunk ? rise.trunk : rise.rest;
-      let target = from[a]! * (1 - w) + to[a]! * w;
+      let target: number;
+      if (rise === null) target = from[a]! * (1 - blend) + to[a]! * blend;
+      else {
+        const w = this.riseWeight(rise, this.riseGroup[a] as RiseGroup);
+        target = from[a]! * (1 - w) + to[a]! * w + this.leanSign[a]! * t!.riseLean * rise.lean;
+      }
       switch (this.role[a] as BalanceRole) {
         case BalanceRole.AnkleSagittal:
           target += ankleSagittal;
@@ -462,6 +470,20 @@ export class MuscleModel {
       );
     }
     this.applyMotors();
+  }
+
+  /** The blend of the rise's group `group` (riseBlends). */
+  private riseWeight(rise: RiseBlends, group: RiseGroup): number {
+    switch (group) {
+      case RiseGroup.LeftLeg:
+        return rise.leftLeg;
+      case RiseGroup.RightLeg:
+        return rise.rightLeg;
+      case RiseGroup.Trunk:
+        return rise.trunk;
+      default:
+        return rise.rest;
+    }
   }
 
   /**

@@ -9,8 +9,10 @@
  * - crouch: once the body's weight is over a foot on the ground (the one state trigger, see
  *   PHYSICS in src/physics/model.ts), the muscles take it to a second key pose, hold it for a
  *   time the genes give, and
- * - rise: blend from the crouch to the final stance over a time and with an effort the genes
- *   give; the stance (width, knee and hip flexion, trunk lean, arms) is evolved too.
+ * - rise: blend from the crouch to the final stance over a time, with an effort and in an order
+ *   the genes give (legs or trunk first, which leg first, how far the trunk leans forward on the
+ *   way); the stance (each foot's place and width, knees, trunk lean, chest and head, arms) is
+ *   evolved too.
  * The balance reflex (ankle and hip strategies) is feedback on top of the rise and the stance:
  * the one part of the motion that is not evolved.
  *
@@ -65,6 +67,16 @@ export interface MotionTiming {
    * trunk (hips and spine) starts later than the legs (knees and ankles); negative, earlier.
    */
   readonly riseTrunkLag: number;
+  /**
+   * How much further (rad) the hips flex during the rise, at its middle: the trunk leans forward
+   * over the feet as the legs extend and comes back up with the stance (see riseBlends).
+   */
+  readonly riseLean: number;
+  /**
+   * The order of the legs, as a share of their part of the rise (−0.3 to 0.3): positive, the
+   * right knee and ankle extend after the left; negative, before.
+   */
+  readonly riseLegLag: number;
 }
 
 /** What the motion genes of one genome decide, decoded (see decodeMotion). */
@@ -174,6 +186,12 @@ const STANCE_ARM_GENES: readonly AxisGene[] = [
  * to 50 % behind, the best standers of 20 seeds rose 14.7 cm apart, under the 15 cm the issue
  * asks; up to 60 %, 15.4 cm; up to 70 %, about 16 cm, but two of the 20 seeds needed more than
  * 50 generations (docs/figures.md, "The stance's margin").
+ * Two more choices of the rise, where people differ (issue 29, diversity with margin; docs/model.md,
+ * "Motion genes"): how far the trunk leans forward over the feet as the legs extend, up to 29°
+ * more hip flexion at the rise's middle (people rising from sitting flex the trunk 35-60° at its
+ * peak, some far less: the momentum-transfer and the stabilisation strategies of Schenkman et al.
+ * 1990), and the order of the legs: one knee and ankle may extend up to 30 % of their part of the
+ * rise after the other (people seldom rise symmetrically, a staggered stance's front leg leads).
  * Efforts are shares of the joints' isometric strength: the gather's 0.45-0.7 (less lets the
  * lifted body sag back onto its seat, measured: 7 of 80 random genomes seated against 4; more
  * throws the lifted body about), the crouch's and the rise's at least 0.5 (less cannot carry the body up), at most 0.9 (all of it extends the legs
@@ -189,6 +207,19 @@ const TIMING_GENES: readonly MotionGene[] = [
   { name: 'rise.seconds', label: 'rise takes', unit: 's', min: 0.8, max: 3 },
   { name: 'rise.effort', label: 'rise effort', unit: 'share', min: 0.5, max: 0.9 },
   { name: 'rise.trunkLag', label: 'trunk rises after the legs by', unit: 'share', min: -0.1, max: 0.6 },
+  { name: 'rise.lean', label: 'trunk leans further mid-rise by', unit: 'rad', min: 0, max: 0.5 },
+  { name: 'rise.legLag', label: 'right leg rises after the left by', unit: 'share', min: -0.3, max: 0.3 },
+];
+
+/**
+ * How the standing trunk carries the chest and the head, where people differ most when they
+ * stand at ease (a slouch, an upright chest, the head bowed or held up): the chest from 6° back
+ * to 17° forward, the neck from 11° back to 23° forward (looking down). Both are 0 in the
+ * genomes of format 5 and before, which stood with chest and neck straight.
+ */
+const STANCE_CARRIAGE_GENES: readonly AxisGene[] = [
+  ['Spine3', 0, -0.1, 0.3, 'chest flexion'],
+  ['Neck', 0, -0.2, 0.4, 'neck flexion (looking down)'],
 ];
 
 const SPINE_JOINTS = new Set(['Spine2', 'Spine3', 'Neck']);
@@ -214,6 +245,7 @@ export const MOTION_GENES: readonly MotionGene[] = [
   ...STANCE_SHARED,
   ...axisGenes('stance', STANCE_ARM_GENES),
   ...TIMING_GENES,
+  ...axisGenes('stance', STANCE_CARRIAGE_GENES),
 ];
 
 const GENE_INDEX = new Map(MOTION_GENES.map((g, i) => [g.name, i]));
@@ -288,24 +320,46 @@ function stanceLegs(ahead: readonly [number, number], abduction: readonly [numbe
 
 /** How far the rise's targets have blended from the crouch to the stance (0 to 1), per group of joints. */
 export interface RiseBlends {
-  /** Knees and ankles. */
-  readonly legs: number;
+  /** The left knee and ankle. */
+  readonly leftLeg: number;
+  /** The right knee and ankle. */
+  readonly rightLeg: number;
   /** Hips and spine. */
   readonly trunk: number;
   /** Every other joint (the arms). */
   readonly rest: number;
+  /**
+   * The share of MotionTiming.riseLean the hips flex by on top of their blend: 4 w (1 − w) of the
+   * trunk's blend w, none at the crouch and at the stance, all of it halfway.
+   */
+  readonly lean: number;
 }
 
+/** The blend of a group that moves over [start, start + span] of a rise at `progress`. */
+const groupBlend = (progress: number, start: number, span: number) => smoothstep((progress - start) / span);
+
 /**
- * The rise's blends at `progress` (0 to 1 of its time): the arms follow a smoothstep over the
- * whole rise; of the legs and the trunk, the one that leads blends over the first 1 − |lag| of
- * it, the other over the last 1 − |lag| (lag > 0: the trunk follows the legs).
+ * The rise's blends at `progress` (0 to 1 of its time) for the trunk's lag `lag` and the legs'
+ * `legLag`: the arms follow a smoothstep over the whole rise; of the legs and the trunk, the one
+ * that leads blends over the first 1 − |lag| of it, the other over the last 1 − |lag| (lag > 0:
+ * the trunk follows the legs); within the legs' part, the leading leg blends over its first
+ * 1 − |legLag|, the other over its last (legLag > 0: the right leg follows the left).
  */
-export function riseBlends(progress: number, lag: number): RiseBlends {
+export function riseBlends(progress: number, lag: number, legLag = 0): RiseBlends {
   const span = 1 - Math.abs(lag);
-  const lead = smoothstep(progress / span);
-  const follow = smoothstep((progress - Math.abs(lag)) / span);
-  return lag >= 0 ? { legs: lead, trunk: follow, rest: smoothstep(progress) } : { legs: follow, trunk: lead, rest: smoothstep(progress) };
+  const legsStart = lag >= 0 ? 0 : Math.abs(lag);
+  const trunk = groupBlend(progress, lag >= 0 ? Math.abs(lag) : 0, span);
+  const legSpan = span * (1 - Math.abs(legLag));
+  const later = legsStart + span * Math.abs(legLag);
+  const first = groupBlend(progress, legsStart, legSpan);
+  const second = groupBlend(progress, later, legSpan);
+  return {
+    leftLeg: legLag >= 0 ? first : second,
+    rightLeg: legLag >= 0 ? second : first,
+    trunk,
+    rest: smoothstep(progress),
+    lean: 4 * trunk * (1 - trunk),
+  };
 }
 
 /** x² (3 − 2x) for x clamped to [0, 1]: a blend that starts and ends at rest. */
@@ -400,6 +454,8 @@ export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPl
     riseSeconds: value('rise.seconds'),
     riseEffort: value('rise.effort'),
     riseTrunkLag: value('rise.trunkLag'),
+    riseLean: value('rise.lean'),
+    riseLegLag: value('rise.legLag'),
   };
   return { timing, poses, crouchPelvisTilt: tilt, stanceFootShift: shift };
 }

@@ -2,7 +2,7 @@
  * Saved runs: the JSON written by `npm run evolve -- --out` (and the page's save), validated
  * against its schema and version before anything uses it. Errors name what is wrong.
  */
-import type { GeneBounds, Genome, GenerationRecord, Json, JsonObject } from '../search';
+import type { GeneBounds, Genome, GenerationRecord, Json } from '../search';
 import { SchemaError, arr, bool, fail, int, num, obj, parseStrategyState, rank } from '../search';
 import type { BurstSettings } from '../body';
 import { BODY_BONES, geneBounds, genomeLength } from '../body';
@@ -14,26 +14,7 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 5;
-
-/**
- * Format 4 is today's but for one word: its strategy `paper` was the paper's operators exactly,
- * which are now `paper-strict` (`paper` adds the rescue before the first stand, paper.ts). So a
- * format-4 file of `paper` is read as `paper-strict`, checkpoint and all, and continues, replays and
- * exports exactly as it did.
- */
-function fromFormat4(o: JsonObject): JsonObject {
-  const settings = obj(o.settings, 'settings');
-  if (settings.strategy !== 'paper') return o;
-  const checkpoint = obj(o.checkpoint, 'checkpoint');
-  const state = obj(checkpoint.strategy, 'checkpoint.strategy');
-  const kind = state.kind === undefined || state.kind === 'paper' ? 'paper-strict' : state.kind;
-  return {
-    ...o,
-    settings: { ...settings, strategy: 'paper-strict' },
-    checkpoint: { ...checkpoint, strategy: { ...state, kind } },
-  };
-}
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 6;
 
 /**
  * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
@@ -45,8 +26,20 @@ function fromFormat4(o: JsonObject): JsonObject {
  * and a run that cannot be continued as it was is not the same run. Format 3's genes are today's,
  * but its stances could stand with the weight over the toes, which the stance now moves the feet
  * under (STANCE_COM_REACH in motion.ts): about a fifth of random genomes (214 of 1000) decode
- * to other stances, so neither its standers nor its checkpoint mean what they meant.
+ * to other stances, so neither its standers nor its checkpoint mean what they meant. Formats 4
+ * and 5 lack four genes (the rise's lean and its order of the legs, the stance's chest and neck;
+ * src/core/body/motion.ts): a genome of theirs with those at 0 moves as it did, but a strategy's
+ * checkpoint (its population, CMA-ES's mean and covariance) knows nothing of them, so the run
+ * could not be continued as it was.
  */
+function refusalOfFormat5(version: number): string {
+  return (
+    `version ${version} holds genomes without the four genes this version adds (the rise's lean and order of the legs, ` +
+    "the stance's chest and neck), and its strategy's state knows nothing of them, so it cannot be continued as it was: " +
+    'start a new run with the same settings'
+  );
+}
+
 const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
   1:
     'version 1 holds impulse-only genomes from before the motion genes (key poses, stance, timings); ' +
@@ -57,6 +50,8 @@ const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
   3:
     'version 3 holds stances that could stand with the weight over the toes; this version moves such feet forward, ' +
     'so about a fifth of random genomes now decode to other stances and it cannot be replayed or continued as it was: start a new run with the same settings',
+  4: refusalOfFormat5(4),
+  5: refusalOfFormat5(5),
 };
 
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
@@ -148,14 +143,13 @@ function engineOf(v: Json): EngineBuild {
 
 /** Checks a parsed run file and returns it typed; throws a RunFileError naming the field. */
 export function validateRunFile(value: Json): RunResult {
-  let o = obj(value, 'file');
+  const o = obj(value, 'file');
   if (o.formatVersion === undefined) fail('formatVersion', 'missing: this is not a stand-up run file');
   const version = num(o.formatVersion, 'formatVersion');
   if (version > RUN_FORMAT_VERSION) fail('formatVersion', `version ${version} is newer than this program reads (${RUN_FORMAT_VERSION})`);
   const refusal = EARLIER_FORMAT_REFUSALS[version];
   if (refusal) fail('formatVersion', refusal);
-  if (version === 4) o = fromFormat4(o);
-  else if (version !== RUN_FORMAT_VERSION) fail('formatVersion', `unknown version ${version}`);
+  if (version !== RUN_FORMAT_VERSION) fail('formatVersion', `unknown version ${version}`);
   // Absent in files saved before the build was recorded: they were all made with LEGACY_ENGINE.
   const engine: EngineBuild = o.engine === undefined ? LEGACY_ENGINE : engineOf(o.engine);
   const settings = settingsOf(o.settings);
