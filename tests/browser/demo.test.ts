@@ -44,8 +44,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
   ] as const)(
     'runs the same evolution as `npm run evolve` on the %s build: every cell of Table 2 and every Ψ are equal; only that build is fetched',
     async (choice, build) => {
-      // Seed 3 fills every kind of cell: standing 1, 3 and 4 of 4, lists of several, and empty lists (–).
-      const query = { seed: 3, population: 4, gens: 3 };
+      // Seed 17 fills every kind of cell: standing 1, 1 and 2 of 4, lists of several, and empty lists (–).
+      const query = { seed: 17, population: 4, gens: 3 };
       const dir = mkdtempSync(join(tmpdir(), 'demo-'));
       const out = join(dir, 'run.json');
       const cli = run('npx', [
@@ -162,9 +162,10 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('puts the balloons over the best and worst of the generation on screen: in its playback and in a replay', async () => {
-    // Seed 14, 4 skeletons (as `npm run evolve` gives it): generation 1's best is skeleton 4,
-    // generation 2's skeleton 1, and generation 3 stands: a balloon of another generation shows.
-    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&speed=1`, {
+    // Seed 17, 4 skeletons (as `npm run evolve` gives it): generation 1's best and worst are
+    // skeletons 2 and 1, generation 2's 2 and 3, and generation 4 stands: a balloon of another
+    // generation shows.
+    const { page, errors } = await openPage(browser, `${served.url}?seed=17&population=4&speed=1`, {
       // The clones label as each playback and replay showed it.
       initScript: `window.clonesSeen = {};
         const frame = () => {
@@ -180,16 +181,16 @@ describe('the live demo', { timeout: 900_000 }, () => {
     const inPlayback = await balloonsOnceInPage(page, 'window.standup.playbackGeneration() === 2');
     await waitFor(page, "document.body.dataset.state === 'solved'");
     const table = (await rows(page)) as (Row & { fitness: number[] })[];
-    expect(table).toHaveLength(3);
+    expect(table).toHaveLength(4);
     const marks = table.map((r) => marksOf(r.fitness));
     expect(marks.map((m) => m.best)).toEqual(table.map((r) => r.best));
     expect(marks[1]).not.toEqual(marks[0]);
-    expect(marks[0]).not.toEqual(marks[2]);
+    expect(marks[0]).not.toEqual(marks[3]);
     // Generation 2's, while it played, before its Table 2 row was shown.
     expect(inPlayback).toEqual(marks[1]);
     const balloons = () => page.evaluate('window.standup.balloonSkeletons()') as Promise<Marks>;
-    expect(await balloons()).toEqual(marks[2]);
-    const solvedBanner = 'All 4 skeletons stand after 3 generations!';
+    expect(await balloons()).toEqual(marks[3]);
+    const solvedBanner = 'All 4 skeletons stand after 4 generations!';
     expect(await page.locator('#banner').textContent()).toBe(solvedBanner);
     // Replaying Table 2's row 1 after the run: generation 1's while it plays, the last one's after.
     // Its recording was kept as it played: the replay starts at once, nothing simulated again.
@@ -224,7 +225,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     expect(first.bannerShown).toBe(true);
     expect(first.banner).toBe(`Replaying generation 1 (${standingAtEnd} of 4 standing at its end)`);
     expect(first.status).toMatch(
-      new RegExp(`^Replaying generation 1 · 3 of at most \\d+ generations done · ${standingAtEnd} of 4 standing at its end · seed 14$`),
+      new RegExp(`^Replaying generation 1 · 4 of at most \\d+ generations done · ${standingAtEnd} of 4 standing at its end · seed 17$`),
     );
     expect(first.of).toBe('replay:1');
     expect(later.time).toBeGreaterThan(first.time);
@@ -239,7 +240,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     progress(stopped ? 'replay stopped' : 'replay had ended on its own');
     await waitFor(page, "document.body.dataset.replay === undefined && document.body.dataset.activity === 'solved'");
     expect(await page.locator('#stop-replay').isHidden()).toBe(true);
-    expect(await balloons()).toEqual(marks[2]);
+    expect(await balloons()).toEqual(marks[3]);
     expect(await page.locator('#banner').textContent()).toBe(solvedBanner);
     expect(await page.locator('#status').textContent()).toMatch(/ · 4\/4 standing · /);
     // From the first stand (generation 1) the replaced are mutated copies of the stander, at
@@ -259,10 +260,10 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('steps to the end of a generation and stays on its result: the status counts what the scene shows standing', async () => {
-    // Seed 14, 4 skeletons: 1 stands after generation 1, 3 after generation 2.
+    // Seed 17, 4 skeletons: 1 stands after generation 1 and after generation 2, 2 after generation 3.
     // Paused in the first frame of generation 1's playback, by the page itself: a poll from here
     // may come after a quick playback's end.
-    const { page, errors } = await openPage(browser, `${served.url}?seed=14&population=4&max-generations=3&speed=4`, {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=17&population=4&max-generations=3&speed=4`, {
       initScript: `const pauseOnPlay = () => {
           if (document.body.dataset.activity === 'playing') document.querySelector('#pause').click();
           else requestAnimationFrame(pauseOnPlay);
@@ -315,7 +316,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     };
     progress(`paused in generation 3's playback: ${held.status}`);
     expect(held.drawn).not.toBe(held.standing);
-    expect(held.status).toMatch(new RegExp(` · ${held.drawn}/4 standing as drawn · seed 14$`));
+    expect(held.status).toMatch(new RegExp(` · ${held.drawn}/4 standing as drawn · seed 17$`));
     expect(held.activity).toBe('paused');
     expect(errors).toEqual([]);
     await page.context().close();

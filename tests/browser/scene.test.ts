@@ -501,8 +501,8 @@ describe('the scene and the controls', { timeout: 900_000 }, () => {
   });
 
   it('says a loaded solved run is solved, not continuing', async () => {
-    // Seed 14 with 4 skeletons: all stand after 3 generations.
-    const out = await savedRun(14, 4, 3);
+    // Seed 11 with 4 skeletons: all stand after 2 generations.
+    const out = await savedRun(11, 4, 3);
     const saved = parseRunFile(readFileSync(out, 'utf8'));
     expect(saved.solved).toBe(true);
     const { page, errors } = await openPage(browser, `${served.url}?population=2&max-generations=1&speed=skip`);
