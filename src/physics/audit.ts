@@ -172,7 +172,7 @@ export const AIRBORNE_CLEARANCE = 0.01;
  * The lift is aligned where the centre of the hip bones first passes this height (m): in the
  * paper's get-up that is the bursts lifting the body off its seat, at about 0.3 s, so 1.5 s from
  * there cover the lift and the crouch and at most the rise's start (the hips of 20 best standers
- * were at 0.66-0.96 m at its end, measured). The rise is aligned where the muscles begin it (the
+ * were at 0.71-0.96 m at its end, measured). The rise is aligned where the muscles begin it (the
  * phase `rise`: the crouch held, both feet flat, src/physics/muscles.ts).
  */
 export const RISE_ALIGN_HEIGHT = 0.5;
