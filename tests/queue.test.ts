@@ -306,13 +306,14 @@ describe('runs through the queue with two worker processes', () => {
     expect(pool.code, pool.stderr).toBe(0);
     const file = join(dir, 'refused-experiment.json');
     const refused = await runCommand('experiment', [...options, '--queue', redis.url, '--concurrent-runs', '2', '--progress', file], {
-      [TEST_CORRUPT_JOB_VARIABLE]: '2:2',
+      // Skeleton 3 is among the replaced of both seeds' generation 2: the first run to send it fails.
+      [TEST_CORRUPT_JOB_VARIABLE]: '2:3',
     });
-    expect(refused.code).toBe(1);
+    expect(refused.code, refused.stderr).toBe(1);
     const errors = refused.stderr.split('\n').filter((l) => l.startsWith('error:'));
     expect(errors).toHaveLength(2);
     const [, seed] =
-      /^error: run seed (\d) \(paper, seed\d-[0-9a-f]{12}\), generation 2, skeleton 2: the job failed on a worker: gene 1 is not a finite number \(NaN\)$/.exec(
+      /^error: run seed (\d) \(paper, seed\d-[0-9a-f]{12}\), generation 2, skeleton 3: the job failed on a worker: gene 1 is not a finite number \(NaN\)$/.exec(
         errors[0]!,
       )!;
     const other = seed === '3' ? '4' : '3';
