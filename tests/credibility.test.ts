@@ -14,7 +14,8 @@ import { startEngine } from '../src/physics/engine';
 import { TEST_ENGINE } from './testEngine';
 import { firstRandomStander, motionGeneAt } from './standers';
 import type { HoldReport, InvariantsReport, PushDirection, PushReport, SeatedReport } from '../src/physics/audit';
-import { PUSH_DIRECTIONS, largestJointSeparation, largestLimitOvershoot, runProbe } from '../src/physics/audit';
+import { LIMIT_TURN_LARGE, PUSH_DIRECTIONS, largestJointSeparation, largestLimitOvershoot, runProbe } from '../src/physics/audit';
+import { probeFreeJointLimits } from '../src/physics/limitProbe';
 import { SkeletonWorld } from '../src/physics/skeletonWorld';
 import type { WorldSnapshot } from '../src/physics/skeletonWorld';
 import type { MuscleSnapshot } from '../src/physics/muscles';
@@ -219,6 +220,38 @@ describe('impacts behave and bursts lift rather than throw', () => {
     const worst = largestLimitOvershoot(bent);
     expect(worst).toMatchObject({ joint: 'R-Shoulder', axis: 'z', end: 'max' });
     expect(worst.rad).toBeCloseTo(0.1, 6);
+    expect(worst.turnedRad).toBeCloseTo(shoulder.limits[2]![1] + 0.1, 6);
+  });
+
+  it('the overshoot of joints turned less than a bound leaves out the ones turned further', () => {
+    const shoulder = ARTICULATED_JOINTS.find((j) => j.name === 'R-Shoulder')!;
+    const knee = ARTICULATED_JOINTS.find((j) => j.name === 'L-Knee')!;
+    // The arm raised 6° past its flexion limit (turned 166°), the knee 3° past straight (turned 3°).
+    const bent = poseOnGround({
+      rootRotation: [0, 0, 0],
+      joints: { 'R-Shoulder': [shoulder.limits[0]![0] - 0.1, 0, 0], 'L-Knee': [knee.limits[0]![0] - 0.05, 0, 0] },
+    });
+    const all = largestLimitOvershoot(bent);
+    expect(all).toMatchObject({ joint: 'R-Shoulder', axis: 'x', end: 'min' });
+    expect(all.rad).toBeCloseTo(0.1, 6);
+    expect(all.turnedRad).toBeGreaterThan(LIMIT_TURN_LARGE);
+    const turnedLess = largestLimitOvershoot(bent, LIMIT_TURN_LARGE);
+    expect(turnedLess).toMatchObject({ joint: 'L-Knee', axis: 'x', end: 'min' });
+    expect(turnedLess.rad).toBeCloseTo(0.05, 6);
+  });
+});
+
+describe("the engine's per-axis limits on two free bodies (src/physics/limitProbe.ts)", () => {
+  it('hold every spin from the hanging arm, and let the raised arm, turned past 120°, through', () => {
+    const probe = probeFreeJointLimits(rapier);
+    expect(probe.fromHangingDeg).toBeLessThan(0.5);
+    // If this fails, the engine holds its limits near half a turn: the audit's split at
+    // LIMIT_TURN_LARGE and docs/model.md, "Joint limits near half a turn", are then out of date.
+    expect(probe.fromRaisedDeg).toBeGreaterThan(5);
+    expect(probe.raisedRotationDeg).toBeGreaterThan(120);
+    // Measured from the middle of its range, the raised arm is far from half a turn: the way out.
+    expect(probe.centred.fromHangingDeg).toBeLessThan(0.5);
+    expect(probe.centred.fromRaisedDeg).toBeLessThan(probe.fromRaisedDeg / 2);
   });
 });
 

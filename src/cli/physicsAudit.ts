@@ -9,7 +9,9 @@ import type { Genome } from '../core/body';
 import { Rng } from '../core/search';
 import { DEFAULT_SETTINGS, burstForSettings, runEvolution } from '../core/run';
 import type { HoldReport, InvariantsReport, Probe, PushDirection, PushReport, SeatedReport } from '../physics/audit';
-import { ENERGY_RATE_WINDOW, HELD_FOOT_DRIFT, PUSH_DIRECTIONS } from '../physics/audit';
+import { ENERGY_RATE_WINDOW, HELD_FOOT_DRIFT, LIMIT_TURN_LARGE, PUSH_DIRECTIONS } from '../physics/audit';
+import { probeFreeJointLimits } from '../physics/limitProbe';
+import { loadRapier } from '../physics/rapier';
 import { PHYSICS } from '../physics/model';
 import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
 import type { OptionSpec } from './args';
@@ -152,6 +154,7 @@ runMain(USAGE, async () => {
 
   const [seated] = await probe<SeatedReport>('seated start', [noImpulseGenome(burst)], () => ({ kind: 'seated', seconds: SEATED_SECONDS }));
   close();
+  const freeJoint = probeFreeJointLimits(await loadRapier(engine));
   const separations = evaluations.map((e) => e.maxJointSeparationM);
   const worstIndex = (figure: (e: InvariantsReport) => number) =>
     evaluations.reduce((w, e, i) => (figure(e) > figure(evaluations[w]!) ? i : w), 0);
@@ -202,6 +205,21 @@ runMain(USAGE, async () => {
       genome: describeEvaluation(worstLimitIndex),
     },
     limitOvershootsOver5Deg: evaluations.filter((e) => e.maxLimitOvershootRad > (5 * Math.PI) / 180).length,
+    // Away from half a turn, where the engine's per-axis limits hold (src/physics/limitProbe.ts).
+    limitTurnLargeDeg: round((LIMIT_TURN_LARGE * 180) / Math.PI, 0),
+    maxLimitOvershootTurnedLessDeg: round((Math.max(0, ...evaluations.map((e) => e.maxLimitOvershootTurnedLessRad)) * 180) / Math.PI, 2),
+    maxStanderLimitOvershootDeg: round(
+      (Math.max(0, ...evaluations.filter((e) => e.fitness === 0).map((e) => e.maxLimitOvershootRad)) * 180) / Math.PI,
+      2,
+    ),
+    freeJointLimits: {
+      joint: freeJoint.joint,
+      fromHangingDeg: round(freeJoint.fromHangingDeg, 2),
+      fromRaisedDeg: round(freeJoint.fromRaisedDeg, 2),
+      raisedTurnedDeg: round(freeJoint.raisedRotationDeg, 0),
+      centredFromHangingDeg: round(freeJoint.centred.fromHangingDeg, 2),
+      centredFromRaisedDeg: round(freeJoint.centred.fromRaisedDeg, 2),
+    },
     maxPenetrationM: round(Math.max(0, ...evaluations.map((e) => e.maxPenetrationM)), 4),
     peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },
     strongestBurstHipHeightM: round(strongestReport.peakHipHeightM, 3),
@@ -254,7 +272,14 @@ runMain(USAGE, async () => {
   );
   const at = figures.maxLimitOvershootAt;
   console.log(
-    `largest joint-limit overshoot: ${figures.maxLimitOvershootDeg}°${at ? ` (${at.joint} ${at.axis} past its ${at.end}, ${at.phase}, at ${at.seconds.toFixed(2)} s, ${at.genome})` : ''}; evaluations past 5°: ${figures.limitOvershootsOver5Deg}`,
+    `largest joint-limit overshoot: ${figures.maxLimitOvershootDeg}°${at ? ` (${at.joint} ${at.axis} past its ${at.end}, ${at.phase}, at ${at.seconds.toFixed(2)} s, the joint turned ${((at.turnedRad * 180) / Math.PI).toFixed(0)}° from its zero pose, ${at.genome})` : ''}; evaluations past 5°: ${figures.limitOvershootsOver5Deg}`,
+  );
+  console.log(
+    `  of joints turned less than ${figures.limitTurnLargeDeg}°: ${figures.maxLimitOvershootTurnedLessDeg}°; of evaluations that stood: ${figures.maxStanderLimitOvershootDeg}°`,
+  );
+  const free = figures.freeJointLimits;
+  console.log(
+    `  the engine alone (${free.joint}'s limits on two free bodies, spun at 10 rad/s): ${free.fromHangingDeg}° past a limit from the hanging arm, ${free.fromRaisedDeg}° from the raised arm (turned ${free.raisedTurnedDeg}°); measured from the middle of its range: ${free.centredFromHangingDeg}° and ${free.centredFromRaisedDeg}°`,
   );
   console.log(`deepest ground penetration: ${mm(figures.maxPenetrationM)}`);
   console.log(

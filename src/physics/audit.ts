@@ -77,27 +77,41 @@ interface WhenInEvaluation {
   readonly seconds: number;
 }
 
-/** A joint axis beyond its limit: by how much (rad), which joint and axis, past which end. */
+/**
+ * A joint axis beyond its limit: by how much (rad), which joint and axis, past which end, and how
+ * far the joint had turned from its zero pose then (rad, the angle of its relative rotation).
+ */
 export interface LimitOvershoot {
   readonly rad: number;
   readonly joint: JointDef['name'];
   readonly axis: 'x' | 'y' | 'z';
   readonly end: 'min' | 'max';
+  readonly turnedRad: number;
 }
 
-/** The joint axis furthest beyond its limit (rad 0 when all are within). */
-export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>): LimitOvershoot {
-  let worst: LimitOvershoot = { rad: 0, joint: ARTICULATED_JOINTS[0]!.name, axis: 'x', end: 'max' };
+/**
+ * A joint turned this far from its zero pose (rad, 120°) is near enough half a turn that the
+ * engine's per-axis limits no longer hold it (src/physics/limitProbe.ts; docs/model.md, "Joint
+ * limits near half a turn"): the audit reports the overshoots of less turned joints apart.
+ */
+export const LIMIT_TURN_LARGE = (2 * Math.PI) / 3;
+
+/** The joint axis furthest beyond its limit (rad 0 when all are within), among joints turned less than `turnedBelow` (rad). */
+export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>, turnedBelow = Number.POSITIVE_INFINITY): LimitOvershoot {
+  let worst: LimitOvershoot = { rad: 0, joint: ARTICULATED_JOINTS[0]!.name, axis: 'x', end: 'max', turnedRad: 0 };
   for (const j of ARTICULATED_JOINTS) {
     const parent = bodies.get(j.parentBody!)!;
     const child = bodies.get(j.child)!;
-    const angles = jointAxisAngles(quatMultiply(quatConjugate(parent.rotation), child.rotation));
+    const relative = quatMultiply(quatConjugate(parent.rotation), child.rotation);
+    const turnedRad = 2 * Math.acos(Math.min(1, Math.abs(relative[3])));
+    if (turnedRad >= turnedBelow) continue;
+    const angles = jointAxisAngles(relative);
     const axes = j.kind === 'hinge' ? 1 : 3;
     for (let a = 0; a < axes; a++) {
       const [min, max] = j.limits[a]!;
       const axis = (['x', 'y', 'z'] as const)[a]!;
-      if (min - angles[a]! > worst.rad) worst = { rad: min - angles[a]!, joint: j.name, axis, end: 'min' };
-      if (angles[a]! - max > worst.rad) worst = { rad: angles[a]! - max, joint: j.name, axis, end: 'max' };
+      if (min - angles[a]! > worst.rad) worst = { rad: min - angles[a]!, joint: j.name, axis, end: 'min', turnedRad };
+      if (angles[a]! - max > worst.rad) worst = { rad: angles[a]! - max, joint: j.name, axis, end: 'max', turnedRad };
     }
   }
   return worst;
@@ -137,6 +151,8 @@ export interface InvariantsReport {
   readonly maxLimitOvershootRad: number;
   /** Where and when the largest overshoot happened (null: no axis ever passed its limit). */
   readonly maxLimitOvershootAt: (Omit<LimitOvershoot, 'rad'> & WhenInEvaluation) | null;
+  /** The largest overshoot of a joint turned less than LIMIT_TURN_LARGE from its zero pose (rad). */
+  readonly maxLimitOvershootTurnedLessRad: number;
   /** Deepest point of any collision shape below the ground (m, positive = inside). */
   readonly maxPenetrationM: number;
   /** Highest centre of the two hip bones (m). */
@@ -352,6 +368,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
   let maxJointSeparationAt: InvariantsReport['maxJointSeparationAt'] = null;
   let maxLimitOvershootRad = 0;
   let maxLimitOvershootAt: InvariantsReport['maxLimitOvershootAt'] = null;
+  let maxLimitOvershootTurnedLessRad = 0;
   let maxPenetrationM = 0;
   let peakHipHeightM = 0;
   let peakHeightM = 0;
@@ -383,9 +400,10 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
       const overshoot = largestLimitOvershoot(bodies);
       if (overshoot.rad > maxLimitOvershootRad) {
         maxLimitOvershootRad = overshoot.rad;
-        const { joint, axis, end } = overshoot;
-        maxLimitOvershootAt = { joint, axis, end, phase: sw.muscles.phase, seconds: step * PHYSICS.dt };
+        const { joint, axis, end, turnedRad } = overshoot;
+        maxLimitOvershootAt = { joint, axis, end, turnedRad, phase: sw.muscles.phase, seconds: step * PHYSICS.dt };
       }
+      maxLimitOvershootTurnedLessRad = Math.max(maxLimitOvershootTurnedLessRad, largestLimitOvershoot(bodies, LIMIT_TURN_LARGE).rad);
       maxPenetrationM = Math.max(maxPenetrationM, -sw.state.lowestPoint());
       peakHipHeightM = Math.max(peakHipHeightM, sw.hipCenterHeight());
       peakHeightM = Math.max(peakHeightM, sw.state.highestPoint());
@@ -411,6 +429,7 @@ function invariants(rapier: Rapier, start: StartState, genome: Genome, options: 
     maxJointSeparationAt,
     maxLimitOvershootRad,
     maxLimitOvershootAt,
+    maxLimitOvershootTurnedLessRad,
     maxPenetrationM,
     peakHipHeightM,
     peakHeightM,

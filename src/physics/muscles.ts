@@ -29,13 +29,11 @@ import type { BoneName, JointDef, MotionPlan, MotionTiming, RiseBlends, Vec3 } f
 import { ARTICULATED_JOINTS, POSE_FLOATS, bodyOrigin, bone, riseBlends, smoothstep, soleCorners, sub } from '../core/body';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
+import { ANG_AXES } from './rapier';
 export type MusclePhase = 'brace' | 'gather' | 'crouch' | 'rise' | 'stand' | 'fallen';
 
 /** The phases after the get-up reflex started (the crouch's trigger). */
 const REFLEX_PHASES: ReadonlySet<MusclePhase> = new Set(['crouch', 'rise', 'stand']);
-
-/** RawJointAxis.AngX, AngY, AngZ. */
-const ANG_AXES = [3, 4, 5] as const;
 
 /** Which balance term moves an axis's target (docs/model.md, "Muscles", Balance). */
 enum BalanceRole {

@@ -10,6 +10,9 @@ import { SCALAR_ENGINE, SIMD_ENGINE } from '../core/run';
 /** The engine's API; the two builds have the same (their type declarations are the same files). */
 export type Rapier = typeof RAPIER;
 
+/** RawJointAxis.AngX, AngY, AngZ: a joint's angular axes as the raw joint set numbers them. */
+export const ANG_AXES = [3, 4, 5] as const;
+
 /** How each build is imported: the package of the name, at the version package.json pins. */
 const IMPORTS: Record<EngineBuild, () => Promise<Rapier>> = {
   [SCALAR_ENGINE]: async () => (await import('@dimforge/rapier3d-compat')).default,

@@ -7,6 +7,7 @@
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import type { Rapier } from './rapier';
+import { ANG_AXES } from './rapier';
 import { PHYSICS } from './model';
 import type { BodyPose, BoneDef, BoneName, MotionPlan, PoseSpec, Vec3 } from '../core/body';
 import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, sub } from '../core/body';
@@ -22,8 +23,6 @@ const GROUP_GROUND = 0x0001;
 const GROUP_SKELETON = 0x0002;
 const groups = (membership: number, filter: number) => ((membership << 16) | filter) >>> 0;
 
-/** RawJointAxis.AngX, AngY, AngZ. */
-const ANG_AXES = [3, 4, 5] as const;
 /** JointAxesMask.LinX | JointAxesMask.LinZ: a planted foot's lock holds it on the ground plane only. */
 const LOCK_GROUND_PLANE = 1 | 4;
 

@@ -1,0 +1,114 @@
+/**
+ * How well the engine holds a ball joint's per-axis limits by itself: two free bodies in zero
+ * gravity, joined as the right shoulder joins the chest and the upper arm (its limits, the two
+ * bones' masses), no contact, no motor, no other joint. The arm is spun from a raised pose, as a
+ * fall flings it, and the largest excursion past a limit is measured the way the physics audit
+ * measures it (2·asin of each imaginary component of the relative rotation, as the engine limits
+ * it). What this shows (docs/model.md, "Joint limits near half a turn"): from the hanging arm
+ * every spin stops at the limits, but from the raised arm, where the joint's rotation is 150° and
+ * more, the engine lets it through by 10° and more, at any step length or substeps; the audit's
+ * largest overshoots are of this kind.
+ */
+import type { Rapier } from './rapier';
+import { ANG_AXES } from './rapier';
+import { ARTICULATED_JOINTS, bone, jointAxisAngles, quatConjugate, quatFromJointAngles, quatMultiply } from '../core/body';
+import type { Quat, Vec3 } from '../core/body';
+import { PHYSICS } from './model';
+
+/** Where the arm starts: hanging (the zero pose), and raised forward 120°, a little abducted (rad, per axis as the engine measures). */
+export const LIMIT_PROBE_STARTS: { readonly hanging: Vec3; readonly raised: Vec3 } = { hanging: [0, 0, 0], raised: [-2.1, 0.2, 0.1] };
+/** The spins given to the arm (rad/s, world axes): about each axis both ways, then two compound ones. */
+export const LIMIT_PROBE_SPINS: readonly Vec3[] = [
+  [10, 0, 0],
+  [-10, 0, 0],
+  [0, 10, 0],
+  [0, -10, 0],
+  [0, 0, 10],
+  [0, 0, -10],
+  [8, 5, 5],
+  [0, 5, 10],
+];
+/** How long each spin is simulated (s). */
+export const LIMIT_PROBE_SECONDS = 2;
+
+/**
+ * The middle of the shoulder's range (rad, per axis): the joint measured from here instead of
+ * from the hanging arm, the way out the probe tests (its frame on the chest turned here, its
+ * limits shifted by as much; the range is then another shape, so this is a test of the way, not
+ * the model's joint).
+ */
+export const LIMIT_PROBE_CENTRE: Vec3 = [-0.95, 0, -1.15];
+
+export interface LimitProbeReport {
+  readonly joint: string;
+  /** Largest excursion past a limit (degrees) over the spins from the hanging arm, and from the raised one. */
+  readonly fromHangingDeg: number;
+  readonly fromRaisedDeg: number;
+  /** The relative rotation's angle (degrees) where the raised arm's largest excursion happened. */
+  readonly raisedRotationDeg: number;
+  /** The same two figures with the joint measured from the middle of its range (LIMIT_PROBE_CENTRE). */
+  readonly centred: { readonly fromHangingDeg: number; readonly fromRaisedDeg: number };
+}
+
+/** The free-joint probe of the joint named `jointName` (a ball joint), at the model's step and substeps. */
+export function probeFreeJointLimits(rapier: Rapier, jointName = 'R-Shoulder'): LimitProbeReport {
+  const def = ARTICULATED_JOINTS.find((j) => j.name === jointName);
+  if (def?.kind !== 'ball') throw new Error(`${jointName} is not a ball joint`);
+  const worstOf = (start: Vec3, spin: Vec3, centre: Vec3 | null): { deg: number; rotationDeg: number } => {
+    const limits = def.limits.map(([min, max], a) => [min - (centre?.[a] ?? 0), max - (centre?.[a] ?? 0)] as const);
+    const frame = centre ? quatFromJointAngles(centre) : null;
+    const world = new rapier.World({ x: 0, y: 0, z: 0 });
+    world.timestep = PHYSICS.dt;
+    world.numSolverIterations = PHYSICS.solver.contact.iterations;
+    try {
+      const parent = world.createRigidBody(rapier.RigidBodyDesc.dynamic());
+      world.createCollider(rapier.ColliderDesc.cuboid(0.15, 0.1, 0.1).setMass(bone(def.parentBody!).mass), parent);
+      const q = quatFromJointAngles(start);
+      const child = world.createRigidBody(rapier.RigidBodyDesc.dynamic().setRotation({ x: q[0], y: q[1], z: q[2], w: q[3] }));
+      world.createCollider(rapier.ColliderDesc.capsule(0.13, 0.04).setTranslation(0, -0.17, 0).setMass(bone(def.child).mass), child);
+      const joint = world.createImpulseJoint(rapier.JointData.spherical({ x: 0, y: 0, z: 0 }, { x: 0, y: 0, z: 0 }), parent, child, true);
+      if (frame)
+        world.impulseJoints.raw.jointSetFrameX1(
+          joint.handle,
+          rapier.RotationOps.intoRaw({ x: frame[0], y: frame[1], z: frame[2], w: frame[3] }),
+        );
+      ANG_AXES.forEach((axis, a) => {
+        world.impulseJoints.raw.jointSetLimits(joint.handle, axis, limits[a]![0], limits[a]![1]);
+      });
+      child.setAngvel({ x: spin[0], y: spin[1], z: spin[2] }, true);
+      let worst = 0;
+      let rotation = 0;
+      for (let s = 0; s < Math.round(LIMIT_PROBE_SECONDS / PHYSICS.dt); s++) {
+        world.step();
+        const p = parent.rotation();
+        const c = child.rotation();
+        const parentFrame: Quat = frame ? quatMultiply([p.x, p.y, p.z, p.w], frame) : [p.x, p.y, p.z, p.w];
+        const relative = quatMultiply(quatConjugate(parentFrame), [c.x, c.y, c.z, c.w]);
+        const angles = jointAxisAngles(relative);
+        for (let a = 0; a < 3; a++) {
+          const past = Math.max(limits[a]![0] - angles[a]!, angles[a]! - limits[a]![1]);
+          if (past > worst) {
+            worst = past;
+            rotation = 2 * Math.acos(Math.min(1, Math.abs(relative[3])));
+          }
+        }
+      }
+      return { deg: (worst * 180) / Math.PI, rotationDeg: (rotation * 180) / Math.PI };
+    } finally {
+      world.free();
+    }
+  };
+  const worstFrom = (start: Vec3, centre: Vec3 | null = null) =>
+    LIMIT_PROBE_SPINS.map((spin) => worstOf(start, spin, centre)).reduce((w, r) => (r.deg > w.deg ? r : w), { deg: 0, rotationDeg: 0 });
+  const raised = worstFrom(LIMIT_PROBE_STARTS.raised);
+  return {
+    joint: jointName,
+    fromHangingDeg: worstFrom(LIMIT_PROBE_STARTS.hanging).deg,
+    fromRaisedDeg: raised.deg,
+    raisedRotationDeg: raised.rotationDeg,
+    centred: {
+      fromHangingDeg: worstFrom(LIMIT_PROBE_STARTS.hanging, LIMIT_PROBE_CENTRE).deg,
+      fromRaisedDeg: worstFrom(LIMIT_PROBE_STARTS.raised, LIMIT_PROBE_CENTRE).deg,
+    },
+  };
+}
