@@ -26,7 +26,7 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     make: () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }),
     message: /formatVersion: missing: this is not a stand-up run file/,
   },
-  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 7)), message: /formatVersion: version 7 is newer/ },
+  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 8)), message: /formatVersion: version 8 is newer/ },
   {
     name: 'a file of format 1 (impulse-only genomes)',
     make: editRunFile((o) => (o.formatVersion = 1)),
@@ -47,6 +47,11 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     make: editRunFile((o) => (o.formatVersion = version)),
     message: new RegExp(`formatVersion: version ${version} holds genomes without the four genes this version adds .* start a new run`),
   })),
+  {
+    name: "a file of format 6 (the stance's chest, neck and width on narrower intervals)",
+    make: editRunFile((o) => (o.formatVersion = 6)),
+    message: /formatVersion: version 6 drew the stance's chest, neck and width from narrower intervals.* start a new run/,
+  },
   {
     name: 'an engine build this program does not have',
     make: editRunFile((o) => (o.engine = '@dimforge/rapier3d-compat@0.9.0')),

@@ -148,14 +148,14 @@ const HIP_FLEXION_LIMIT = -2.45;
  * quiet standing the ankle is a few cm behind the body's centre of mass, and the sole reaches
  * about 15 cm ahead of the ankle and 5 cm behind it: further ahead, the body falls backward), so
  * that one foot may stand up to 25 cm ahead of the other (a staggered stance); its width, the
- * hip's abduction (0 to 6°: up to about 9 cm out from hip width; 11° on both felled all three
- * standers tried). The straighter knee from straight to 20°, the other taking what its foot's
+ * hip's abduction (0 to 9°: up to about 13 cm out from hip width; 11° on both felled all three
+ * standers tried; format 6 allowed 6°, and one block of ten seeds then stood under 5 cm apart). The straighter knee from straight to 20°, the other taking what its foot's
  * place needs (see stanceLegs); the trunk from 6° back to
  * 20° forward (the head stays in B3); the arms hanging, forward to 57° or back to 17°, abducted
  * up to 23°, elbows straight to 69°.
  */
 const STANCE_LEGS: readonly MotionGene[] = SIDES.flatMap((side): MotionGene[] => [
-  { name: `stance.${side}-width`, label: `${side} stance width (hip abduction)`, unit: 'rad', min: 0, max: 0.1 },
+  { name: `stance.${side}-width`, label: `${side} stance width (hip abduction)`, unit: 'rad', min: 0, max: 0.15 },
   { name: `stance.${side}-foot`, label: `${side} ankle ahead of the hip`, unit: 'm', min: -0.15, max: 0.1 },
 ]);
 const STANCE_SHARED: readonly MotionGene[] = [
@@ -213,13 +213,15 @@ const TIMING_GENES: readonly MotionGene[] = [
 
 /**
  * How the standing trunk carries the chest and the head, where people differ most when they
- * stand at ease (a slouch, an upright chest, the head bowed or held up): the chest from 6° back
- * to 17° forward, the neck from 11° back to 23° forward (looking down). Both are 0 in the
- * genomes of format 5 and before, which stood with chest and neck straight.
+ * stand at ease (a slouch, an upright chest, the head bowed or held up): the chest from 9° back
+ * to 23° forward, the neck from 17° back to 40° forward (looking down at the feet). Both are 0
+ * in the genomes of format 5 and before, which stood with chest and neck straight. Format 6 had
+ * 6° to 17° and 11° to 23°: the best standers' final poses of one block of ten seeds in ten then
+ * stood under 5 cm apart (docs/figures.md, "Diversity with margin").
  */
 const STANCE_CARRIAGE_GENES: readonly AxisGene[] = [
-  ['Spine3', 0, -0.1, 0.3, 'chest flexion'],
-  ['Neck', 0, -0.2, 0.4, 'neck flexion (looking down)'],
+  ['Spine3', 0, -0.15, 0.4, 'chest flexion'],
+  ['Neck', 0, -0.3, 0.7, 'neck flexion (looking down)'],
 ];
 
 const SPINE_JOINTS = new Set(['Spine2', 'Spine3', 'Neck']);

@@ -14,7 +14,7 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 6;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 7;
 
 /**
  * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
@@ -30,7 +30,9 @@ export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 6;
  * and 5 lack four genes (the rise's lean and its order of the legs, the stance's chest and neck;
  * src/core/body/motion.ts): a genome of theirs with those at 0 moves as it did, but a strategy's
  * checkpoint (its population, CMA-ES's mean and covariance) knows nothing of them, so the run
- * could not be continued as it was.
+ * could not be continued as it was. Format 6 drew the stance's chest, neck and width from narrower
+ * intervals: its genomes decode as they did, but the paper's mutation scales σ by each gene's
+ * interval (Table 2), so its mutants, and with them the run, would not go on as they went.
  */
 function refusalOfFormat5(version: number): string {
   return (
@@ -52,6 +54,9 @@ const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
     'so about a fifth of random genomes now decode to other stances and it cannot be replayed or continued as it was: start a new run with the same settings',
   4: refusalOfFormat5(4),
   5: refusalOfFormat5(5),
+  6:
+    "version 6 drew the stance's chest, neck and width from narrower intervals; this version mutates them on wider ones, " +
+    'so the run would not go on as it went: start a new run with the same settings',
 };
 
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
