@@ -40,6 +40,8 @@ import {
   poseOnGround,
   quatConjugate,
   quatMultiply,
+  quatFromJointAngles,
+  engineLimits,
   randomGenome,
   strongestGenome,
   noImpulseGenome,
@@ -211,28 +213,45 @@ describe('impacts behave and bursts lift rather than throw', () => {
 
   it('the limit overshoot names the joint axis and the end it passed', () => {
     const knee = ARTICULATED_JOINTS.find((j) => j.name === 'L-Knee')!;
-    const shoulder = ARTICULATED_JOINTS.find((j) => j.name === 'R-Shoulder')!;
+    const hip = ARTICULATED_JOINTS.find((j) => j.name === 'R-Hip')!;
     expect(largestLimitOvershoot(poseOnGround(STANDING_POSE)).rad).toBe(0);
     const bent = poseOnGround({
       rootRotation: [0, 0, 0],
-      joints: { 'L-Knee': [knee.limits[0]![0] - 0.05, 0, 0], 'R-Shoulder': [0, 0, shoulder.limits[2]![1] + 0.1] },
+      joints: { 'L-Knee': [knee.limits[0]![0] - 0.05, 0, 0], 'R-Hip': [0, 0, hip.limits[2]![1] + 0.1] },
     });
     const worst = largestLimitOvershoot(bent);
-    expect(worst).toMatchObject({ joint: 'R-Shoulder', axis: 'z', end: 'max' });
+    expect(worst).toMatchObject({ joint: 'R-Hip', axis: 'z', end: 'max' });
     expect(worst.rad).toBeCloseTo(0.1, 6);
-    expect(worst.turnedRad).toBeCloseTo(shoulder.limits[2]![1] + 0.1, 6);
+    expect(worst.turnedRad).toBeCloseTo(hip.limits[2]![1] + 0.1, 6);
+  });
+
+  it('measures a joint with a frame from it, against the limits the engine enforces there', () => {
+    const shoulder = ARTICULATED_JOINTS.find((j) => j.name === 'R-Shoulder')!;
+    const frame = shoulder.frame!;
+    // Turned from the frame 0.1 rad past the shifted box's x end, about the frame's own x axis.
+    const beyond = quatMultiply(quatFromJointAngles(frame), quatFromJointAngles([engineLimits(shoulder)[0][0] - 0.1, 0, 0]));
+    const placed = poseOnGround(STANDING_POSE);
+    const chest = placed.get('Spine3')!;
+    // The whole arm turned as one (the elbow and wrist straight, as standing).
+    for (const name of ['R-UpperArm', 'R-LowerArm', 'R-Hand'] as const)
+      placed.set(name, { ...placed.get(name)!, rotation: quatMultiply(chest.rotation, beyond) });
+    const worst = largestLimitOvershoot(placed);
+    expect(worst).toMatchObject({ joint: 'R-Shoulder', axis: 'x', end: 'min' });
+    expect(worst.rad).toBeCloseTo(0.1, 6);
+    // The hanging arm is inside the shoulder's range, measured so.
+    expect(largestLimitOvershoot(poseOnGround(STANDING_POSE)).rad).toBe(0);
   });
 
   it('the overshoot of joints turned less than a bound leaves out the ones turned further', () => {
-    const shoulder = ARTICULATED_JOINTS.find((j) => j.name === 'R-Shoulder')!;
+    const hip = ARTICULATED_JOINTS.find((j) => j.name === 'R-Hip')!;
     const knee = ARTICULATED_JOINTS.find((j) => j.name === 'L-Knee')!;
-    // The arm raised 6° past its flexion limit (turned 166°), the knee 3° past straight (turned 3°).
+    // The thigh flexed 6° past its limit (turned 146°), the knee 3° past straight (turned 3°).
     const bent = poseOnGround({
       rootRotation: [0, 0, 0],
-      joints: { 'R-Shoulder': [shoulder.limits[0]![0] - 0.1, 0, 0], 'L-Knee': [knee.limits[0]![0] - 0.05, 0, 0] },
+      joints: { 'R-Hip': [hip.limits[0]![0] - 0.1, 0, 0], 'L-Knee': [knee.limits[0]![0] - 0.05, 0, 0] },
     });
     const all = largestLimitOvershoot(bent);
-    expect(all).toMatchObject({ joint: 'R-Shoulder', axis: 'x', end: 'min' });
+    expect(all).toMatchObject({ joint: 'R-Hip', axis: 'x', end: 'min' });
     expect(all.rad).toBeCloseTo(0.1, 6);
     expect(all.turnedRad).toBeGreaterThan(LIMIT_TURN_LARGE);
     const turnedLess = largestLimitOvershoot(bent, LIMIT_TURN_LARGE);
@@ -242,16 +261,17 @@ describe('impacts behave and bursts lift rather than throw', () => {
 });
 
 describe("the engine's per-axis limits on two free bodies (src/physics/limitProbe.ts)", () => {
-  it('hold every spin from the hanging arm, and let the raised arm, turned past 120°, through', () => {
+  it('measured from the zero pose, hold every spin from the hanging arm and let the raised one, turned past 120°, through', () => {
     const probe = probeFreeJointLimits(rapier);
     expect(probe.fromHangingDeg).toBeLessThan(0.5);
     // If this fails, the engine holds its limits near half a turn: the audit's split at
     // LIMIT_TURN_LARGE and docs/model.md, "Joint limits near half a turn", are then out of date.
     expect(probe.fromRaisedDeg).toBeGreaterThan(5);
     expect(probe.raisedRotationDeg).toBeGreaterThan(120);
-    // Measured from the middle of its range, the raised arm is far from half a turn: the way out.
-    expect(probe.centred.fromHangingDeg).toBeLessThan(0.5);
-    expect(probe.centred.fromRaisedDeg).toBeLessThan(probe.fromRaisedDeg / 2);
+    // Measured from its frame, the middle of its range, as the model has it, the raised arm is far
+    // from half a turn: it passes by no more than a step's travel.
+    expect(probe.inItsFrame.fromHangingDeg).toBeLessThan(0.5);
+    expect(probe.inItsFrame.fromRaisedDeg).toBeLessThan(probe.fromRaisedDeg / 2);
   });
 });
 

@@ -217,8 +217,8 @@ runMain(USAGE, async () => {
       fromHangingDeg: round(freeJoint.fromHangingDeg, 2),
       fromRaisedDeg: round(freeJoint.fromRaisedDeg, 2),
       raisedTurnedDeg: round(freeJoint.raisedRotationDeg, 0),
-      centredFromHangingDeg: round(freeJoint.centred.fromHangingDeg, 2),
-      centredFromRaisedDeg: round(freeJoint.centred.fromRaisedDeg, 2),
+      inItsFrameFromHangingDeg: round(freeJoint.inItsFrame.fromHangingDeg, 2),
+      inItsFrameFromRaisedDeg: round(freeJoint.inItsFrame.fromRaisedDeg, 2),
     },
     maxPenetrationM: round(Math.max(0, ...evaluations.map((e) => e.maxPenetrationM)), 4),
     peakHipHeightM: { median: round(quantile(hips, 0.5), 3), p95: round(quantile(hips, 0.95), 3), max: round(Math.max(0, ...hips), 3) },
@@ -279,7 +279,7 @@ runMain(USAGE, async () => {
   );
   const free = figures.freeJointLimits;
   console.log(
-    `  the engine alone (${free.joint}'s limits on two free bodies, spun at 10 rad/s): ${free.fromHangingDeg}° past a limit from the hanging arm, ${free.fromRaisedDeg}° from the raised arm (turned ${free.raisedTurnedDeg}°); measured from the middle of its range: ${free.centredFromHangingDeg}° and ${free.centredFromRaisedDeg}°`,
+    `  the engine alone (${free.joint}'s limits on two free bodies, spun at 10 rad/s), measured from the zero pose: ${free.fromHangingDeg}° past a limit from the hanging arm, ${free.fromRaisedDeg}° from the raised arm (turned ${free.raisedTurnedDeg}°); from the joint's frame, as the model has it: ${free.inItsFrameFromHangingDeg}° and ${free.inItsFrameFromRaisedDeg}°`,
   );
   console.log(`deepest ground penetration: ${mm(figures.maxPenetrationM)}`);
   console.log(

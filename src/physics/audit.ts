@@ -19,9 +19,11 @@ import {
   bodyOrigin,
   burstSchedule,
   distance,
+  engineLimits,
   fitness,
   fitnessPoints,
   jointAxisAngles,
+  jointFrameRotation,
   poseMap,
   postureOf,
   quatConjugate,
@@ -102,13 +104,17 @@ export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>, t
   for (const j of ARTICULATED_JOINTS) {
     const parent = bodies.get(j.parentBody!)!;
     const child = bodies.get(j.child)!;
-    const relative = quatMultiply(quatConjugate(parent.rotation), child.rotation);
+    // As the engine measures the joint: from its frame (JointDef.frame), against the limits it enforces.
+    const frame = jointFrameRotation(j);
+    const parentFrame = frame ? quatMultiply(parent.rotation, frame) : parent.rotation;
+    const relative = quatMultiply(quatConjugate(parentFrame), child.rotation);
     const turnedRad = 2 * Math.acos(Math.min(1, Math.abs(relative[3])));
     if (turnedRad >= turnedBelow) continue;
     const angles = jointAxisAngles(relative);
+    const limits = engineLimits(j);
     const axes = j.kind === 'hinge' ? 1 : 3;
     for (let a = 0; a < axes; a++) {
-      const [min, max] = j.limits[a]!;
+      const [min, max] = limits[a]!;
       const axis = (['x', 'y', 'z'] as const)[a]!;
       if (min - angles[a]! > worst.rad) worst = { rad: min - angles[a]!, joint: j.name, axis, end: 'min', turnedRad };
       if (angles[a]! - max > worst.rad) worst = { rad: angles[a]! - max, joint: j.name, axis, end: 'max', turnedRad };

@@ -5,7 +5,7 @@
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { BODY_BONES, POSE_FLOATS, SHAPE_POINTS, bodyOrigin } from '../core/body';
-import type { BodyPose, BoneName } from '../core/body';
+import type { BodyPose, BoneName, Quat } from '../core/body';
 import { PHYSICS } from './model';
 
 type RigidBody = RAPIER_NS.RigidBody;
@@ -184,17 +184,31 @@ export class BodyState {
   /**
    * Per-axis angles (rad) of the rotation of body `child` relative to body `parent`, as the
    * engine's joint limits and motors measure them (see jointAxisAngles in src/core/math.ts),
-   * written into `out` from `offset`.
+   * written into `out` from `offset`; measured from `frame` (a rotation in the parent's body,
+   * JointDef.frame) when given.
    */
-  jointAngles(parent: number, child: number, out: Float64Array, offset: number): void {
+  jointAngles(parent: number, child: number, out: Float64Array, offset: number, frame: Quat | null = null): void {
     const p = this.pose;
     const a = parent * POSE_FLOATS + 3;
     const b = child * POSE_FLOATS + 3;
-    // r = conj(qa) * qb
-    const ax = -p[a]!;
-    const ay = -p[a + 1]!;
-    const az = -p[a + 2]!;
-    const aw = p[a + 3]!;
+    // r = conj(qa f) * qb, f the frame (the identity when null)
+    let ax = p[a]!;
+    let ay = p[a + 1]!;
+    let az = p[a + 2]!;
+    let aw = p[a + 3]!;
+    if (frame) {
+      const [fx, fy, fz, fw] = frame;
+      const x = aw * fx + ax * fw + ay * fz - az * fy;
+      const y = aw * fy - ax * fz + ay * fw + az * fx;
+      const z = aw * fz + ax * fy - ay * fx + az * fw;
+      aw = aw * fw - ax * fx - ay * fy - az * fz;
+      ax = x;
+      ay = y;
+      az = z;
+    }
+    ax = -ax;
+    ay = -ay;
+    az = -az;
     const bx = p[b]!;
     const by = p[b + 1]!;
     const bz = p[b + 2]!;

@@ -1,13 +1,14 @@
 /**
  * How well the engine holds a ball joint's per-axis limits by itself: two free bodies in zero
  * gravity, joined as the right shoulder joins the chest and the upper arm (its limits, the two
- * bones' masses), no contact, no motor, no other joint. The arm is spun from a raised pose, as a
- * fall flings it, and the largest excursion past a limit is measured the way the physics audit
- * measures it (2·asin of each imaginary component of the relative rotation, as the engine limits
- * it). What this shows (docs/model.md, "Joint limits near half a turn"): from the hanging arm
- * every spin stops at the limits, but from the raised arm, where the joint's rotation is 150° and
- * more, the engine lets it through by 10° and more, at any step length or substeps; the audit's
- * largest overshoots are of this kind.
+ * bones' masses), no contact, no motor, no other joint. The arm is spun from the hanging and from
+ * a raised pose, as a fall flings it, and the largest excursion past a limit is measured the way
+ * the physics audit measures it (2·asin of each imaginary component of the joint's relative
+ * rotation, as the engine limits it). What this shows (docs/model.md, "Joint limits near half a
+ * turn"): measured from the zero pose, every spin from the hanging arm stops at the limits, but
+ * from the raised arm, the joint turned 150° and more, the engine lets it through by 10° and more,
+ * at any step length or substeps; measured from the middle of the range, as the model's shoulder
+ * is (JointDef.frame), the raised arm is far from half a turn and passes by a step's travel.
  */
 import type { Rapier } from './rapier';
 import { ANG_AXES } from './rapier';
@@ -31,14 +32,6 @@ export const LIMIT_PROBE_SPINS: readonly Vec3[] = [
 /** How long each spin is simulated (s). */
 export const LIMIT_PROBE_SECONDS = 2;
 
-/**
- * The middle of the shoulder's range (rad, per axis): the joint measured from here instead of
- * from the hanging arm, the way out the probe tests (its frame on the chest turned here, its
- * limits shifted by as much; the range is then another shape, so this is a test of the way, not
- * the model's joint).
- */
-export const LIMIT_PROBE_CENTRE: Vec3 = [-0.95, 0, -1.15];
-
 export interface LimitProbeReport {
   readonly joint: string;
   /** Largest excursion past a limit (degrees) over the spins from the hanging arm, and from the raised one. */
@@ -46,8 +39,8 @@ export interface LimitProbeReport {
   readonly fromRaisedDeg: number;
   /** The relative rotation's angle (degrees) where the raised arm's largest excursion happened. */
   readonly raisedRotationDeg: number;
-  /** The same two figures with the joint measured from the middle of its range (LIMIT_PROBE_CENTRE). */
-  readonly centred: { readonly fromHangingDeg: number; readonly fromRaisedDeg: number };
+  /** The same two figures with the joint as the model has it, measured from its frame (JointDef.frame, the middle of its range). */
+  readonly inItsFrame: { readonly fromHangingDeg: number; readonly fromRaisedDeg: number };
 }
 
 /** The free-joint probe of the joint named `jointName` (a ball joint), at the model's step and substeps. */
@@ -106,9 +99,9 @@ export function probeFreeJointLimits(rapier: Rapier, jointName = 'R-Shoulder'): 
     fromHangingDeg: worstFrom(LIMIT_PROBE_STARTS.hanging).deg,
     fromRaisedDeg: raised.deg,
     raisedRotationDeg: raised.rotationDeg,
-    centred: {
-      fromHangingDeg: worstFrom(LIMIT_PROBE_STARTS.hanging, LIMIT_PROBE_CENTRE).deg,
-      fromRaisedDeg: worstFrom(LIMIT_PROBE_STARTS.raised, LIMIT_PROBE_CENTRE).deg,
+    inItsFrame: {
+      fromHangingDeg: worstFrom(LIMIT_PROBE_STARTS.hanging, def.frame ?? null).deg,
+      fromRaisedDeg: worstFrom(LIMIT_PROBE_STARTS.raised, def.frame ?? null).deg,
     },
   };
 }

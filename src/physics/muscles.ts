@@ -25,8 +25,21 @@
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { PHYSICS } from './model';
-import type { BoneName, JointDef, MotionPlan, MotionTiming, RiseBlends, Vec3 } from '../core/body';
-import { ARTICULATED_JOINTS, POSE_FLOATS, bodyOrigin, bone, riseBlends, smoothstep, soleCorners, sub } from '../core/body';
+import type { BoneName, JointDef, MotionPlan, MotionTiming, Quat, RiseBlends, Vec3 } from '../core/body';
+import {
+  ARTICULATED_JOINTS,
+  POSE_FLOATS,
+  bodyOrigin,
+  bone,
+  engineLimits,
+  engineStrength,
+  jointFrameRotation,
+  riseBlends,
+  smoothstep,
+  soleCorners,
+  sub,
+  toJointFrame,
+} from '../core/body';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
 import { ANG_AXES } from './rapier';
@@ -161,6 +174,9 @@ export class MuscleModel {
 
   private readonly jointParents: Uint8Array;
   private readonly jointChildren: Uint8Array;
+  /** Each joint's frame (JointDef.frame; null: the zero pose), and the index of its first motor axis. */
+  private readonly jointFrames: readonly (Quat | null)[];
+  private readonly firstAxis: readonly number[];
   private readonly angles: Float64Array;
   private readonly previousAngles: Float64Array;
   private readonly com = new Float64Array(6);
@@ -188,13 +204,13 @@ export class MuscleModel {
     this.handle = Float64Array.from(axes, (a) => jointHandles[a.joint]!);
     this.rawAxis = Uint8Array.from(axes, (a) => ANG_AXES[a.axis]!);
     this.angleIndex = Uint16Array.from(axes, (a) => a.joint * 3 + a.axis);
-    this.capNegative = Float64Array.from(axes, (a) => a.def.strength[a.axis]![0]);
-    this.capPositive = Float64Array.from(axes, (a) => a.def.strength[a.axis]![1]);
+    this.capNegative = Float64Array.from(axes, (a) => engineStrength(a.def)[a.axis]![0]);
+    this.capPositive = Float64Array.from(axes, (a) => engineStrength(a.def)[a.axis]![1]);
     this.passive = Float64Array.from(axes, (a) => a.def.passiveFriction);
     this.stiffness = Float64Array.from(axes, (a) => a.def.toneStiffness);
     this.maxSpeed = Float64Array.from(axes, (a) => PHYSICS.muscle.maxSpeed[jointGroup(a.def)]);
-    this.limitLow = Float64Array.from(axes, (a) => a.def.limits[a.axis]![0]);
-    this.limitHigh = Float64Array.from(axes, (a) => a.def.limits[a.axis]![1]);
+    this.limitLow = Float64Array.from(axes, (a) => engineLimits(a.def)[a.axis]![0]);
+    this.limitHigh = Float64Array.from(axes, (a) => engineLimits(a.def)[a.axis]![1]);
     this.gather = new Float64Array(n);
     this.crouch = new Float64Array(n);
     this.stance = new Float64Array(n);
@@ -219,6 +235,11 @@ export class MuscleModel {
     this.configured = new Float64Array(n * 4).fill(NaN);
     this.jointParents = Uint8Array.from(ARTICULATED_JOINTS, (d) => bodyIndex(d.parentBody!));
     this.jointChildren = Uint8Array.from(ARTICULATED_JOINTS, (d) => bodyIndex(d.child));
+    this.jointFrames = ARTICULATED_JOINTS.map(jointFrameRotation);
+    this.firstAxis = ARTICULATED_JOINTS.map((_, j) => axes.findIndex((a) => a.joint === j));
+    this.toJointFrames(this.gather);
+    this.toJointFrames(this.crouch);
+    this.toJointFrames(this.stance);
     this.angles = new Float64Array(ARTICULATED_JOINTS.length * 3);
     this.previousAngles = new Float64Array(ARTICULATED_JOINTS.length * 3);
     this.readAngles();
@@ -243,6 +264,21 @@ export class MuscleModel {
       this.gather[a] = plan.poses.gather[name]?.[axis] ?? 0;
       this.crouch[a] = plan.poses.crouch[name]?.[axis] ?? 0;
       this.stance[a] = plan.poses.stance[name]?.[axis] ?? 0;
+    });
+    this.toJointFrames(this.gather);
+    this.toJointFrames(this.crouch);
+    this.toJointFrames(this.stance);
+  }
+
+  /** A key pose's targets (per axis, the zero pose's angles) read in the joints' frames, where a joint has one (JointDef.frame). */
+  private toJointFrames(targets: Float64Array): void {
+    this.jointFrames.forEach((frame, j) => {
+      if (!frame) return;
+      const a = this.firstAxis[j]!;
+      const t = toJointFrame(frame, [targets[a]!, targets[a + 1]!, targets[a + 2]!]);
+      targets[a] = t[0];
+      targets[a + 1] = t[1];
+      targets[a + 2] = t[2];
     });
   }
 
@@ -363,7 +399,7 @@ export class MuscleModel {
 
   private readAngles(): void {
     for (let j = 0; j < this.jointParents.length; j++)
-      this.state.jointAngles(this.jointParents[j]!, this.jointChildren[j]!, this.angles, j * 3);
+      this.state.jointAngles(this.jointParents[j]!, this.jointChildren[j]!, this.angles, j * 3, this.jointFrames[j]);
   }
 
   /** Anchors every joint's hold at its current angle (a joint at rest stays where it is). */

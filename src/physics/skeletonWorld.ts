@@ -10,7 +10,7 @@ import type { Rapier } from './rapier';
 import { ANG_AXES } from './rapier';
 import { PHYSICS } from './model';
 import type { BodyPose, BoneDef, BoneName, MotionPlan, PoseSpec, Vec3 } from '../core/body';
-import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, poseOnGround, sub } from '../core/body';
+import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, engineLimits, jointFrameRotation, poseOnGround, sub } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
 import type { MusclePhase, MuscleSnapshot } from './muscles';
 import { MuscleModel, SOLES } from './muscles';
@@ -161,8 +161,13 @@ export class SkeletonWorld {
       const data = def.kind === 'hinge' ? rapier.JointData.revolute(v1, v2, { x: 1, y: 0, z: 0 }) : rapier.JointData.spherical(v1, v2);
       const joint = world.createImpulseJoint(data, parent, child, true);
       joint.setContactsEnabled(false);
+      // A joint measured from the middle of its range (JointDef.frame): the frame on the parent
+      // turned there, the limits shifted by as much (engineLimits).
+      const frame = jointFrameRotation(def);
+      if (frame) raw.jointSetFrameX1(joint.handle, rapier.RotationOps.intoRaw({ x: frame[0], y: frame[1], z: frame[2], w: frame[3] }));
+      const limits = engineLimits(def);
       for (let a = 0; a < (def.kind === 'hinge' ? 1 : 3); a++) {
-        const [min, max] = def.limits[a]!;
+        const [min, max] = limits[a]!;
         // Limits given in JointData are ignored by Rapier 0.21: set them on the created joint.
         raw.jointSetLimits(joint.handle, ANG_AXES[a]!, min, max);
         raw.jointConfigureMotorModel(joint.handle, ANG_AXES[a]!, rapier.MotorModel.ForceBased as number);

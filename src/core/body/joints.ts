@@ -12,7 +12,8 @@
  * - z (forward axis): positive moves a downward-pointing bone towards +x, i.e. abduction on the
  *   left side and adduction on the right side.
  */
-import type { Vec3 } from './math';
+import type { Quat, Vec3 } from './math';
+import { jointAxisAngles, quatConjugate, quatFromJointAngles, quatMultiply, rotateVector } from './math';
 import type { BoneName, Side } from './bones';
 import { LANDMARK, mirror } from './bones';
 
@@ -65,6 +66,74 @@ export interface JointDef {
   readonly passiveFriction: number;
   /** Stiffness of the muscle tone that drives the joint towards a target pose (N m/rad). */
   readonly toneStiffness: number;
+  /**
+   * Where the engine measures the joint from (per-axis angles, rad, as quatFromJointAngles takes
+   * them), when not the zero pose: the middle of its range. The engine's per-axis limits fail
+   * near half a turn from where they are measured (docs/model.md, "Joint limits near half a
+   * turn"), and the shoulder's range reaches there from the hanging arm. Its limits and its
+   * muscles' targets are then read in that frame (engineLimits, toJointFrame).
+   */
+  readonly frame?: Vec3;
+}
+
+/** The rotation of a joint's frame (its `frame`'s), or null for the zero pose. */
+export function jointFrameRotation(def: JointDef): Quat | null {
+  return def.frame ? quatFromJointAngles(def.frame) : null;
+}
+
+/**
+ * The joint's range of motion as the engine enforces it, per axis in the joint's frame: its
+ * limits shifted by the frame's angles (the same box about the middle of the range).
+ */
+export function engineLimits(def: JointDef): AxisLimits {
+  const f = def.frame ?? [0, 0, 0];
+  return [
+    [def.limits[0][0] - f[0], def.limits[0][1] - f[0]],
+    [def.limits[1][0] - f[1], def.limits[1][1] - f[1]],
+    [def.limits[2][0] - f[2], def.limits[2][1] - f[2]],
+  ];
+}
+
+/**
+ * The joint's strength per axis of its frame (N m, [negative, positive] turn): a frame's axis is
+ * a mix of the anatomical ones (its direction cosines c_j with them), and its cap each way is
+ * Σ c_j² times the anatomical axis's cap the same way round (the positive turn about the frame's
+ * axis is a positive turn about axis j where c_j > 0, a negative one where c_j < 0). The zero
+ * pose's frame gives the joint's own strength.
+ */
+export function engineStrength(def: JointDef): readonly [AxisStrength, AxisStrength, AxisStrength] {
+  const frame = jointFrameRotation(def);
+  if (!frame) return def.strength;
+  const unit: readonly Vec3[] = [
+    [1, 0, 0],
+    [0, 1, 0],
+    [0, 0, 1],
+  ];
+  const mixed = (i: number): AxisStrength => {
+    const axis = rotateVector(frame, unit[i]!);
+    let negative = 0;
+    let positive = 0;
+    for (let j = 0; j < 3; j++) {
+      const c = axis[j]!;
+      const [jNegative, jPositive] = def.strength[j]!;
+      negative += c * c * (c >= 0 ? jNegative : jPositive);
+      positive += c * c * (c >= 0 ? jPositive : jNegative);
+    }
+    return [negative, positive];
+  };
+  return [mixed(0), mixed(1), mixed(2)];
+}
+
+/**
+ * Per-axis targets given as the zero pose's per-axis angles (the rotation whose imaginary parts
+ * are their half-angle sines, what the engine's motors drive to), read in the frame `frame`:
+ * the same rotation, measured from the frame.
+ */
+export function toJointFrame(frame: Quat, angles: Vec3): Vec3 {
+  const s = angles.map((a) => Math.sin(a / 2));
+  const w = Math.sqrt(Math.max(0, 1 - s[0]! * s[0]! - s[1]! * s[1]! - s[2]! * s[2]!));
+  const n = Math.hypot(s[0]!, s[1]!, s[2]!, w);
+  return jointAxisAngles(quatMultiply(quatConjugate(frame), [s[0]! / n, s[1]! / n, s[2]! / n, w / n]));
 }
 
 /**
@@ -114,6 +183,7 @@ function limbJoints(side: Side): JointDef[] {
       parentBody: 'Spine3',
       anchor: p(LANDMARK.shoulder),
       limits: [[-2.8, 0.9], zr(-1.2, 1.2), zr(-0.3, 2.6)],
+      frame: [-0.95, 0, side === 'L' ? 1.15 : -1.15],
       // x < 0 flexes; on the left, y > 0 turns the arm outwards and z > 0 abducts.
       strength: [
         [shoulder.flexion, shoulder.extension],
