@@ -12,7 +12,7 @@ import { RestWindow, evaluateGenome } from './evaluate';
 import { SkeletonWorld } from './skeletonWorld';
 import type { MusclePhase, WorldSnapshot } from './skeletonWorld';
 import type { MuscleSnapshot } from './muscles';
-import type { BodyPose, BoneName, BurstSettings, Genome, JointDef } from '../core/body';
+import type { BodyPose, BoneName, BurstSettings, Genome, JointDef, Quat } from '../core/body';
 import {
   ARTICULATED_JOINTS,
   BODY_BONES,
@@ -98,27 +98,34 @@ export interface LimitOvershoot {
  */
 export const LIMIT_TURN_LARGE = (2 * Math.PI) / 3;
 
+/**
+ * How far joint `j`'s furthest axis is beyond its limit (rad 0 when all are within), given the
+ * world rotations of its parent and child bodies: as the engine measures the joint, from its
+ * frame (JointDef.frame), against the limits it enforces there.
+ */
+export function jointLimitOvershoot(j: JointDef, parentRotation: Quat, childRotation: Quat): LimitOvershoot {
+  const frame = jointFrameRotation(j);
+  const parentFrame = frame ? quatMultiply(parentRotation, frame) : parentRotation;
+  const relative = quatMultiply(quatConjugate(parentFrame), childRotation);
+  const turnedRad = 2 * Math.acos(Math.min(1, Math.abs(relative[3])));
+  const angles = jointAxisAngles(relative);
+  const limits = engineLimits(j);
+  let worst: LimitOvershoot = { rad: 0, joint: j.name, axis: 'x', end: 'max', turnedRad };
+  for (let a = 0; a < (j.kind === 'hinge' ? 1 : 3); a++) {
+    const [min, max] = limits[a]!;
+    const axis = (['x', 'y', 'z'] as const)[a]!;
+    if (min - angles[a]! > worst.rad) worst = { rad: min - angles[a]!, joint: j.name, axis, end: 'min', turnedRad };
+    if (angles[a]! - max > worst.rad) worst = { rad: angles[a]! - max, joint: j.name, axis, end: 'max', turnedRad };
+  }
+  return worst;
+}
+
 /** The joint axis furthest beyond its limit (rad 0 when all are within), among joints turned less than `turnedBelow` (rad). */
 export function largestLimitOvershoot(bodies: ReadonlyMap<BoneName, BodyPose>, turnedBelow = Number.POSITIVE_INFINITY): LimitOvershoot {
   let worst: LimitOvershoot = { rad: 0, joint: ARTICULATED_JOINTS[0]!.name, axis: 'x', end: 'max', turnedRad: 0 };
   for (const j of ARTICULATED_JOINTS) {
-    const parent = bodies.get(j.parentBody!)!;
-    const child = bodies.get(j.child)!;
-    // As the engine measures the joint: from its frame (JointDef.frame), against the limits it enforces.
-    const frame = jointFrameRotation(j);
-    const parentFrame = frame ? quatMultiply(parent.rotation, frame) : parent.rotation;
-    const relative = quatMultiply(quatConjugate(parentFrame), child.rotation);
-    const turnedRad = 2 * Math.acos(Math.min(1, Math.abs(relative[3])));
-    if (turnedRad >= turnedBelow) continue;
-    const angles = jointAxisAngles(relative);
-    const limits = engineLimits(j);
-    const axes = j.kind === 'hinge' ? 1 : 3;
-    for (let a = 0; a < axes; a++) {
-      const [min, max] = limits[a]!;
-      const axis = (['x', 'y', 'z'] as const)[a]!;
-      if (min - angles[a]! > worst.rad) worst = { rad: min - angles[a]!, joint: j.name, axis, end: 'min', turnedRad };
-      if (angles[a]! - max > worst.rad) worst = { rad: angles[a]! - max, joint: j.name, axis, end: 'max', turnedRad };
-    }
+    const overshoot = jointLimitOvershoot(j, bodies.get(j.parentBody!)!.rotation, bodies.get(j.child)!.rotation);
+    if (overshoot.turnedRad < turnedBelow && overshoot.rad > worst.rad) worst = overshoot;
   }
   return worst;
 }

@@ -11,10 +11,11 @@
  * is (JointDef.frame), the raised arm is far from half a turn and passes by a step's travel.
  */
 import type { Rapier } from './rapier';
-import { ANG_AXES } from './rapier';
-import { ARTICULATED_JOINTS, bone, jointAxisAngles, quatConjugate, quatFromJointAngles, quatMultiply } from '../core/body';
-import type { Quat, Vec3 } from '../core/body';
+import { ARTICULATED_JOINTS, bone, quatFromJointAngles } from '../core/body';
+import type { JointDef, Vec3 } from '../core/body';
+import { jointLimitOvershoot } from './audit';
 import { PHYSICS } from './model';
+import { setJointRange } from './skeletonWorld';
 
 /** Where the arm starts: hanging (the zero pose), and raised forward 120°, a little abducted (rad, per axis as the engine measures). */
 export const LIMIT_PROBE_STARTS: { readonly hanging: Vec3; readonly raised: Vec3 } = { hanging: [0, 0, 0], raised: [-2.1, 0.2, 0.1] };
@@ -47,9 +48,8 @@ export interface LimitProbeReport {
 export function probeFreeJointLimits(rapier: Rapier, jointName = 'R-Shoulder'): LimitProbeReport {
   const def = ARTICULATED_JOINTS.find((j) => j.name === jointName);
   if (def?.kind !== 'ball') throw new Error(`${jointName} is not a ball joint`);
-  const worstOf = (start: Vec3, spin: Vec3, centre: Vec3 | null): { deg: number; rotationDeg: number } => {
-    const limits = def.limits.map(([min, max], a) => [min - (centre?.[a] ?? 0), max - (centre?.[a] ?? 0)] as const);
-    const frame = centre ? quatFromJointAngles(centre) : null;
+  // The joint measured as `measured` has it: from the zero pose, or from its frame.
+  const worstOf = (start: Vec3, spin: Vec3, measured: JointDef): { deg: number; rotationDeg: number } => {
     const world = new rapier.World({ x: 0, y: 0, z: 0 });
     world.timestep = PHYSICS.dt;
     world.numSolverIterations = PHYSICS.solver.contact.iterations;
@@ -60,14 +60,7 @@ export function probeFreeJointLimits(rapier: Rapier, jointName = 'R-Shoulder'): 
       const child = world.createRigidBody(rapier.RigidBodyDesc.dynamic().setRotation({ x: q[0], y: q[1], z: q[2], w: q[3] }));
       world.createCollider(rapier.ColliderDesc.capsule(0.13, 0.04).setTranslation(0, -0.17, 0).setMass(bone(def.child).mass), child);
       const joint = world.createImpulseJoint(rapier.JointData.spherical({ x: 0, y: 0, z: 0 }, { x: 0, y: 0, z: 0 }), parent, child, true);
-      if (frame)
-        world.impulseJoints.raw.jointSetFrameX1(
-          joint.handle,
-          rapier.RotationOps.intoRaw({ x: frame[0], y: frame[1], z: frame[2], w: frame[3] }),
-        );
-      ANG_AXES.forEach((axis, a) => {
-        world.impulseJoints.raw.jointSetLimits(joint.handle, axis, limits[a]![0], limits[a]![1]);
-      });
+      setJointRange(rapier, world.impulseJoints.raw, joint.handle, measured);
       child.setAngvel({ x: spin[0], y: spin[1], z: spin[2] }, true);
       let worst = 0;
       let rotation = 0;
@@ -75,15 +68,10 @@ export function probeFreeJointLimits(rapier: Rapier, jointName = 'R-Shoulder'): 
         world.step();
         const p = parent.rotation();
         const c = child.rotation();
-        const parentFrame: Quat = frame ? quatMultiply([p.x, p.y, p.z, p.w], frame) : [p.x, p.y, p.z, p.w];
-        const relative = quatMultiply(quatConjugate(parentFrame), [c.x, c.y, c.z, c.w]);
-        const angles = jointAxisAngles(relative);
-        for (let a = 0; a < 3; a++) {
-          const past = Math.max(limits[a]![0] - angles[a]!, angles[a]! - limits[a]![1]);
-          if (past > worst) {
-            worst = past;
-            rotation = 2 * Math.acos(Math.min(1, Math.abs(relative[3])));
-          }
+        const overshoot = jointLimitOvershoot(measured, [p.x, p.y, p.z, p.w], [c.x, c.y, c.z, c.w]);
+        if (overshoot.rad > worst) {
+          worst = overshoot.rad;
+          rotation = overshoot.turnedRad;
         }
       }
       return { deg: (worst * 180) / Math.PI, rotationDeg: (rotation * 180) / Math.PI };
@@ -91,8 +79,9 @@ export function probeFreeJointLimits(rapier: Rapier, jointName = 'R-Shoulder'): 
       world.free();
     }
   };
-  const worstFrom = (start: Vec3, centre: Vec3 | null = null) =>
-    LIMIT_PROBE_SPINS.map((spin) => worstOf(start, spin, centre)).reduce((w, r) => (r.deg > w.deg ? r : w), { deg: 0, rotationDeg: 0 });
+  const fromZeroPose: JointDef = { ...def, frame: undefined };
+  const worstFrom = (start: Vec3, measured: JointDef = fromZeroPose) =>
+    LIMIT_PROBE_SPINS.map((spin) => worstOf(start, spin, measured)).reduce((w, r) => (r.deg > w.deg ? r : w), { deg: 0, rotationDeg: 0 });
   const raised = worstFrom(LIMIT_PROBE_STARTS.raised);
   return {
     joint: jointName,
@@ -100,8 +89,8 @@ export function probeFreeJointLimits(rapier: Rapier, jointName = 'R-Shoulder'): 
     fromRaisedDeg: raised.deg,
     raisedRotationDeg: raised.rotationDeg,
     inItsFrame: {
-      fromHangingDeg: worstFrom(LIMIT_PROBE_STARTS.hanging, def.frame ?? null).deg,
-      fromRaisedDeg: worstFrom(LIMIT_PROBE_STARTS.raised, def.frame ?? null).deg,
+      fromHangingDeg: worstFrom(LIMIT_PROBE_STARTS.hanging, def).deg,
+      fromRaisedDeg: worstFrom(LIMIT_PROBE_STARTS.raised, def).deg,
     },
   };
 }

@@ -9,7 +9,7 @@ import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import type { Rapier } from './rapier';
 import { ANG_AXES } from './rapier';
 import { PHYSICS } from './model';
-import type { BodyPose, BoneDef, BoneName, MotionPlan, PoseSpec, Vec3 } from '../core/body';
+import type { BodyPose, BoneDef, BoneName, JointDef, MotionPlan, PoseSpec, Vec3 } from '../core/body';
 import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, engineLimits, jointFrameRotation, poseOnGround, sub } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
 import type { MusclePhase, MuscleSnapshot } from './muscles';
@@ -22,6 +22,19 @@ type RigidBody = RAPIER_NS.RigidBody;
 const GROUP_GROUND = 0x0001;
 const GROUP_SKELETON = 0x0002;
 const groups = (membership: number, filter: number) => ((membership << 16) | filter) >>> 0;
+
+/**
+ * Sets the range of motion of the created joint `handle` as the engine enforces it: a joint
+ * measured from the middle of its range (JointDef.frame) has its frame on the parent turned
+ * there and its limits shifted by as much (engineLimits). Limits given in JointData are ignored
+ * by Rapier 0.21: they are set on the created joint.
+ */
+export function setJointRange(rapier: Rapier, raw: RAPIER_NS.ImpulseJointSet['raw'], handle: number, def: JointDef): void {
+  const frame = jointFrameRotation(def);
+  if (frame) raw.jointSetFrameX1(handle, rapier.RotationOps.intoRaw({ x: frame[0], y: frame[1], z: frame[2], w: frame[3] }));
+  const limits = engineLimits(def);
+  for (let a = 0; a < (def.kind === 'hinge' ? 1 : 3); a++) raw.jointSetLimits(handle, ANG_AXES[a]!, limits[a]![0], limits[a]![1]);
+}
 
 /** JointAxesMask.LinX | JointAxesMask.LinZ: a planted foot's lock holds it on the ground plane only. */
 const LOCK_GROUND_PLANE = 1 | 4;
@@ -161,15 +174,8 @@ export class SkeletonWorld {
       const data = def.kind === 'hinge' ? rapier.JointData.revolute(v1, v2, { x: 1, y: 0, z: 0 }) : rapier.JointData.spherical(v1, v2);
       const joint = world.createImpulseJoint(data, parent, child, true);
       joint.setContactsEnabled(false);
-      // A joint measured from the middle of its range (JointDef.frame): the frame on the parent
-      // turned there, the limits shifted by as much (engineLimits).
-      const frame = jointFrameRotation(def);
-      if (frame) raw.jointSetFrameX1(joint.handle, rapier.RotationOps.intoRaw({ x: frame[0], y: frame[1], z: frame[2], w: frame[3] }));
-      const limits = engineLimits(def);
+      setJointRange(rapier, raw, joint.handle, def);
       for (let a = 0; a < (def.kind === 'hinge' ? 1 : 3); a++) {
-        const [min, max] = limits[a]!;
-        // Limits given in JointData are ignored by Rapier 0.21: set them on the created joint.
-        raw.jointSetLimits(joint.handle, ANG_AXES[a]!, min, max);
         raw.jointConfigureMotorModel(joint.handle, ANG_AXES[a]!, rapier.MotorModel.ForceBased as number);
       }
       handles.push(joint.handle);
