@@ -55,7 +55,10 @@ function expectedClones(before: PaperState, record: GenerationRecord, sigma: num
   const rng = Rng.fromState(before.rng);
   const standing = record.fitness.map((f, i) => (f === record.fitness[record.best - 1] ? i : -1)).filter((i) => i >= 0);
   const bests = rank(record.fitness).filter((i) => standing.includes(i));
-  return record.replaced.map((_, k) => mutate(before.population[bests[k % bests.length]!]!, rng, sigma, geneBounds(DEFAULT_BURST)));
+  const turn = record.generation * record.replaced.length;
+  return record.replaced.map((_, k) =>
+    mutate(before.population[bests[(turn + k) % bests.length]!]!, rng, sigma, geneBounds(DEFAULT_BURST)),
+  );
 }
 
 describe('ranking L', () => {
@@ -145,6 +148,22 @@ describe('the paper strategy (elitism ⊙, cloning ⋈, mutation ⊗)', () => {
     expect(row.passed).toEqual([1, 3, 5, 6]);
     const after = s.ask();
     expect(after.filter((g, i) => JSON.stringify(g) !== JSON.stringify(before[i]))).toHaveLength(1);
+  });
+
+  it('clones the standers tied as best in a turn that goes on across generations, each in turn, not always the first', () => {
+    // One skeleton replaced a generation, three standing (tied at Ψ = 0): with σ 0, the replaced
+    // skeleton's new genome is a copy of its parent, so each generation shows whose clone it is.
+    const s = PaperStrategy.create(settings({ sigma: 0, replace: 1 }), 6);
+    const standers = copy(s.ask()).slice(0, 3);
+    const parents: number[] = [];
+    for (let g = 0; g < 6; g++) {
+      const row = s.tell([0, 0, 0, 2, 3, 4]);
+      expect(row.replaced).toEqual([6]);
+      parents.push(standers.findIndex((genome) => genome.every((v, k) => v === s.ask()[5]![k])) + 1);
+      expect(cloneMakeup(NO_RESCUE, [row], 2)?.parents).toEqual([parents.at(-1)]);
+    }
+    // Generation g (1-based) clones skeleton (g mod 3) + 1: each of the three twice in six.
+    expect(parents).toEqual([2, 3, 1, 2, 3, 1]);
   });
 
   it('tell keeps the elites, replaces the number the settings say with genomes inside their intervals, and accounts for every skeleton (200 random cases)', () => {

@@ -65,14 +65,20 @@ export function select(fitness: readonly number[], replace: ReplaceCount): Selec
 // Cloning ⋈
 
 /**
- * Cloning ⋈: the parent of each replaced skeleton, in the order of `selection.replaced`. The
- * paper clones the best; when several tie as best (as standing skeletons do, Ψ = 0), the clones
- * are taken from them in turn, so that one fragile solution does not father every clone.
+ * Cloning ⋈: the parent of each replaced skeleton, in the order of `selection.replaced`, for the
+ * generation `generation` (1-based) being told. The paper clones the best; when several tie as
+ * best (as standing skeletons do, Ψ = 0), the clones are taken from them in turn, and the turn
+ * goes on from one generation to the next (generation g starts at the tied g·r-th, r the number
+ * replaced), so that one fragile solution does not father every clone. Starting each generation
+ * from the first of them did just that: seed 116 stood 9 of 10 from generation 24, and for 164
+ * generations its one replaced skeleton was always a clone of the same stander, which stood only
+ * at its exact genome (0 of 10 of its mutants stood at σ 0.0005 of each interval).
  */
-export function cloneParents(selection: Selection, fitness: readonly number[]): number[] {
+export function cloneParents(selection: Selection, fitness: readonly number[], generation: number): number[] {
   const { ranking, best } = selection;
   const bests = ranking.filter((i) => i === best || fitness[i] === fitness[best]);
-  return selection.replaced.map((_, k) => bests[k % bests.length]!);
+  const turn = generation * selection.replaced.length;
+  return selection.replaced.map((_, k) => bests[(turn + k) % bests.length]!);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -300,7 +306,7 @@ export class PaperStrategy implements Strategy<PaperState> {
     this.progress = advanceSchedule(this.progress, selection.standing, fitness[selection.best]!, this.rescue.improvement);
     const rescue = rescueOf(this.rescue, this.progress);
     const sigma = mutationSigma(this.settings.sigma, this.schedule, this.progress) * rescue.sigmaFactor;
-    const parents = cloneParents(selection, fitness).map((i) => this.population[i]!);
+    const parents = cloneParents(selection, fitness, this.generation).map((i) => this.population[i]!);
     const fresh = random ? selection.replaced.length : rescue.fresh(selection.replaced.length);
     selection.replaced.forEach((i, k) => {
       this.population[i] =
@@ -371,8 +377,9 @@ export function cloneMakeup(rescue: SeatedTrapRescue, history: readonly Generati
   const ranking = rank(before.fitness);
   const best = before.best - 1;
   const bests = ranking.filter((i) => i === best || before.fitness[i] === before.fitness[best]);
+  const turn = before.generation * replaced;
   const parents = new Set<number>();
-  for (let k = fresh; k < replaced; k++) parents.add(bests[k % bests.length]! + 1);
+  for (let k = fresh; k < replaced; k++) parents.add(bests[(turn + k) % bests.length]! + 1);
   return {
     clones: replaced - fresh,
     immigrants: fresh,
