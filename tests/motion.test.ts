@@ -7,6 +7,7 @@ import {
   MOTION_GENES,
   REFERENCE_MOTION,
   SQUAT_POSE,
+  STANCE_COM_BEHIND,
   STANCE_COM_REACH,
   STANDING_POSE,
   bodyOrigin,
@@ -177,7 +178,7 @@ describe('motion genes', () => {
     }
   });
 
-  it('move both feet forward under a centre of mass the stance genes put over the toes, and only then', () => {
+  it('move both feet under a centre of mass the stance genes put over the toes or the heels, and only then', () => {
     const at = (name: string) => MOTION_GENES.findIndex((g) => g.name === name);
     const stanceWith = (feet: number, lean: number) => {
       const genes = referenceMotionGenes();
@@ -186,29 +187,39 @@ describe('motion genes', () => {
       genes[at('stance.lean')] = lean;
       return decodeMotion(genes, 0);
     };
-    // Feet 15 cm behind the hips, the trunk 20° forward: the weight over the toes.
+    // Feet 15 cm behind the hips, the trunk 20° forward: the weight over the toes, the feet move forward.
     const forward = stanceWith(-0.15, 0.35);
     expect(forward.stanceFootShift).toBeGreaterThan(0.05);
     expect(stanceComAhead(forward.poses.stance)).toBeCloseTo(STANCE_COM_REACH, 4);
-    // Feet under the hips, upright, or 10 cm ahead with the trunk 6° back: nothing moves.
+    // Feet 10 cm ahead of the hips, the trunk 6° back: the weight over the heels, the feet move back.
+    const back = stanceWith(0.1, -0.1);
+    expect(back.stanceFootShift).toBeLessThan(-0.05);
+    expect(stanceComAhead(back.poses.stance)).toBeCloseTo(-STANCE_COM_BEHIND, 4);
+    // Feet 5 cm behind the hips, upright or 6° forward; 3 cm behind, 6° forward: nothing moves.
     for (const [feet, lean] of [
-      [0, 0],
-      [0.1, -0.1],
+      [-0.05, 0],
+      [-0.05, 0.1],
+      [-0.03, 0.1],
     ] as const) {
       const plan = stanceWith(feet, lean);
       expect(plan.stanceFootShift).toBe(0);
-      expect(stanceComAhead(plan.poses.stance)).toBeLessThan(0);
+      expect(Math.abs(stanceComAhead(plan.poses.stance))).toBeLessThan(STANCE_COM_BEHIND);
     }
     const rng = new Rng(11);
-    let moved = 0;
+    let ahead = 0;
+    let behind = 0;
     for (let n = 0; n < 200; n++) {
       const plan = motionPlan(randomGenome(rng, DEFAULT_BURST), DEFAULT_BURST);
-      if (plan.stanceFootShift !== 0) moved++;
-      expect(stanceComAhead(plan.poses.stance)).toBeLessThan(STANCE_COM_REACH + 1e-4);
+      if (plan.stanceFootShift > 0) ahead++;
+      if (plan.stanceFootShift < 0) behind++;
+      const com = stanceComAhead(plan.poses.stance);
+      expect(com).toBeLessThan(STANCE_COM_REACH + 1e-4);
+      expect(com).toBeGreaterThan(-STANCE_COM_BEHIND - 1e-4);
     }
-    // The bound moves some random stances, not most of them.
-    expect(moved).toBeGreaterThan(0);
-    expect(moved).toBeLessThan(100);
+    // Each bound moves some random stances, together not most of them.
+    expect(ahead).toBeGreaterThan(0);
+    expect(behind).toBeGreaterThan(0);
+    expect(ahead + behind).toBeLessThan(100);
   });
 
   it('order the rise: the trunk follows the legs by the lag, or leads them, and both arrive together', () => {

@@ -53,8 +53,9 @@ describe('evolution shapes the get-up', () => {
 
   beforeAll(async () => {
     // Seeds 3 and 6. The search selects for standing at rest, not for pushes: of the best
-    // standers of seeds 1..30, seeds 1 and 19 fall from 20 N s backward (format 7; 1 of 30 on
-    // format 6, seed 20 forward), and the physics audit reports its seeds' (docs/figures.md).
+    // standers of seeds 1..30, none falls from 20 N s (format 8, the stance's weight kept over
+    // the ankles), where format 7 had two fall backward and format 6 one forward; the physics
+    // audit reports its seeds' (docs/figures.md).
     first = await bestOfRun(3, 10);
     second = await bestOfRun(6, 10);
   }, 600_000);

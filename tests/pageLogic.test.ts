@@ -8,6 +8,7 @@ import { STILLNESS_SECONDS, stillPartOf } from '../src/app/replay';
 import type { PackedFrames } from '../src/core/body';
 import type { Activity } from '../src/app/pageState';
 import { GenerationRecordings } from '../src/app/recordings';
+import { stanceShift } from '../src/app/genePanel';
 import { describeActivity, describeProgress, describeStanding, stateOf } from '../src/app/pageState';
 import {
   changedRunSettings,
@@ -269,5 +270,17 @@ describe('fitness figures', () => {
   it('leave skeletons that never came to rest out of the mean and count them', () => {
     expect(summarizeFitness([0.2, 0.4, 1000, Number.NaN])).toEqual({ best: 0.2, mean: 0.30000000000000004, atRest: 2, neverAtRest: 2 });
     expect(summarizeFitness([1000])).toEqual({ best: null, mean: null, atRest: 0, neverAtRest: 1 });
+  });
+});
+
+describe("the gene panel's stance shift", () => {
+  it('says which way the feet moved and by how much, and nothing when they did not', () => {
+    expect(stanceShift(0)).toBe('');
+    expect(stanceShift(0.0234)).toBe(
+      ' Its stance put the weight over the toes, so both feet stand 2.3 cm further forward than their genes say.',
+    );
+    expect(stanceShift(-0.061)).toBe(
+      ' Its stance put the weight behind the ankles, so both feet stand 6.1 cm further back than their genes say.',
+    );
   });
 });

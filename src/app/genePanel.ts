@@ -24,9 +24,12 @@ function formatGene(gene: MotionGene, value: number): string {
 }
 
 /** The stance's derived foot shift in words (MotionPlan.stanceFootShift, m), or nothing when there is none. */
-function stanceShift(shift: number): string {
-  if (shift <= 0) return '';
-  return ` Its stance put the weight over the toes, so both feet stand ${(shift * 100).toFixed(1)} cm further forward than their genes say.`;
+export function stanceShift(shift: number): string {
+  if (shift === 0) return '';
+  const cm = (Math.abs(shift) * 100).toFixed(1);
+  return shift > 0
+    ? ` Its stance put the weight over the toes, so both feet stand ${cm} cm further forward than their genes say.`
+    : ` Its stance put the weight behind the ankles, so both feet stand ${cm} cm further back than their genes say.`;
 }
 
 /** The rise's order in words (MotionTiming.riseTrunkLag: a share of the rise; riseLegLag: a share of the legs' part). */

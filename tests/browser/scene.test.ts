@@ -596,7 +596,7 @@ describe('what evolution decided', () => {
     expect(first.rows).toBe(MOTION_GENES.length);
     expect(first.values).toEqual(motionGenes(best - 1));
     expect(first.timing).toMatch(
-      /^Gathers from \d\.\d\d s over .* rises over \d\.\d\d s at \d+ %, (legs and trunk together|the trunk \d+ % of it (after|before) the legs), (both legs together|the (left|right) leg \d+ % of theirs after the other), the trunk leaning \d+° further at its middle\.( Its stance put the weight over the toes, so both feet stand \d+\.\d cm further forward than their genes say\.)? Bursts: \d+ N s in all\.$/,
+      /^Gathers from \d\.\d\d s over .* rises over \d\.\d\d s at \d+ %, (legs and trunk together|the trunk \d+ % of it (after|before) the legs), (both legs together|the (left|right) leg \d+ % of theirs after the other), the trunk leaning \d+° further at its middle\.( Its stance put the weight (over the toes|behind the ankles), so both feet stand \d+\.\d cm further (forward|back) than their genes say\.)? Bursts: \d+ N s in all\.$/,
     );
 
     const other = best === 1 ? 2 : 1;

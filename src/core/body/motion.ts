@@ -23,7 +23,7 @@
 import type { Vec3 } from './math';
 import type { JointName } from './joints';
 import { JOINTS } from './joints';
-import { BONES, TOTAL_MASS } from './bones';
+import { BONES, FOOT_SIZE, TOTAL_MASS } from './bones';
 import { bodyOrigin, boneWorldPoint, poseOnGround, soleCorners, transformPoint } from './kinematics';
 
 /** The key poses of the get-up, in the order the motion reaches them. */
@@ -87,7 +87,8 @@ export interface MotionPlan {
   readonly crouchPelvisTilt: number;
   /**
    * How far (m) both feet were moved ahead of the places their genes give, so that the stance's
-   * centre of mass stands at most STANCE_COM_REACH ahead of the soles' middle (0 or more).
+   * centre of mass stands at most STANCE_COM_REACH ahead of the soles' middle and at most
+   * STANCE_COM_BEHIND behind it (negative: moved back; 0 when the genes' stance is inside both).
    */
   readonly stanceFootShift: number;
 }
@@ -383,6 +384,19 @@ export function smoothstep(x: number): number {
  * over the soles' middle.
  */
 export const STANCE_COM_REACH = 0.04;
+/**
+ * How far (m) the stance's centre of mass may stand behind the middle of the soles: no further
+ * than over the ankles (5.5 cm behind it: the heel 7 cm behind the ankle, the foot 25 cm long,
+ * FOOT_SIZE). A person stands with the centre of mass a few cm ahead of the ankles (Winter 1995,
+ * above), held by the calves; behind them only the far weaker shin muscles would hold it. Feet
+ * placed ahead with the trunk upright or back put the weight there: the best standers of seeds 1
+ * and 19 (format 7) had it 6.1 and 10.6 cm behind the soles' middle and fell to a 20 N s push
+ * from the front, while the 28 others of seeds 1..30 held it; with their feet moved back to this
+ * bound, both stand and hold it (measured with the physics audit's push probe). Feet under the
+ * hips and the trunk upright stand 5.3 cm behind and do not move. The bound moves the feet of
+ * about one random genome in twelve, the forward bound about three in ten.
+ */
+export const STANCE_COM_BEHIND = FOOT_SIZE.length / 2 - FOOT_SIZE.heelBehindAnkle;
 /** Fixed-point steps of the stance's foot shift (see decodeMotion). */
 const STANCE_COM_STEPS = 6;
 
@@ -435,14 +449,15 @@ export function decodeMotion(genes: ArrayLike<number>, offset: number): MotionPl
   };
   setAxis(poses.stance, 'Spine2', 0, value('stance.lean'));
   setLegs(0);
-  // The feet move forward together under a centre of mass the stance's genes put over the toes
-  // (see STANCE_COM_REACH); the shift changes where the legs' mass is, so it is found by a few
-  // fixed-point steps (each leaves about a fifth of the error, measured).
+  // The feet move together under a centre of mass the stance's genes put over the toes or the
+  // heels (forward, see STANCE_COM_REACH; back, STANCE_COM_BEHIND); the shift changes where the
+  // legs' mass is, so it is found by a few fixed-point steps (each leaves about a fifth of the
+  // error, measured).
   let shift = 0;
   for (let i = 0; i < STANCE_COM_STEPS; i++) {
     const comAhead = stanceComAhead(poses.stance);
-    const excess = comAhead - STANCE_COM_REACH;
-    if (excess <= 0) break;
+    const excess = comAhead - Math.min(STANCE_COM_REACH, Math.max(-STANCE_COM_BEHIND, comAhead));
+    if (excess === 0) break;
     shift += excess;
     setLegs(shift);
   }

@@ -14,7 +14,7 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 7;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 8;
 
 /**
  * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
@@ -33,6 +33,10 @@ export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 7;
  * could not be continued as it was. Format 6 drew the stance's chest, neck and width from narrower
  * intervals: its genomes decode as they did, but the paper's mutation scales σ by each gene's
  * interval (Table 2), so its mutants, and with them the run, would not go on as they went.
+ * Format 7's stances could stand with the weight over the heels, which the stance now moves the
+ * feet back under (STANCE_COM_BEHIND in motion.ts, about a sixth of random genomes), and its
+ * cloning started every generation's turn among tied bests from the first of them (cloneParents
+ * in paper.ts): neither its standers nor its run's continuation mean what they meant.
  */
 function refusalOfFormat5(version: number): string {
   return (
@@ -57,6 +61,10 @@ const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
   6:
     "version 6 drew the stance's chest, neck and width from narrower intervals; this version mutates them on wider ones, " +
     'so the run would not go on as it went: start a new run with the same settings',
+  7:
+    'version 7 holds stances that could stand with the weight over the heels; this version moves such feet back, ' +
+    'so about a sixth of random genomes now decode to other stances, and its clones of tied bests are taken in another turn, ' +
+    'so it cannot be replayed or continued as it was: start a new run with the same settings',
 };
 
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
