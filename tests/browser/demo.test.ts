@@ -162,7 +162,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
   });
 
   it('puts the balloons over the best and worst of the generation on screen: in its playback and in a replay', async () => {
-    // Seed 17, 4 skeletons (as `npm run evolve` gives it, run format 7): one stands in generation 1
+    // Seed 17, 4 skeletons (as `npm run evolve` gives it, run format 8): one stands in generation 1
     // (its best, skeleton 2), generation 2's best is skeleton 1, and generation 3 stands: a
     // balloon of another generation shows.
     const { page, errors } = await openPage(browser, `${served.url}?seed=17&population=4&speed=1`, {

@@ -393,7 +393,7 @@ export const STANCE_COM_REACH = 0.04;
  * and 19 (format 7) had it 6.1 and 10.6 cm behind the soles' middle and fell to a 20 N s push
  * from the front, while the 28 others of seeds 1..30 held it; with their feet moved back to this
  * bound, both stand and hold it (measured with the physics audit's push probe). Feet under the
- * hips and the trunk upright stand 5.3 cm behind and do not move. The bound moves the feet of
+ * hips and the trunk upright stand 5.1 cm behind and do not move. The bound moves the feet of
  * about one random genome in twelve, the forward bound about three in ten.
  */
 export const STANCE_COM_BEHIND = FOOT_SIZE.length / 2 - FOOT_SIZE.heelBehindAnkle;

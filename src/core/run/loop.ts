@@ -66,7 +66,7 @@ export interface FinalSkeleton {
 }
 
 export interface RunResult {
-  /** 7 (earlier formats are refused by parseRunFile, which says why: runFile.ts). */
+  /** 8 (earlier formats are refused by parseRunFile, which says why: runFile.ts). */
   readonly formatVersion: 8;
   /** The engine build that simulated the run (LEGACY_ENGINE for a file saved before this was recorded). */
   readonly engine: EngineBuild;

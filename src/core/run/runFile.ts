@@ -34,7 +34,7 @@ export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 8;
  * intervals: its genomes decode as they did, but the paper's mutation scales σ by each gene's
  * interval (Table 2), so its mutants, and with them the run, would not go on as they went.
  * Format 7's stances could stand with the weight over the heels, which the stance now moves the
- * feet back under (STANCE_COM_BEHIND in motion.ts, about a sixth of random genomes), and its
+ * feet back under (STANCE_COM_BEHIND in motion.ts: about one random genome in twelve, 81 of 1000), and its
  * cloning started every generation's turn among tied bests from the first of them (cloneParents
  * in paper.ts): neither its standers nor its run's continuation mean what they meant.
  */
@@ -63,7 +63,7 @@ const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
     'so the run would not go on as it went: start a new run with the same settings',
   7:
     'version 7 holds stances that could stand with the weight over the heels; this version moves such feet back, ' +
-    'so about a sixth of random genomes now decode to other stances, and its clones of tied bests are taken in another turn, ' +
+    'so about one random genome in twelve (81 of 1000) now decodes to another stance, and its clones of tied bests are taken in another turn, ' +
     'so it cannot be replayed or continued as it was: start a new run with the same settings',
 };
 
