@@ -75,10 +75,14 @@ export function select(fitness: readonly number[], replace: ReplaceCount): Selec
  * at its exact genome (0 of 10 of its mutants stood at σ 0.0005 of each interval).
  */
 export function cloneParents(selection: Selection, fitness: readonly number[], generation: number): number[] {
-  const { ranking, best } = selection;
+  return parentsInTurn(selection.ranking, fitness, selection.best, generation, selection.replaced.length);
+}
+
+/** The parents of `count` replaced skeletons in generation `generation`'s turn among those tied with `best` (cloneParents). */
+function parentsInTurn(ranking: readonly number[], fitness: readonly number[], best: number, generation: number, count: number): number[] {
   const bests = ranking.filter((i) => i === best || fitness[i] === fitness[best]);
-  const turn = generation * selection.replaced.length;
-  return selection.replaced.map((_, k) => bests[(turn + k) % bests.length]!);
+  const turn = generation * count;
+  return Array.from({ length: count }, (_, k) => bests[(turn + k) % bests.length]!);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -374,12 +378,9 @@ export function cloneMakeup(rescue: SeatedTrapRescue, history: readonly Generati
   const anyStood = history.slice(0, g - 1).some((r) => r.standing > 0);
   const replaced = before.replaced.length;
   const fresh = anyStood ? 0 : Math.round(rescue.immigrantShare * replaced);
-  const ranking = rank(before.fitness);
   const best = before.best - 1;
-  const bests = ranking.filter((i) => i === best || before.fitness[i] === before.fitness[best]);
-  const turn = before.generation * replaced;
-  const parents = new Set<number>();
-  for (let k = fresh; k < replaced; k++) parents.add(bests[(turn + k) % bests.length]! + 1);
+  const inTurn = parentsInTurn(rank(before.fitness), before.fitness, best, before.generation, replaced);
+  const parents = new Set(inTurn.slice(fresh).map((i) => i + 1));
   return {
     clones: replaced - fresh,
     immigrants: fresh,
