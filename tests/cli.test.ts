@@ -175,7 +175,7 @@ describe("an experiment's progress file", () => {
       /finished\[0\]\.outcome\.seed: differs from the run's seed 2/,
     ],
     [
-      { ...header, finished: [], inProgress: [{ label: 'paper', seed: 1, seconds: 1, run: { formatVersion: 9 } }] },
+      { ...header, finished: [], inProgress: [{ label: 'paper', seed: 1, seconds: 1, run: { formatVersion: 8 } }] },
       /inProgress\[0\]\.run\.settings: expected an object/,
     ],
   ])('refuses %j naming what is wrong', (value, message) => {

@@ -26,7 +26,7 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     make: () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }),
     message: /formatVersion: missing: this is not a stand-up run file/,
   },
-  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 10)), message: /formatVersion: version 10 is newer/ },
+  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 9)), message: /formatVersion: version 9 is newer/ },
   {
     name: 'a file of format 1 (impulse-only genomes)',
     make: editRunFile((o) => (o.formatVersion = 1)),
@@ -56,11 +56,6 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     name: 'a file of format 7 (stances over the heels, clones of tied bests in another turn)',
     make: editRunFile((o) => (o.formatVersion = 7)),
     message: /formatVersion: version 7 holds stances that could stand with the weight over the heels.* start a new run/,
-  },
-  {
-    name: "a file of format 8 (the rise's lean on a narrower interval)",
-    make: editRunFile((o) => (o.formatVersion = 8)),
-    message: /formatVersion: version 8 drew the rise's lean from a narrower interval.* start a new run/,
   },
   {
     name: 'an engine build this program does not have',

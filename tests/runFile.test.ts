@@ -80,9 +80,9 @@ describe('saved runs', () => {
   it('npm run evolve -- --resume names the problem of a bad file and exits 2, writing nothing', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'resume-'));
     const bad = join(dir, 'bad.json');
-    writeFileSync(bad, editRunFile((o) => (o.formatVersion = 10))(partText));
+    writeFileSync(bad, editRunFile((o) => (o.formatVersion = 9))(partText));
     const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--resume', bad, '--out', join(dir, 'out.json')]).catch((e) => e);
     expect(err.code).toBe(2);
-    expect(err.stderr).toMatch(/--resume: .*bad\.json is not a usable run: formatVersion: version 10 is newer/);
+    expect(err.stderr).toMatch(/--resume: .*bad\.json is not a usable run: formatVersion: version 9 is newer/);
   });
 });

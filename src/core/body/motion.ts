@@ -188,12 +188,10 @@ const STANCE_ARM_GENES: readonly AxisGene[] = [
  * asks; up to 60 %, 15.4 cm; up to 70 %, about 16 cm, but two of the 20 seeds needed more than
  * 50 generations (docs/figures.md, "The stance's margin").
  * Two more choices of the rise, where people differ (issue 29, diversity with margin; docs/model.md,
- * "Motion genes"): how far the trunk leans forward over the feet as the legs extend, up to 46°
+ * "Motion genes"): how far the trunk leans forward over the feet as the legs extend, up to 29°
  * more hip flexion at the rise's middle (people rising from sitting flex the trunk 35-60° at its
  * peak, some far less: the momentum-transfer and the stabilisation strategies of Schenkman et al.
- * 1990). Format 8 allowed 29°: the slow rises then looked alike over the 1.5 s the experiment
- * compares, and the best standers of seeds 1..10 rose 14.8 cm apart, under the issue's 15 cm;
- * with 46°, 17.8 cm (docs/figures.md, "Rises apart with margin"). And the order of the legs: one knee and ankle may extend up to 30 % of their part of the
+ * 1990), and the order of the legs: one knee and ankle may extend up to 30 % of their part of the
  * rise after the other (people seldom rise symmetrically, a staggered stance's front leg leads).
  * Efforts are shares of the joints' isometric strength: the gather's 0.45-0.7 (less lets the
  * lifted body sag back onto its seat, measured: 7 of 80 random genomes seated against 4; more
@@ -210,7 +208,7 @@ const TIMING_GENES: readonly MotionGene[] = [
   { name: 'rise.seconds', label: 'rise takes', unit: 's', min: 0.8, max: 3 },
   { name: 'rise.effort', label: 'rise effort', unit: 'share', min: 0.5, max: 0.9 },
   { name: 'rise.trunkLag', label: 'trunk rises after the legs by', unit: 'share', min: -0.1, max: 0.6 },
-  { name: 'rise.lean', label: 'trunk leans further mid-rise by', unit: 'rad', min: 0, max: 0.8 },
+  { name: 'rise.lean', label: 'trunk leans further mid-rise by', unit: 'rad', min: 0, max: 0.5 },
   { name: 'rise.legLag', label: 'right leg rises after the left by', unit: 'share', min: -0.3, max: 0.3 },
 ];
 

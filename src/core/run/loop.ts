@@ -67,7 +67,7 @@ export interface FinalSkeleton {
 
 export interface RunResult {
   /** 8 (earlier formats are refused by parseRunFile, which says why: runFile.ts). */
-  readonly formatVersion: 9;
+  readonly formatVersion: 8;
   /** The engine build that simulated the run (LEGACY_ENGINE for a file saved before this was recorded). */
   readonly engine: EngineBuild;
   readonly seed: number;
@@ -204,7 +204,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
   function snapshot(isSolved: boolean): RunResult {
     const last = outcomes as EvaluationOutcome[];
     return {
-      formatVersion: 9,
+      formatVersion: 8,
       engine: evaluator.engine,
       seed: settings.seed,
       populationSize: settings.populationSize,

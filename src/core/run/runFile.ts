@@ -14,7 +14,7 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 9;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 8;
 
 /**
  * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
@@ -36,9 +36,7 @@ export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 9;
  * Format 7's stances could stand with the weight over the heels, which the stance now moves the
  * feet back under (STANCE_COM_BEHIND in motion.ts: about one random genome in twelve, 81 of 1000), and its
  * cloning started every generation's turn among tied bests from the first of them (cloneParents
- * in paper.ts): neither its standers nor its run's continuation mean what they meant. Format 8
- * drew the rise's lean from a narrower interval (to 0.5 rad): as format 6, its genomes decode as
- * they did, but its mutants would not.
+ * in paper.ts): neither its standers nor its run's continuation mean what they meant.
  */
 function refusalOfFormat5(version: number): string {
   return (
@@ -67,9 +65,6 @@ const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
     'version 7 holds stances that could stand with the weight over the heels; this version moves such feet back, ' +
     'so about one random genome in twelve (81 of 1000) now decodes to another stance, and its clones of tied bests are taken in another turn, ' +
     'so it cannot be replayed or continued as it was: start a new run with the same settings',
-  8:
-    "version 8 drew the rise's lean from a narrower interval (0 to 0.5 rad); this version mutates it on a wider one (to 0.8 rad), " +
-    'so the run would not go on as it went: start a new run with the same settings',
 };
 
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
