@@ -22,27 +22,26 @@
  * ...; JOINT_STRENGTH in src/core/body/joints.ts) plus its passive friction (PASSIVE_FRICTION),
  * scaled by the phase's effort and by the muscles' force-velocity relation (forceVelocityFactor),
  * and the body's mechanical power is governed to a person's (PHYSICS.muscle.peakPowerW).
+ * What the triggers and the balance read of the body (its soles, support and hips) is sensed by
+ * bodySense.ts.
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { PHYSICS } from './model';
-import type { BoneName, JointDef, MotionPlan, MotionTiming, Quat, RiseBlends, Vec3 } from '../core/body';
+import type { JointDef, MotionPlan, MotionTiming, Quat, RiseBlends } from '../core/body';
 import {
   ARTICULATED_JOINTS,
   POSE_FLOATS,
-  bodyOrigin,
-  bone,
   engineLimits,
   engineStrength,
   jointFrameRotation,
   riseBlends,
   smoothstep,
-  soleCorners,
-  sub,
   toJointFrame,
 } from '../core/body';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
 import { ANG_AXES } from './rapier';
+import { BodySense, PELVIS } from './bodySense';
 export type MusclePhase = 'brace' | 'gather' | 'crouch' | 'rise' | 'stand' | 'fallen';
 
 /** The phases after the get-up reflex started (the crouch's trigger). */
@@ -69,10 +68,6 @@ function axisCount(def: JointDef): number {
   return def.kind === 'hinge' ? 1 : 3;
 }
 
-function localPoint(body: BoneName, referencePoint: Vec3): Vec3 {
-  return sub(referencePoint, bodyOrigin(body));
-}
-
 /**
  * Hill's force-velocity relation (Hill 1938), at the joint: the torque a muscle group makes
  * while shortening at `speed` (rad/s, ≥ 0) is T0 (1 − v) / (1 + v / k) with v = speed / maxSpeed
@@ -92,19 +87,6 @@ function jointGroup(def: JointDef): keyof typeof PHYSICS.muscle.maxSpeed {
   if (name === 'Spine2' || name === 'Spine3') return 'trunk';
   return name.toLowerCase() as keyof typeof PHYSICS.muscle.maxSpeed;
 }
-
-const PELVIS = bodyIndex('Spine1');
-const FEET = [bodyIndex('L-Foot'), bodyIndex('R-Foot')] as const;
-/** The centre of the two hip bones (Ψ2's point, Eq. 3) in the pelvis body's frame. */
-const HIP_CENTRE: Vec3 = localPoint('Spine1', [
-  (bone('L-Hip').center[0] + bone('R-Hip').center[0]) / 2,
-  (bone('L-Hip').center[1] + bone('R-Hip').center[1]) / 2,
-  (bone('L-Hip').center[2] + bone('R-Hip').center[2]) / 2,
-]);
-/** Sole corners of each foot in its body's frame (Ψ1's points, Eq. 2). */
-export const SOLES = [soleCorners('L').map((c) => localPoint('L-Foot', c)), soleCorners('R').map((c) => localPoint('R-Foot', c))] as const;
-/** Middle of each sole in its foot body's frame: what balance keeps the centre of mass over. */
-const SOLE_MIDDLES = SOLES.map((corners) => corners.reduce<Vec3>((m, c) => [m[0] + c[0] / 4, m[1] + c[1] / 4, m[2] + c[2] / 4], [0, 0, 0]));
 
 /** A muscle model's motion state at one step, to continue it in a restored world (see MuscleModel.resume). */
 export interface MuscleSnapshot {
@@ -135,6 +117,7 @@ export class MuscleModel {
   private riseProgress = 0;
   private readonly raw: RAPIER_NS.ImpulseJointSet['raw'];
   private readonly state: BodyState;
+  private readonly sense: BodySense;
   /** The motion's timings; null: no motion (the seated start settling, tests): brace only. */
   private timing: MotionTiming | null = null;
 
@@ -196,6 +179,7 @@ export class MuscleModel {
   constructor(raw: RAPIER_NS.ImpulseJointSet['raw'], jointHandles: readonly number[], state: BodyState, configure = true) {
     this.raw = raw;
     this.state = state;
+    this.sense = new BodySense(state);
     const axes: { joint: number; def: JointDef; axis: number }[] = [];
     ARTICULATED_JOINTS.forEach((def, joint) => {
       for (let axis = 0; axis < axisCount(def); axis++) axes.push({ joint, def, axis });
@@ -339,7 +323,7 @@ export class MuscleModel {
 
   /** Height (m) of the centre of the two hip bones. */
   hipHeight(): number {
-    return this.state.heightOf(PELVIS, HIP_CENTRE[0], HIP_CENTRE[1], HIP_CENTRE[2]);
+    return this.sense.hipHeight();
   }
 
   /** Runs the model for the coming step from the state read after the last one. */
@@ -362,7 +346,12 @@ export class MuscleModel {
     switch (this.mode) {
       case 'brace':
       case 'gather':
-        if (timing && hip > PHYSICS.reflexHipHeight && this.footOnGround() && this.supportDistance() < PHYSICS.reflexSupportRadius) {
+        if (
+          timing &&
+          hip > PHYSICS.reflexHipHeight &&
+          this.sense.footOnGround(PHYSICS.footContactHeight) &&
+          this.supportDistance() < PHYSICS.reflexSupportRadius
+        ) {
           this.enter('crouch');
         } else if (timing && this.mode === 'brace' && this.step * PHYSICS.dt >= timing.gatherStart) {
           this.enter('gather');
@@ -377,7 +366,12 @@ export class MuscleModel {
           this.resetAnchors();
           break;
         }
-        if (this.mode === 'crouch' && inPhase >= timing!.crouchHold && this.feetFlat() && hip > PHYSICS.riseMinHipHeight) {
+        if (
+          this.mode === 'crouch' &&
+          inPhase >= timing!.crouchHold &&
+          this.sense.feetFlat(PHYSICS.footContactHeight) &&
+          hip > PHYSICS.riseMinHipHeight
+        ) {
           this.enter('rise');
         }
         if (this.mode === 'rise') {
@@ -578,44 +572,9 @@ export class MuscleModel {
     }
   }
 
-  /** Lowest sole corner of foot f (0 left, 1 right) above the ground (m). */
-  private soleHeight(f: number, lowest: boolean): number {
-    let h = lowest ? Infinity : -Infinity;
-    for (const c of SOLES[f]!) {
-      const y = this.state.heightOf(FEET[f]!, c[0], c[1], c[2]);
-      h = lowest ? Math.min(h, y) : Math.max(h, y);
-    }
-    return h;
-  }
-
-  /** At least one foot touches the ground (its lowest sole corner within footContactHeight). */
-  private footOnGround(): boolean {
-    return this.soleHeight(0, true) < PHYSICS.footContactHeight || this.soleHeight(1, true) < PHYSICS.footContactHeight;
-  }
-
-  /** Both feet flat on the ground: every sole corner within footContactHeight. */
-  private feetFlat(): boolean {
-    return this.soleHeight(0, false) < PHYSICS.footContactHeight && this.soleHeight(1, false) < PHYSICS.footContactHeight;
-  }
-
-  /** Middle of the two soles, x and z (m), into this.point[0] and this.point[2]. */
-  private supportCentre(): void {
-    const p = this.point;
-    let x = 0;
-    let z = 0;
-    for (let f = 0; f < 2; f++) {
-      const m = SOLE_MIDDLES[f]!;
-      this.state.pointOf(FEET[f]!, m[0], m[1], m[2], p);
-      x += p[0]! / 2;
-      z += p[2]! / 2;
-    }
-    p[0] = x;
-    p[2] = z;
-  }
-
   /** Horizontal distance (m) of the centre of mass from the middle of the soles. */
   private supportDistance(): number {
-    this.supportCentre();
+    this.sense.supportCentre(this.point);
     return Math.hypot(this.com[0]! - this.point[0]!, this.com[2]! - this.point[2]!);
   }
 
@@ -624,7 +583,7 @@ export class MuscleModel {
    * of the soles, in the pelvis's heading frame: [forward, left].
    */
   private balanceError(): void {
-    this.supportCentre();
+    this.sense.supportCentre(this.point);
     const com = this.com;
     const lead = PHYSICS.balance.velocityLead;
     const ex = com[0]! + lead * com[3]! - this.point[0]!;

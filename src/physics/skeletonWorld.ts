@@ -13,7 +13,8 @@ import type { BodyPose, BoneDef, BoneName, JointDef, MotionPlan, PoseSpec, Vec3 
 import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, engineLimits, jointFrameRotation, poseOnGround, sub } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
 import type { MusclePhase, MuscleSnapshot } from './muscles';
-import { MuscleModel, SOLES } from './muscles';
+import { MuscleModel } from './muscles';
+import { BodySense, FOOT_BONES } from './bodySense';
 
 type World = RAPIER_NS.World;
 type RigidBody = RAPIER_NS.RigidBody;
@@ -39,9 +40,6 @@ export function setJointRange(rapier: Rapier, raw: RAPIER_NS.ImpulseJointSet['ra
 /** JointAxesMask.LinX | JointAxesMask.LinZ: a planted foot's lock holds it on the ground plane only. */
 const LOCK_GROUND_PLANE = 1 | 4;
 
-/** The feet a planted lock can hold (bodies), in the order of muscles.ts's SOLES. */
-const FEET = ['L-Foot', 'R-Foot'] as const;
-
 /**
  * A whole world saved as bytes (Rapier's serialisation) with the handles that find the
  * skeleton's bodies (BODY_BONES order) and joints (ARTICULATED_JOINTS order) in it again.
@@ -50,7 +48,7 @@ export interface WorldSnapshot {
   readonly bytes: Uint8Array;
   readonly bodyHandles: readonly number[];
   readonly jointHandles: readonly number[];
-  /** The ground's body, and each foot's planted lock (FEET order; null: not planted). */
+  /** The ground's body, and each foot's planted lock (FOOT_BONES order; null: not planted). */
   readonly groundHandle: number;
   readonly plantedHandles: readonly (number | null)[];
 }
@@ -78,6 +76,8 @@ export class SkeletonWorld {
   readonly bodies: ReadonlyMap<BoneName, RigidBody>;
   /** The bodies' state after the last step (read once per step). */
   readonly state: BodyState;
+  /** What the body senses of itself (its soles, for the planted feet). */
+  private readonly sense: BodySense;
   readonly muscles: MuscleModel;
   /** Steps taken since creation. */
   stepCount = 0;
@@ -92,7 +92,7 @@ export class SkeletonWorld {
   private readonly jointHandles: readonly number[];
   private readonly ground: RigidBody;
   /**
-   * Each foot's planted lock (FEET order), or null: while the body stands quietly, a foot flat on
+   * Each foot's planted lock (FOOT_BONES order), or null: while the body stands quietly, a foot flat on
    * the ground is held where it stands on the ground plane (PHYSICS.plantedFoot).
    */
   private readonly planted: (RAPIER_NS.ImpulseJoint | null)[];
@@ -114,6 +114,7 @@ export class SkeletonWorld {
     this.ground = ground;
     this.planted = planted;
     this.state = new BodyState(BODY_BONES.map((n) => bodies.get(n)!));
+    this.sense = new BodySense(this.state);
     this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state, configureMuscles);
   }
 
@@ -276,7 +277,7 @@ export class SkeletonWorld {
 
   /** The foot is planted now (locked on the ground plane). */
   isPlanted(foot: 'L-Foot' | 'R-Foot'): boolean {
-    return this.planted[FEET.indexOf(foot)] !== null;
+    return this.planted[FOOT_BONES.indexOf(foot)] !== null;
   }
 
   /**
@@ -287,14 +288,14 @@ export class SkeletonWorld {
    * foot lifts.
    */
   private plantFeet(quiet: boolean): void {
-    for (let f = 0; f < FEET.length; f++) {
-      const flat = quiet && this.soleFlat(f);
+    for (let f = 0; f < FOOT_BONES.length; f++) {
+      const flat = quiet && this.sense.soleWithin(f, PHYSICS.plantedFoot.soleHeight);
       const lock = this.planted[f]!;
       if (!flat && lock) {
         this.world.removeImpulseJoint(lock, true);
         this.planted[f] = null;
       } else if (flat && !lock) {
-        const foot = this.bodies.get(FEET[f]!)!;
+        const foot = this.bodies.get(FOOT_BONES[f]!)!;
         const at = foot.translation();
         const g = this.ground.translation();
         const data = this.rapier.JointData.generic(
@@ -306,13 +307,6 @@ export class SkeletonWorld {
         this.planted[f] = this.world.createImpulseJoint(data, this.ground, foot, true);
       }
     }
-  }
-
-  /** Every sole corner of foot f (FEET order) within PHYSICS.plantedFoot.soleHeight of the ground. */
-  private soleFlat(f: number): boolean {
-    const i = bodyIndex(FEET[f]!);
-    for (const c of SOLES[f]!) if (this.state.heightOf(i, c[0], c[1], c[2]) > PHYSICS.plantedFoot.soleHeight) return false;
-    return true;
   }
 
   /** Advances one fixed step with the motors as they are (no muscle update), at the balancing precision. */
