@@ -7,14 +7,9 @@
  * BodySense's own.
  */
 import type { BoneName, Vec3 } from '../core/body';
-import { bodyOrigin, bone, soleCorners, sub } from '../core/body';
+import { bone, localPoint, soleCorners } from '../core/body';
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
-
-/** A point given in the reference pose, in the frame of `body`. */
-export function localPoint(body: BoneName, referencePoint: Vec3): Vec3 {
-  return sub(referencePoint, bodyOrigin(body));
-}
 
 /** The feet, left then right: the order of every per-foot table here and of the planted locks. */
 export const FOOT_BONES = ['L-Foot', 'R-Foot'] as const satisfies readonly BoneName[];

@@ -41,7 +41,8 @@ import {
 import type { BodyState } from './bodyState';
 import { bodyIndex } from './bodyState';
 import { ANG_AXES } from './rapier';
-import { BodySense, PELVIS } from './bodySense';
+import type { BodySense } from './bodySense';
+import { PELVIS } from './bodySense';
 export type MusclePhase = 'brace' | 'gather' | 'crouch' | 'rise' | 'stand' | 'fallen';
 
 /** The phases after the get-up reflex started (the crouch's trigger). */
@@ -176,10 +177,16 @@ export class MuscleModel {
    * `configure` false leaves the motors as the engine has them (a restored world whose muscle
    * targets are to stay frozen, see SkeletonWorld.restoreFrozen); true braces the current pose.
    */
-  constructor(raw: RAPIER_NS.ImpulseJointSet['raw'], jointHandles: readonly number[], state: BodyState, configure = true) {
+  constructor(
+    raw: RAPIER_NS.ImpulseJointSet['raw'],
+    jointHandles: readonly number[],
+    state: BodyState,
+    sense: BodySense,
+    configure = true,
+  ) {
     this.raw = raw;
     this.state = state;
-    this.sense = new BodySense(state);
+    this.sense = sense;
     const axes: { joint: number; def: JointDef; axis: number }[] = [];
     ARTICULATED_JOINTS.forEach((def, joint) => {
       for (let axis = 0; axis < axisCount(def); axis++) axes.push({ joint, def, axis });
@@ -321,11 +328,6 @@ export class MuscleModel {
     return [this.gather, this.crouch, this.stance, this.blendFrom, this.anchor];
   }
 
-  /** Height (m) of the centre of the two hip bones. */
-  hipHeight(): number {
-    return this.sense.hipHeight();
-  }
-
   /** Runs the model for the coming step from the state read after the last one. */
   update(): void {
     this.previousAngles.set(this.angles);
@@ -340,7 +342,7 @@ export class MuscleModel {
 
   /** The phase's triggers and the rise's progress, from the state read for this step. */
   private advancePhase(): void {
-    const hip = this.hipHeight();
+    const hip = this.sense.hipHeight();
     const timing = this.timing;
     const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
     switch (this.mode) {

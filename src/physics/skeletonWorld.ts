@@ -10,7 +10,18 @@ import type { Rapier } from './rapier';
 import { ANG_AXES } from './rapier';
 import { PHYSICS } from './model';
 import type { BodyPose, BoneDef, BoneName, JointDef, MotionPlan, PoseSpec, Vec3 } from '../core/body';
-import { ARTICULATED_JOINTS, BODY_BONES, BONES, bodyOrigin, bone, engineLimits, jointFrameRotation, poseOnGround, sub } from '../core/body';
+import {
+  ARTICULATED_JOINTS,
+  BODY_BONES,
+  BONES,
+  bodyOrigin,
+  bone,
+  engineLimits,
+  jointFrameRotation,
+  localPoint,
+  poseOnGround,
+  sub,
+} from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
 import type { MusclePhase, MuscleSnapshot } from './muscles';
 import { MuscleModel } from './muscles';
@@ -76,7 +87,7 @@ export class SkeletonWorld {
   readonly bodies: ReadonlyMap<BoneName, RigidBody>;
   /** The bodies' state after the last step (read once per step). */
   readonly state: BodyState;
-  /** What the body senses of itself (its soles, for the planted feet). */
+  /** What the body senses of itself: the muscle model's and the planted feet's one copy. */
   private readonly sense: BodySense;
   readonly muscles: MuscleModel;
   /** Steps taken since creation. */
@@ -115,7 +126,7 @@ export class SkeletonWorld {
     this.planted = planted;
     this.state = new BodyState(BODY_BONES.map((n) => bodies.get(n)!));
     this.sense = new BodySense(this.state);
-    this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state, configureMuscles);
+    this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state, this.sense, configureMuscles);
   }
 
   /**
@@ -167,8 +178,8 @@ export class SkeletonWorld {
     for (const def of ARTICULATED_JOINTS) {
       const parent = bodies.get(def.parentBody!)!;
       const child = bodies.get(def.child)!;
-      const a1 = sub(def.anchor, bodyOrigin(def.parentBody!));
-      const a2 = sub(def.anchor, bodyOrigin(def.child));
+      const a1 = localPoint(def.parentBody!, def.anchor);
+      const a2 = localPoint(def.child, def.anchor);
       const v1 = { x: a1[0], y: a1[1], z: a1[2] };
       const v2 = { x: a2[0], y: a2[1], z: a2[2] };
       // Both local frames are the identity: the joint's zero angle is the standing pose.
@@ -262,7 +273,7 @@ export class SkeletonWorld {
 
   /** Height (m) of the centre of the two hip bones. */
   hipCenterHeight(): number {
-    return this.muscles.hipHeight();
+    return this.sense.hipHeight();
   }
 
   /** Advances one fixed step: the muscle model, the solver's precision, the feet planted or not, the engine, the new state. */
@@ -374,7 +385,7 @@ export class SkeletonWorld {
     this.plantFeet(false);
     this.impulseSinceStep = true;
     const b = bone(boneName);
-    const local = sub(b.center, bodyOrigin(b.body));
+    const local = localPoint(b.body, b.center);
     this.state.pointOf(bodyIndex(b.body), local[0], local[1], local[2], this.scratch);
     const v = this.impulseVector;
     const p = this.impulsePoint;

@@ -5,11 +5,11 @@
  * centre of its two hip bones in the settled seated start pose. All lengths are metres.
  */
 import type { Vec3 } from './math';
-import { add, centroid, sub } from './math';
+import { add, centroid } from './math';
 import type { BoneName } from './bones';
 import { BODY_BONES, bone } from './bones';
 import { POSE_FLOATS } from './poses';
-import { bodyOrigin, boneWorldPoint, soleCorners } from './kinematics';
+import { boneWorldPoint, localPoint, soleCorners } from './kinematics';
 import type { BodyPose } from './poses';
 
 /** An axis-aligned box as [min, max] corners (m). */
@@ -150,7 +150,7 @@ interface CarriedPoint {
 
 function carriedPoint(name: BoneName, point?: Vec3): CarriedPoint {
   const b = bone(name);
-  return { body: BODY_BONES.indexOf(b.body), local: sub(point ?? b.center, bodyOrigin(b.body)) };
+  return { body: BODY_BONES.indexOf(b.body), local: localPoint(b.body, point ?? b.center) };
 }
 
 /** The points of {@link fitnessPoints}, in the same order: 8 sole corners, the two hip bones, the head. */

@@ -14,6 +14,11 @@ export function bodyOrigin(name: BoneName): Vec3 {
   return bone(name).head;
 }
 
+/** A point of the reference pose (m) in the frame of body `name` (from its origin, unrotated: the reference pose is the bodies' frame). */
+export function localPoint(name: BoneName, referencePoint: Vec3): Vec3 {
+  return sub(referencePoint, bodyOrigin(name));
+}
+
 /**
  * Forward kinematics: body transforms for a pose, with the root body's origin placed at
  * `rootPosition` (m). Bodies come in BODY_BONES order.
