@@ -4,6 +4,7 @@
  * on every channel and knees as one flexion angle; three's BVHLoader reads the files back with
  * every bone within 1 cm of the simulation; the motion genes reach the file; trimming the still tail.
  */
+import { FLOOR_SIT } from '../src/core/task';
 import { beforeAll, describe, expect, it } from 'vitest';
 import * as THREE from 'three';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
@@ -92,7 +93,9 @@ const composeZyx = ([z, y, x]: Vec3): Quat =>
 const DEG = 180 / Math.PI;
 
 beforeAll(async () => {
-  ({ rapier, start } = await startEngine(TEST_ENGINE));
+  const engine = await startEngine(TEST_ENGINE);
+  rapier = engine.rapier;
+  start = engine.startFor(FLOOR_SIT);
   const genome = noImpulseGenome(DEFAULT_BURST);
   const j = ACTIVE_BONES.indexOf('Spine2');
   for (let k = 1; k <= DEFAULT_BURST.count; k++) genome[j * genesPerBone(DEFAULT_BURST) + k] = 70;

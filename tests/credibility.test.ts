@@ -5,6 +5,7 @@
  * direction, and the rest rule and solver precision that the rest relies on. `npm run
  * physics-audit` measures the same over many genomes; these are the checks that must never fail.
  */
+import { FLOOR_SIT } from '../src/core/task';
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
@@ -58,7 +59,9 @@ let stander: Genome;
 const options = { burst: DEFAULT_BURST, propagation: 'subtree' as const };
 
 beforeAll(async () => {
-  ({ rapier, start } = await startEngine(TEST_ENGINE));
+  const engine = await startEngine(TEST_ENGINE);
+  rapier = engine.rapier;
+  start = engine.startFor(FLOOR_SIT);
   stander = firstRandomStander(rapier, start);
 });
 

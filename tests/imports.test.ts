@@ -35,19 +35,25 @@ describe('the import graph', () => {
     }
   });
 
-  it('outside the core, every import of core/body, core/search or core/run goes through its index.ts', () => {
+  it('outside the core, every import of core/body, core/search, core/task or core/run goes through its index.ts', () => {
     const files = sourceFiles(ROOT, 'src').filter((f) => !f.startsWith('src/core/'));
     const deep = [...importGraph(ROOT, files)].flatMap(([file, targets]) =>
-      targets.filter((t) => /^src\/core\/(body|search|run)\//.test(t) && !t.endsWith('/index.ts')).map((t) => `${file} -> ${t}`),
+      targets.filter((t) => /^src\/core\/(body|search|task|run)\//.test(t) && !t.endsWith('/index.ts')).map((t) => `${file} -> ${t}`),
     );
     expect(files.length).toBeGreaterThan(30);
     expect(deep).toEqual([]);
   });
 
-  it('inside the core, the rooms depend one way: search on nothing, body on search, run on both', () => {
+  it('inside the core, the rooms depend one way: search on nothing, body on search, task on both, run on all three', () => {
     const graph = importGraph(ROOT, sourceFiles(ROOT, 'src/core'));
-    const room = (f: string) => /^src\/core\/(body|search|run)\//.exec(f)?.[1];
-    const allowed: Record<string, string[]> = { search: ['search'], body: ['body', 'search'], run: ['run', 'body', 'search'] };
+    const room = (f: string) => /^src\/core\/(body|search|task|run)\//.exec(f)?.[1];
+    const allowed: Record<string, string[]> = {
+      search: ['search'],
+      body: ['body', 'search'],
+      task: ['task', 'body', 'search'],
+      run: ['run', 'task', 'body', 'search'],
+    };
+    expect(new Set([...graph.keys()].map(room))).toEqual(new Set(Object.keys(allowed)));
     const wrong = [...graph].flatMap(([file, targets]) =>
       targets.filter((t) => !allowed[room(file)!]!.includes(room(t)!)).map((t) => `${file} -> ${t}`),
     );

@@ -4,6 +4,7 @@
  * of two seeds move differently, and the evolved motion keeps the physical invariants and a
  * person's power, holds a minute and survives small pushes.
  */
+import { FLOOR_SIT } from '../src/core/task';
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
 import type { StartState } from '../src/physics/evaluate';
@@ -24,7 +25,9 @@ let start: StartState;
 const options = { burst: DEFAULT_BURST, propagation: 'subtree' as const };
 
 beforeAll(async () => {
-  ({ rapier, start } = await startEngine(TEST_ENGINE));
+  const engine = await startEngine(TEST_ENGINE);
+  rapier = engine.rapier;
+  start = engine.startFor(FLOOR_SIT);
 });
 
 /** The best skeleton of the last generation of a default run of `seed` (all standing if solved). */

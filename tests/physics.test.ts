@@ -3,6 +3,7 @@
  * zero impulses never standing, real standing (feet-only contact, still standing 5 s later),
  * impulses conserving momentum, determinism and the worst fitness for blow-ups.
  */
+import { FLOOR_SIT } from '../src/core/task';
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { Rapier } from '../src/physics/rapier';
 import { engineHeapBytes } from '../src/physics/rapier';
@@ -43,7 +44,9 @@ let rapier: Rapier;
 let start: StartState;
 
 beforeAll(async () => {
-  ({ rapier, start } = await startEngine(TEST_ENGINE));
+  const engine = await startEngine(TEST_ENGINE);
+  rapier = engine.rapier;
+  start = engine.startFor(FLOOR_SIT);
 });
 
 const burst = DEFAULT_BURST;

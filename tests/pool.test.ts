@@ -2,6 +2,7 @@
  * The evaluator pool (src/worker/pool.ts): its dispatch and recovery against scripted workers
  * (fast, and every interleaving under the test's control), then on real Node worker threads.
  */
+import { FLOOR_SIT } from '../src/core/task';
 import { describe, expect, it } from 'vitest';
 import {
   DEFAULT_SETTINGS,
@@ -24,7 +25,12 @@ import type { WorkerPort } from '../src/worker/pool';
 import { EvaluatorPool, MAX_ENGINE_START_FAILURES, MAX_JOB_ATTEMPTS } from '../src/worker/pool';
 import type { FromWorker, StartInfo, ToWorker } from '../src/worker/protocol';
 
-const SETUP = { engine: TEST_ENGINE, burst: burstForSettings(DEFAULT_SETTINGS), propagation: DEFAULT_SETTINGS.propagation };
+const SETUP = {
+  engine: TEST_ENGINE,
+  burst: burstForSettings(DEFAULT_SETTINGS),
+  propagation: DEFAULT_SETTINGS.propagation,
+  task: FLOOR_SIT,
+};
 /** A genome whose first gene is this makes a scripted worker reply with an evaluation error. */
 const THROWS = -1;
 /** A genome whose first gene is this kills the scripted worker that evaluates it. */
@@ -88,7 +94,10 @@ class ScriptedWorker implements WorkerPort {
         if (this.started) return;
         this.started = true;
         if (message.simulateEngineFailure || this.options.startFails) this.reply({ type: 'engine-error', message: 'no WebAssembly here' });
-        else this.reply({ type: 'ready', engine: message.engine, startBodies: [], boxes: {} as StartInfo['boxes'] });
+        else this.reply({ type: 'ready', engine: message.engine, startBodies: [], boxes: {} as StartInfo['boxes'], seat: null });
+        return;
+      case 'start-info':
+        this.reply({ type: 'start-info', startBodies: [], boxes: {} as StartInfo['boxes'], seat: null });
         return;
       case 'evaluate':
         for (const job of message.jobs) {

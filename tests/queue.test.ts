@@ -4,6 +4,7 @@
  * byte; a run sent again is not simulated again; a worker killed mid-evaluation loses nothing;
  * malformed jobs are refused with a message (tests/queueFaults.test.ts has the rest).
  */
+import { FLOOR_SIT } from '../src/core/task';
 import { mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -33,7 +34,7 @@ import { QueueEvaluator, TEST_CORRUPT_JOB_VARIABLE } from '../src/cli/queueEvalu
 import type { RedisServer, Watched } from './redisServer';
 import { TINY, command, runCommand, startRedis, startWorker, stopWorker } from './redisServer';
 
-const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree');
+const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree', FLOOR_SIT);
 
 describe('job payloads', () => {
   it('numbers travel exactly, -0, NaN and the infinities included', () => {
@@ -73,6 +74,7 @@ describe('job payloads', () => {
     reference: 'none',
     burst: DEFAULT_BURST,
     propagation: 'subtree',
+    task: FLOOR_SIT,
     genome: encodeExact(referenceGenome(DEFAULT_BURST)),
   };
   const withGene = (i: number, v: number) => {
@@ -234,6 +236,7 @@ describe('runs through the queue with two worker processes', () => {
         reference,
         burst: DEFAULT_BURST,
         propagation: 'subtree',
+        task: FLOOR_SIT,
         genome: encodeExact(genome),
       };
       const bad: [EvaluationJobData, string][] = [
@@ -413,7 +416,7 @@ describe('the order of results', () => {
     );
     const evaluator = await QueueEvaluator.connect(
       parseQueueUrl(redis.url),
-      { engine: SIMD_ENGINE, burst: DEFAULT_BURST, propagation: 'subtree' },
+      { engine: SIMD_ENGINE, burst: DEFAULT_BURST, propagation: 'subtree', task: FLOOR_SIT },
       queueName,
     );
     try {

@@ -3,6 +3,7 @@
  * worker is said, not waited on in silence; a worker that would compute otherwise refuses to
  * serve; an unreachable Redis is one line; passwords and TLS; Redis restarted mid-run.
  */
+import { FLOOR_SIT } from '../src/core/task';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import type { AddressInfo } from 'node:net';
@@ -28,7 +29,7 @@ import {
 import type { RedisServer } from './redisServer';
 import { command, freePort, runCommand, startRedis, startWorker, stopWorker } from './redisServer';
 
-const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree');
+const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree', FLOOR_SIT);
 
 describe('a queue nobody serves, and one nobody can reach', () => {
   let redis: RedisServer;
@@ -71,6 +72,7 @@ describe('a queue nobody serves, and one nobody can reach', () => {
         reference: 'not-looked-at',
         burst: DEFAULT_BURST,
         propagation: 'subtree',
+        task: FLOOR_SIT,
         genome: encodeExact(referenceGenome(DEFAULT_BURST)),
       };
       const job = await queue.add('evaluate', data, { jobId: 'no-simd-here' });
@@ -107,6 +109,7 @@ describe('a queue nobody serves, and one nobody can reach', () => {
         reference,
         burst: DEFAULT_BURST,
         propagation: 'subtree',
+        task: FLOOR_SIT,
         genome: encodeExact(referenceGenome(DEFAULT_BURST)),
       };
       const job = await queue.add('evaluate', data, { jobId: 'other-version' });

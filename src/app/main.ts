@@ -18,6 +18,8 @@ import {
   sameSettings,
   wasmSimdSupported,
 } from '../core/run';
+import type { Task } from '../core/task';
+import { taskByName } from '../core/task';
 import { EvaluatorPool } from '../worker/pool';
 import type { StartInfo } from '../worker/protocol';
 import { StandupView, softwareRendering } from './view';
@@ -44,7 +46,8 @@ class StandupApp {
   private readonly simd: boolean;
   /** The engine build of new runs (the page's `engine` setting, resolved for this browser). */
   private readonly newRunEngine: EngineBuild;
-  private start: StartInfo | null = null;
+  /** The settled start of the task on screen (null: not known yet, or another build's). */
+  private start: { readonly task: Task; readonly info: StartInfo } | null = null;
   private readonly status = new StatusLine(this.ui, () => this.session);
   /** The run on screen; replaced, never reset, by a new run. */
   private session: RunSession;
@@ -73,6 +76,7 @@ class StandupApp {
       engine,
       simd: this.simd,
       burst: burstForSettings(this.settings.run),
+      task: taskByName(this.settings.run.task),
       propagation: this.settings.run.propagation,
       simulatedEngineFailures: parsed.testEngineFailures,
     });
@@ -110,7 +114,7 @@ class StandupApp {
     });
     new ExportPanel({
       evaluator: this.evaluator,
-      start: () => this.start,
+      start: () => this.start?.info ?? null,
       target: () => this.session.exportTarget(),
       showError: (text) => this.ui.showMessage(text, 'error'),
     });
@@ -152,7 +156,11 @@ class StandupApp {
       autosave: this.autosave,
       status: this.status,
       settings: () => this.settings,
-      startInfo: async () => (this.start ??= await this.evaluator.start()),
+      startInfo: async (task) => {
+        // Each task settles its own start; a run shows one at a time.
+        if (this.start?.task !== task) this.start = { task, info: await this.evaluator.startInfo(task) };
+        return this.start.info;
+      },
       autosaved: (ms) => (this.autosaveSerializeMs = ms),
     });
   }

@@ -12,6 +12,8 @@ import type { GenerationRecord } from '../core/search';
 import { cloneMakeupOf, rank } from '../core/search';
 import type { BodyPose, Genome, PackedFrames } from '../core/body';
 import { INTRO_SECONDS, STEP_SECONDS, introPose } from '../core/body';
+import type { Task } from '../core/task';
+import { taskByName } from '../core/task';
 import type { EvaluatorPool } from '../worker/pool';
 import type { StartInfo } from '../worker/protocol';
 import type { AutosaveStore } from './autosaveStore';
@@ -58,7 +60,7 @@ export interface SessionDependencies {
   /** The page's settings: their run settings are the session's (read once); the speed applies live. */
   readonly settings: () => PageSettings;
   /** The settled seated start (the engine started once for the page). */
-  readonly startInfo: () => Promise<StartInfo>;
+  readonly startInfo: (task: Task) => Promise<StartInfo>;
   /** A generation was autosaved; its run took this long (ms) to serialise on the main thread. */
   readonly autosaved: (serializeMs: number) => void;
 }
@@ -185,8 +187,10 @@ export class RunSession implements RunFacts, FrameContent {
     const { ui, view, evaluator, status } = this.deps;
     const run = this.settings;
     evaluator.invalidate();
+    const task = taskByName(run.task);
     evaluator.burst = burstForSettings(run);
     evaluator.propagation = run.propagation;
+    evaluator.task = task;
     evaluator.motions.clear();
     ui.pauseButton.textContent = 'Pause';
     ui.reset(run.populationSize, run.strategy);
@@ -194,10 +198,10 @@ export class RunSession implements RunFacts, FrameContent {
     view.setBalloons(-1, -1);
     status.set({ kind: 'loading' });
     try {
-      const start = await this.live(this.deps.startInfo());
+      const start = await this.live(this.deps.startInfo(task));
       const n = run.populationSize;
       this.finals = new Array(n).fill(start.startBodies);
-      view.setPopulation(n, start.boxes);
+      view.setPopulation(n, start.boxes, start.seat);
       if (resume) {
         // Continue a saved run: its Table 2, its last poses, then the next generation.
         for (const record of resume.history) {
@@ -216,7 +220,8 @@ export class RunSession implements RunFacts, FrameContent {
         this.showRunGeneration(resume.history[resume.history.length - 1]!.fitness);
         this.showGenes();
       } else {
-        if (this.deps.settings().speed !== 'skip') {
+        // The stored intro ends in the floor-sit's pose; another task starts where it settled.
+        if (this.deps.settings().speed !== 'skip' && task.start.intro) {
           status.set({ kind: 'intro' });
           await this.live(this.playIntro());
         }

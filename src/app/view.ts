@@ -6,7 +6,7 @@
  * file puts them in one scene and draws a pose of a skeleton into all of them.
  */
 import * as THREE from 'three';
-import type { BodyPose, BoneName, FitnessBoxes, PoseFrame } from '../core/body';
+import type { BodyPose, BoneName, Box, FitnessBoxes, PoseFrame } from '../core/body';
 import { POSE_FLOATS, createFrameFitness, createPoseFrame, frameFitness, poseFrameFrom } from '../core/body';
 import { Balloons } from './balloons';
 import type { HorizontalReach } from './camera';
@@ -15,6 +15,7 @@ import { FEET_HOLD, FitnessBoxLines, HEAD_HOLD, HIPS_HOLD } from './fitnessBoxLi
 import { LABEL_HEIGHT, disposeNumberLabels, numberLabels } from './numberLabels';
 import type { RowLayout } from './rowLayout';
 import { SPACING, layoutRow } from './rowLayout';
+import { SeatMeshes } from './seatMeshes';
 import { DETAIL_LEVELS, SkeletonMeshes, SkeletonParts } from './skeletonMeshes';
 
 /** How far (m) a skeleton reaches past its outermost body's centre: the head's radius. */
@@ -31,6 +32,8 @@ interface Row {
   readonly skeletons: SkeletonMeshes;
   readonly boxes: FitnessBoxLines;
   readonly labels: THREE.Mesh;
+  /** The task's seats, or null (the floor alone). */
+  readonly seats: SeatMeshes | null;
 }
 
 /** Where skeleton number labels sit: on the ground in front of the feet box's left corner. */
@@ -155,22 +158,24 @@ export class StandupView {
    * (Re)builds the row for `count` skeletons, numbered 1..count left to right; past 20 the row
    * wraps into several rows (numbering continues left to right, front row first).
    */
-  setPopulation(count: number, boxes: FitnessBoxes): void {
+  setPopulation(count: number, boxes: FitnessBoxes, seat: Box | null = null): void {
     const old = this.row;
     if (old) {
       this.scene.remove(old.group);
       old.skeletons.dispose();
       old.boxes.dispose();
+      old.seats?.dispose();
       disposeNumberLabels(old.labels);
     }
     const layout = layoutRow(count, this.rig.camera.aspect, boxes);
     const skeletons = new SkeletonMeshes(this.parts, count);
     const boxLines = new FitnessBoxLines(boxes, layout.offsets);
     const labels = numberLabels(layout.offsets.map((o) => labelPosition(o, boxes)));
+    const seats = seat ? new SeatMeshes(seat, layout.offsets) : null;
     const group = new THREE.Group();
-    group.add(...skeletons.meshes, ...boxLines.lines, labels);
+    group.add(...skeletons.meshes, ...boxLines.lines, labels, ...(seats?.meshes ?? []));
     this.scene.add(group);
-    this.row = { layout, group, skeletons, boxes: boxLines, labels };
+    this.row = { layout, group, skeletons, boxes: boxLines, labels, seats };
     this.heads.length = 0;
     for (const o of layout.offsets) this.heads.push(new THREE.Vector3(o.x, 1, o.z));
     this.tops.length = 0;

@@ -10,12 +10,13 @@ import { evaluateGenome } from '../physics/evaluate';
 import { SkeletonWorld } from '../physics/skeletonWorld';
 import type { SolverPrecision } from '../physics/skeletonWorld';
 import { DEFAULT_BURST, randomGenome } from '../core/body';
+import { FLOOR_SIT } from '../core/task';
 import type { Genome } from '../core/body';
 import { Rng } from '../core/search';
-import { DEFAULT_SETTINGS, ENGINE_BUILDS, burstForSettings, runEvolution } from '../core/run';
+import { DEFAULT_SETTINGS, ENGINE_BUILDS, runEvolution } from '../core/run';
 import type { EngineBuild } from '../core/run';
 import { InProcessEvaluator } from '../physics/inProcessEvaluator';
-import { createCliEvaluator, createNodePool, defaultWorkerCount, engineFor, runtimeHasSimd } from './nodePool';
+import { createCliEvaluator, createNodePool, defaultWorkerCount, engineFor, runtimeHasSimd, poolSetup } from './nodePool';
 import type { EvaluationRequest } from '../core/run';
 import type { OptionSpec } from './args';
 import { ENGINE_OPTION, describeOptions, parseArgs, parseCount, parseEngineOption, parseWorkers, runMain } from './args';
@@ -105,7 +106,9 @@ runMain(USAGE, async () => {
     );
     return;
   }
-  const { rapier, start } = await startEngine(engine, runtimeHasSimd());
+  const started = await startEngine(engine, runtimeHasSimd());
+  const { rapier } = started;
+  const start = started.startFor(FLOOR_SIT);
   const rng = new Rng(12345);
   const genomes = Array.from({ length: evaluations }, () => randomGenome(rng, DEFAULT_BURST));
   const engines = await timeEngines(genomes, engine);
@@ -141,7 +144,7 @@ runMain(USAGE, async () => {
   const bareStepsPerSecond = bareSteps / bareSeconds;
 
   const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
-  const setup = { engine, burst: burstForSettings(DEFAULT_SETTINGS), propagation: DEFAULT_SETTINGS.propagation };
+  const setup = poolSetup(engine, DEFAULT_SETTINGS);
 
   // Pool speedup: one generation of many skeletons, in-process against the pool.
   let poolSpeedup: number | null = null;
@@ -267,7 +270,7 @@ async function timeEngines(genomes: readonly Genome[], inUse: EngineBuild): Prom
     const c0 = process.cpuUsage();
     let steps = 0;
     for (const g of genomes) {
-      steps += evaluateGenome(engine.rapier, engine.start, g, { burst: DEFAULT_BURST, propagation: 'subtree' }).steps;
+      steps += evaluateGenome(engine.rapier, engine.startFor(FLOOR_SIT), g, { burst: DEFAULT_BURST, propagation: 'subtree' }).steps;
     }
     const cpu = process.cpuUsage(c0);
     const wall = (performance.now() - t0) / 1000;
@@ -308,7 +311,7 @@ interface MemorySample {
  */
 async function longRunMemory(generations: number, workers: number, build: EngineBuild) {
   const settings = { ...DEFAULT_SETTINGS, ...MEMORY_RUN, maxGenerations: generations };
-  const setup = { engine: build, burst: burstForSettings(settings), propagation: settings.propagation };
+  const setup = poolSetup(build, settings);
   const pool = createNodePool(Math.max(1, workers), setup);
   const sample = async (): Promise<MemorySample> => {
     (globalThis as { gc?: () => void }).gc?.();

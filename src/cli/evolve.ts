@@ -4,9 +4,9 @@
  * Runs the paper's evolution headless and prints one Table 2 row per generation.
  */
 import { readFileSync } from 'node:fs';
-import { EvaluationError, RunFileError, burstForSettings, checkEngineRuns, errorMessage, parseRunFile, runEvolution } from '../core/run';
+import { EvaluationError, RunFileError, checkEngineRuns, errorMessage, parseRunFile, runEvolution } from '../core/run';
 import type { EngineBuild, Evaluator, RunResult } from '../core/run';
-import { createCliEvaluator, defaultWorkerCount, engineFor, runtimeHasSimd } from './nodePool';
+import { createCliEvaluator, defaultWorkerCount, engineFor, runtimeHasSimd, poolSetup } from './nodePool';
 import { QueueEvaluator, createQueueEvaluator } from './queueEvaluator';
 import {
   ENGINE_OPTION,
@@ -30,7 +30,7 @@ import { writeBvh } from '../export/bvh';
 import { writeGlb } from '../export/glb';
 import { DEFAULT_KEEP_STILL_SECONDS, trimStillTail } from '../export/trim';
 
-const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'zero-forces'];
+const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'task', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   { name: 'out', kind: 'value', value: 'file', description: 'write the run as JSON to this file' },
   {
@@ -130,7 +130,7 @@ runMain(USAGE, async () => {
     if (path !== undefined) checkOutputPath(option, path, extension);
   }
   const holdSeconds = parseCount(args.values.get('hold'), 'hold', 0, 0, 3600);
-  const setup = { engine, burst: burstForSettings(s), propagation: s.propagation };
+  const setup = poolSetup(engine, s);
   const queueUrl = args.values.get('queue');
   if (queueUrl !== undefined && args.values.has('workers'))
     throw new UsageError('--workers: the local pool is not used with --queue (the workers say how many evaluations they run at once)');
@@ -143,7 +143,7 @@ runMain(USAGE, async () => {
   if (!quiet) {
     console.log(
       `seed ${s.seed}, ${s.populationSize} skeletons, up to ${s.maxGenerations} generations, σ ${s.sigma}, ` +
-        `replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}` +
+        `task ${s.task}, replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}` +
         (evaluator instanceof QueueEvaluator ? `, through the queue at ${evaluator.shownAddress}` : ''),
     );
   }

@@ -45,8 +45,9 @@ import type { StrategyName } from '../core/search';
 import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../core/search';
 import type { CliEvaluator } from './nodePool';
 import { QueueEvaluator, createQueueEvaluator, stalledLine, workersLine } from './queueEvaluator';
-import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
+import { createCliEvaluator, defaultWorkerCount, engineFor, poolSetup } from './nodePool';
 import { modelFingerprint } from './queueJobs';
+import { taskByName } from '../core/task';
 import type { ExperimentProgressFile, FinishedRun, RunKey } from './experimentProgress';
 import { ProgressFileError, ProgressWriter, readProgressFile, runKeyText } from './experimentProgress';
 import type { OptionSpec } from './args';
@@ -78,7 +79,7 @@ import { EvaluationRate, ProgressLine, estimateRemainingSeconds, formatExperimen
  * machines (docs/command-line.md, "Running across machines").
  */
 const QUEUE_CONCURRENT_RUNS = 16;
-const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'zero-forces'];
+const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'task', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   {
     name: 'strategy',
@@ -496,7 +497,7 @@ runMain(USAGE, async () => {
     else console.log(line);
   };
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
-  const model = modelFingerprint(burstForSettings(base), base.propagation);
+  const model = modelFingerprint(burstForSettings(base), base.propagation, taskByName(base.task));
   if (resumed && resumed.model !== model) {
     throw new UsageError(
       `--resume: ${resumePath} was made by a version of this project with another model (fingerprint ${resumed.model}, this one's ${model}): its runs would not continue as they began`,
@@ -522,7 +523,7 @@ runMain(USAGE, async () => {
     runs,
     parseConcurrentRuns(args.values.get('concurrent-runs'), queueUrl === undefined ? workers : QUEUE_CONCURRENT_RUNS),
   );
-  const setup = { engine, burst: burstForSettings(base), propagation: base.propagation };
+  const setup = poolSetup(engine, base);
   // Through the queue every run sends its jobs, named after it, to the one queue. Locally each run at
   // once gets its own evaluator, the workers shared out between them: a run's generation waits for
   // its slowest skeleton, so runs side by side keep every worker busy.
@@ -541,7 +542,7 @@ runMain(USAGE, async () => {
     await queue?.close();
   };
   print(
-    `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}` +
+    `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, task ${base.task}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}` +
       (concurrentRuns > 1 ? `, ${concurrentRuns} runs at once` : '') +
       (queue ? `, through the queue at ${queue.evaluator.shownAddress}` : ''),
   );
@@ -790,7 +791,13 @@ runMain(USAGE, async () => {
     else plotFailure = describeOutputFailure('plot', plot, written, 'the plot');
   }
   if (json) {
-    const settings = { populationSize: base.populationSize, sigma: base.sigma, propagation: base.propagation, zeroForces: base.zeroForces };
+    const settings = {
+      populationSize: base.populationSize,
+      sigma: base.sigma,
+      propagation: base.propagation,
+      zeroForces: base.zeroForces,
+      task: base.task,
+    };
     const report = {
       seeds,
       maxEvaluations,

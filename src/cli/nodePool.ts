@@ -4,9 +4,11 @@
  */
 import { availableParallelism } from 'node:os';
 import { Worker } from 'node:worker_threads';
-import { checkEngineRuns, engineForChoice, errorMessage, wasmSimdSupported } from '../core/run';
+import { burstForSettings, checkEngineRuns, engineForChoice, errorMessage, wasmSimdSupported } from '../core/run';
 import type { BurstSettings } from '../core/body';
-import type { EngineBuild, EngineChoice, Evaluator, Propagation } from '../core/run';
+import type { Task } from '../core/task';
+import { taskByName } from '../core/task';
+import type { EngineBuild, EngineChoice, Evaluator, Propagation, RunSettings } from '../core/run';
 import { InProcessEvaluator } from '../physics/inProcessEvaluator';
 import type { WorkerPort } from '../worker/pool';
 import { EvaluatorPool } from '../worker/pool';
@@ -18,6 +20,12 @@ export interface PoolSetup {
   readonly engine: EngineBuild;
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
+  readonly task: Task;
+}
+
+/** What a run of `settings` simulates with on `engine`: its burst, propagation and task. */
+export function poolSetup(engine: EngineBuild, settings: RunSettings): PoolSetup {
+  return { engine, burst: burstForSettings(settings), propagation: settings.propagation, task: taskByName(settings.task) };
 }
 
 /**
@@ -101,7 +109,7 @@ export async function createCliEvaluator(
   options: { readonly threads?: boolean } = {},
 ): Promise<{ evaluator: CliEvaluator; close: () => void }> {
   if (workers <= 1 && !options.threads) {
-    const evaluator = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd());
+    const evaluator = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd(), setup.task);
     return { evaluator, close: () => {} };
   }
   const pool = createNodePool(workers, setup);

@@ -13,7 +13,7 @@ import { ENERGY_RATE_WINDOW, HELD_FOOT_DRIFT, LIMIT_TURN_LARGE, PUSH_DIRECTIONS 
 import { probeFreeJointLimits } from '../physics/limitProbe';
 import { loadRapier } from '../physics/rapier';
 import { PHYSICS } from '../physics/model';
-import { createCliEvaluator, defaultWorkerCount, engineFor } from './nodePool';
+import { createCliEvaluator, defaultWorkerCount, engineFor, poolSetup } from './nodePool';
 import type { OptionSpec } from './args';
 import { ENGINE_OPTION, describeOptions, parseArgs, parseCount, parseEngineOption, parseSeeds, parseWorkers, runMain } from './args';
 
@@ -76,7 +76,7 @@ runMain(USAGE, async () => {
   const settings = DEFAULT_SETTINGS;
   const burst = burstForSettings(settings);
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
-  const common = { engine, burst, propagation: settings.propagation };
+  const common = poolSetup(engine, settings);
 
   const { evaluator, close } = await createCliEvaluator(workers, common);
   const probe = async <R>(what: string, genomes: readonly Genome[], make: (genome: Genome) => Probe): Promise<R[]> => {

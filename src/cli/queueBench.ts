@@ -12,7 +12,7 @@ import { DEFAULT_BURST, randomGenome } from '../core/body';
 import { DEFAULT_SETTINGS } from '../core/run';
 import type { EngineBuild, EvaluationOutcome, EvaluationRequest } from '../core/run';
 import { Rng } from '../core/search';
-import { createNodePool } from './nodePool';
+import { createNodePool, poolSetup } from './nodePool';
 import type { PoolSetup } from './nodePool';
 import { QueueEvaluator } from './queueEvaluator';
 import type { EvaluationJobData, QueueAddress } from './queueJobs';
@@ -101,7 +101,7 @@ export async function benchQueue(
   count: number,
   dispatchJobs: number,
 ) {
-  const setup: PoolSetup = { engine, burst: DEFAULT_BURST, propagation: DEFAULT_SETTINGS.propagation };
+  const setup: PoolSetup = poolSetup(engine, DEFAULT_SETTINGS);
   const rng = new Rng(777);
   const requests: EvaluationRequest[] = Array.from({ length: count }, (_, index) => ({ index, genome: randomGenome(rng, DEFAULT_BURST) }));
 

@@ -15,6 +15,7 @@ import { hostname } from 'node:os';
 import { Queue, QueueEvents } from 'bullmq';
 import { Redis } from 'ioredis';
 import type { BodyPose, Genome, PackedFrames } from '../core/body';
+import type { Task } from '../core/task';
 import { EvaluationError, errorMessage } from '../core/run';
 import type { EngineBuild, EvaluationOutcome, EvaluationRequest, Evaluator, RunSettings } from '../core/run';
 import type { Probe, ProbeReport } from '../physics/audit';
@@ -141,7 +142,7 @@ export class QueueEvaluator implements CliEvaluator {
     this.setup = setup;
     this.engine = setup.engine;
     this.local = local;
-    this.fingerprint = modelFingerprint(setup.burst, setup.propagation);
+    this.fingerprint = modelFingerprint(setup.burst, setup.propagation, setup.task);
     this.reference = reference;
     const connection = connectionOptions(address);
     this.queue = new Queue(queueName, {
@@ -180,7 +181,7 @@ export class QueueEvaluator implements CliEvaluator {
    */
   static async connect(address: QueueAddress, setup: PoolSetup, queueName = QUEUE_NAME): Promise<QueueEvaluator> {
     await checkReachable(address);
-    const local = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd());
+    const local = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd(), setup.task);
     const [outcome] = await local.evaluate([{ index: 0, genome: referenceGenome(setup.burst) }]);
     const reference = outcomeHash(outcome!);
     const evaluator = new QueueEvaluator(address, setup, local, reference, queueName);
@@ -300,6 +301,7 @@ export class QueueEvaluator implements CliEvaluator {
       reference: this.reference,
       burst: this.setup.burst,
       propagation: this.setup.propagation,
+      task: this.setup.task,
       genome: encodeExact(genome),
     };
   }
@@ -342,6 +344,10 @@ export class QueueEvaluator implements CliEvaluator {
 
   startBodies(): Promise<readonly BodyPose[]> {
     return this.local.startBodies();
+  }
+
+  get task(): Task {
+    return this.local.task;
   }
 
   /** Runs physics-audit probes in this process. */

@@ -10,9 +10,11 @@
  */
 import { createHash } from 'node:crypto';
 import { Redis } from 'ioredis';
-import { BONES, BOX_LAYOUT, IMPULSE_INTERVALS, JOINTS, MOTION_GENES, geneBounds, genomeLength } from '../core/body';
+import { BONES, IMPULSE_INTERVALS, JOINTS, MOTION_GENES, geneBounds, genomeLength } from '../core/body';
 import type { BurstSettings, Genome } from '../core/body';
-import { ENGINE_BUILDS, isEngineBuild } from '../core/run';
+import { ENGINE_BUILDS, errorMessage, isEngineBuild } from '../core/run';
+import type { Task } from '../core/task';
+import { parseTask } from '../core/task';
 import type { EngineBuild, EvaluationOutcome, Propagation, RunSettings } from '../core/run';
 import { PHYSICS } from '../physics/model';
 import { UsageError } from './args';
@@ -24,7 +26,7 @@ export const REFERENCE_KEY = 'standup:references';
 /** Redis hash of the evaluations each worker served, by worker name (for `npm run queue -- status`). */
 export const SERVED_KEY = 'standup:served';
 /** Version of the job payload: a worker refuses a job of another. */
-export const JOB_FORMAT = 1;
+export const JOB_FORMAT = 2;
 /** Environment variable with the Redis password, when the URL has none (so it is never on a command line). */
 export const PASSWORD_VARIABLE = 'STANDUP_REDIS_PASSWORD';
 
@@ -184,11 +186,11 @@ function sha256(text: string): string {
 /**
  * Fingerprint of everything besides the engine build that decides an evaluation's numbers: the
  * physical constants (src/physics/model.ts), the skeleton's bones and joints, the gene table and
- * its bounds, the fitness boxes, the burst settings and the propagation. Two processes with the
+ * its bounds, the task (its start, seat, sites and boxes), the burst settings and the propagation. Two processes with the
  * same fingerprint and build run the same physics, unless their platform's arithmetic differs
  * (which the reference genome catches).
  */
-export function modelFingerprint(burst: BurstSettings, propagation: Propagation): string {
+export function modelFingerprint(burst: BurstSettings, propagation: Propagation, task: Task): string {
   return sha256(
     JSON.stringify({
       physics: PHYSICS,
@@ -196,7 +198,7 @@ export function modelFingerprint(burst: BurstSettings, propagation: Propagation)
       joints: JOINTS,
       motionGenes: MOTION_GENES,
       impulseIntervals: IMPULSE_INTERVALS,
-      boxes: BOX_LAYOUT,
+      task,
       bounds: geneBounds(burst),
       burst,
       propagation,
@@ -236,6 +238,8 @@ export interface EvaluationJobData {
   readonly reference: string;
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
+  /** The task, as data (parseTask checks it). */
+  readonly task: Task;
   /** The genome, in encodeExact's JSON. */
   readonly genome: string;
 }
@@ -302,6 +306,19 @@ export function validateJob(data: EvaluationJobData): Genome {
     throw new MalformedJobError(`burst count must be an integer from 1 to 100, got ${String(burst.count)}`);
   }
   if (!PROPAGATIONS.includes(data.propagation)) throw new MalformedJobError(`unknown propagation "${String(data.propagation)}"`);
+  let task: Task;
+  try {
+    task = parseTask(data.task);
+  } catch (e) {
+    throw new MalformedJobError(`the job's task: ${errorMessage(e)}`);
+  }
+  const sites = burst.sites;
+  if (!Array.isArray(sites) || sites.length !== task.burstSites.length || sites.some((s, i) => s !== task.burstSites[i])) {
+    throw new MalformedJobError(`burst sites ${JSON.stringify(sites)} are not the sites of the job's task ${task.name}`);
+  }
+  if (JSON.stringify(burst.motionIntervals ?? {}) !== JSON.stringify(task.motionIntervals)) {
+    throw new MalformedJobError(`the burst's motion-gene intervals are not those of the job's task ${task.name}`);
+  }
   let genome: unknown;
   try {
     genome = typeof data.genome === 'string' ? decodeExact(data.genome) : null;

@@ -14,12 +14,14 @@ import { hostname } from 'node:os';
 import type { Job } from 'bullmq';
 import { DelayedError, UnrecoverableError, Worker } from 'bullmq';
 import { DEFAULT_BURST } from '../core/body';
+import type { Task } from '../core/task';
+import { FLOOR_SIT } from '../core/task';
 import type { BurstSettings } from '../core/body';
 import { DEFAULT_SETTINGS, ENGINE_BUILDS, EngineUnavailableError, errorMessage, needsSimd } from '../core/run';
 import type { EngineBuild, Propagation } from '../core/run';
 import type { EvaluatorPool } from '../worker/pool';
 import { ENGINE_OPTION, describeOptions, parseArgs, parseCount, parseEngineOption, runMain } from './args';
-import { createNodePool, defaultWorkerCount, engineFor, runtimeHasSimd } from './nodePool';
+import { createNodePool, defaultWorkerCount, engineFor, runtimeHasSimd, poolSetup } from './nodePool';
 import { checkReachable } from './queueEvaluator';
 import type { EvaluationJobData } from './queueJobs';
 import {
@@ -82,9 +84,7 @@ runMain(USAGE, async () => {
   const poolsOf = (build: EngineBuild): BuildPools => {
     let set = pools.get(build);
     if (!set) {
-      const all = Array.from({ length: concurrency }, () =>
-        createNodePool(1, { engine: build, burst: DEFAULT_BURST, propagation: DEFAULT_SETTINGS.propagation }),
-      );
+      const all = Array.from({ length: concurrency }, () => createNodePool(1, poolSetup(build, DEFAULT_SETTINGS)));
       set = { free: [...all], all, waiting: [] };
       pools.set(build, set);
     }
@@ -101,11 +101,12 @@ runMain(USAGE, async () => {
     if (next) next(pool);
     else set.free.push(pool);
   };
-  const simulate = async (build: EngineBuild, burst: BurstSettings, propagation: Propagation, genome: readonly number[]) => {
+  const simulate = async (build: EngineBuild, burst: BurstSettings, propagation: Propagation, task: Task, genome: readonly number[]) => {
     const pool = await acquire(build);
     try {
       pool.burst = burst;
       pool.propagation = propagation;
+      pool.task = task;
       const before = pool.steps;
       const [outcome] = await pool.evaluate([{ index: 0, genome }]);
       return { outcome: outcome!, steps: pool.steps - before };
@@ -115,11 +116,11 @@ runMain(USAGE, async () => {
   };
   // This worker's reference outcome hash per build and model, computed once each.
   const references = new Map<string, Promise<string>>();
-  const referenceOf = (build: EngineBuild, burst: BurstSettings, propagation: Propagation): Promise<string> => {
-    const field = referenceField(build, modelFingerprint(burst, propagation));
+  const referenceOf = (build: EngineBuild, burst: BurstSettings, propagation: Propagation, task: Task): Promise<string> => {
+    const field = referenceField(build, modelFingerprint(burst, propagation, task));
     let hash = references.get(field);
     if (!hash) {
-      hash = simulate(build, burst, propagation, referenceGenome(burst)).then((r) => outcomeHash(r.outcome));
+      hash = simulate(build, burst, propagation, task, referenceGenome(burst)).then((r) => outcomeHash(r.outcome));
       references.set(field, hash);
     }
     return hash;
@@ -127,8 +128,8 @@ runMain(USAGE, async () => {
 
   // The start-up check, for the default run settings on the default build.
   const defaultPropagation = DEFAULT_SETTINGS.propagation;
-  const fingerprint = modelFingerprint(DEFAULT_BURST, defaultPropagation);
-  const mine = await referenceOf(defaultBuild, DEFAULT_BURST, defaultPropagation);
+  const fingerprint = modelFingerprint(DEFAULT_BURST, defaultPropagation, FLOOR_SIT);
+  const mine = await referenceOf(defaultBuild, DEFAULT_BURST, defaultPropagation, FLOOR_SIT);
   const connection = connectionOptions(address);
   const name = `${hostname()}-${process.pid}`;
   const worker = new Worker<EvaluationJobData, string>(QUEUE_NAME, (job, token) => serve(job, token), {
@@ -190,7 +191,7 @@ runMain(USAGE, async () => {
       process.stderr.write(`refused job ${job.id}: ${e.message}\n`);
       throw new UnrecoverableError(e.message);
     }
-    const localFingerprint = modelFingerprint(data.burst, data.propagation);
+    const localFingerprint = modelFingerprint(data.burst, data.propagation, data.task);
     if (data.fingerprint !== localFingerprint) {
       return refuse(
         job,
@@ -198,10 +199,10 @@ runMain(USAGE, async () => {
         `the coordinator's model fingerprint is ${data.fingerprint}, this worker's ${localFingerprint} (another version of the project)`,
       );
     }
-    const reference = await referenceOf(build, data.burst, data.propagation);
+    const reference = await referenceOf(build, data.burst, data.propagation, data.task);
     if (reference !== data.reference) return refuse(job, token, refusal(build, reference, data.reference));
     if (logJobs) process.stdout.write(`started ${job.id}\n`);
-    const { outcome, steps } = await simulate(build, data.burst, data.propagation, genome);
+    const { outcome, steps } = await simulate(build, data.burst, data.propagation, data.task, genome);
     void client.hincrby(SERVED_KEY, name, 1).catch(() => {});
     evaluations++;
     if (logJobs) process.stdout.write(`finished ${job.id}\n`);

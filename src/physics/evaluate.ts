@@ -1,16 +1,17 @@
 /**
- * One evaluation of one genome: restore the settled seated start (a world snapshot of the
- * settled pose at rest), fire the bursts of Eq. 1, simulate until every body has been static for 5 s
+ * One evaluation of one genome: restore the task's settled start (a world snapshot of the
+ * settled pose at rest, its seat included), fire the bursts of Eq. 1, simulate until every body has been static for 5 s
  * (section 3), then score Ψ (Eqs. 2-4).
  */
 import type { Rapier } from './rapier';
 import type { WorldSnapshot } from './skeletonWorld';
 import { SkeletonWorld } from './skeletonWorld';
 import { PHYSICS } from './model';
-import type { BodyPose, BoneName, BurstSettings, FitnessBoxes, FitnessTerms, Genome } from '../core/body';
+import type { BodyPose, BoneName, Box, BurstSettings, FitnessBoxes, FitnessTerms, Genome } from '../core/body';
+import type { Task } from '../core/task';
+import { placedStart, seatBox } from '../core/task';
 import {
   POSE_FLOATS,
-  SEATED_POSE,
   WORST_FITNESS,
   bone,
   boxesForSeat,
@@ -67,8 +68,12 @@ export function applySharedImpulse(world: SkeletonWorld, shares: readonly Impuls
   for (const share of shares) world.applyUpwardImpulse(share.bone, impulse * share.fraction);
 }
 
-/** The settled seated start state, computed once per engine and reused by every evaluation. */
+/** A task's settled start state, computed once per engine and task and reused by every evaluation. */
 export interface StartState {
+  /** The task the start is of. */
+  readonly task: Task;
+  /** The task's seat in the world, or null (seatBox). */
+  readonly seat: Box | null;
   readonly bodies: ReadonlyMap<BoneName, BodyPose>;
   /** A world in the settled pose, at rest: every evaluation restores it instead of building one. */
   readonly snapshot: WorldSnapshot;
@@ -77,20 +82,22 @@ export interface StartState {
   readonly seatedFitness: number;
 }
 
-export function settleSeatedStart(rapier: Rapier): StartState {
-  const sw = SkeletonWorld.create(rapier, SEATED_POSE);
+/** The task's start: its pose placed on the ground (on its seat, if it has one) and settled, braced, for PHYSICS.settleSeconds. */
+export function settleStart(rapier: Rapier, task: Task): StartState {
+  const seat = seatBox(task);
+  const sw = SkeletonWorld.create(rapier, placedStart(task), seat);
   const steps = Math.round(PHYSICS.settleSeconds / PHYSICS.dt);
   for (let i = 0; i < steps; i++) sw.step();
   const bodies = sw.readPose();
   sw.free();
   // The start is the settled pose at rest (zero velocities, no contact history): a world built
   // once in that pose is saved, and every evaluation restores it.
-  const fresh = SkeletonWorld.create(rapier, bodies);
+  const fresh = SkeletonWorld.create(rapier, bodies, seat);
   const snapshot = fresh.snapshot();
   fresh.free();
   const hip = fitnessPoints(bodies).hipCenter;
-  const boxes = boxesForSeat([hip[0], 0, hip[2]]);
-  return { bodies, snapshot, boxes, seatedFitness: fitness(bodies, boxes).total };
+  const boxes = boxesForSeat([hip[0], 0, hip[2]], task.boxes);
+  return { task, seat, bodies, snapshot, boxes, seatedFitness: fitness(bodies, boxes).total };
 }
 
 export interface EvaluateOptions {
@@ -118,6 +125,14 @@ export function evaluateGenome(rapier: Rapier, start: StartState, genome: Genome
 }
 
 function runEvaluation(sw: SkeletonWorld, start: StartState, genome: Genome, options: EvaluateOptions): EvaluationResult {
+  const sites = options.burst.sites;
+  const taskSites = start.task.burstSites;
+  // A genome laid out for another task's bursts would be read as this one's: refused.
+  if (sites.length !== taskSites.length || sites.some((name, i) => name !== taskSites[i])) {
+    throw new Error(
+      `the burst's sites (${sites.join(', ') || 'none'}) are not those of task ${start.task.name} (${taskSites.join(', ') || 'none'})`,
+    );
+  }
   const dt = PHYSICS.dt;
   const schedule = burstSchedule(genome, options.burst).map((s) => ({
     step: Math.round(s.time / dt),
@@ -125,7 +140,7 @@ function runEvaluation(sw: SkeletonWorld, start: StartState, genome: Genome, opt
     impulse: s.impulse,
   }));
   const lastImpulseStep = schedule.length ? schedule[schedule.length - 1]!.step : 0;
-  if (options.motion !== false) sw.perform(motionPlan(genome, options.burst));
+  if (options.motion !== false) sw.perform(motionPlan(genome, options.burst), start.task.seat !== null);
   const restSteps = Math.round(PHYSICS.restDuration / dt);
   const maxSteps = Math.round(PHYSICS.maxSimulatedSeconds / dt);
   const rest = new RestWindow(sw.state.pose);

@@ -11,6 +11,8 @@ import type { Engine } from './engine';
 import { startEngine } from './engine';
 import { recordEvaluation } from './record';
 import { encodeFrames, poseList } from '../core/body';
+import type { Task } from '../core/task';
+import { FLOOR_SIT } from '../core/task';
 
 export class InProcessEvaluator implements Evaluator {
   readonly engine: EngineBuild;
@@ -21,10 +23,10 @@ export class InProcessEvaluator implements Evaluator {
   /** Physics steps simulated so far (for benchmarks). */
   steps = 0;
 
-  private constructor(engine: Engine, burst: BurstSettings, propagation: Propagation) {
+  private constructor(engine: Engine, burst: BurstSettings, propagation: Propagation, task: Task) {
     this.engine = engine.build;
     this.rapier = engine.rapier;
-    this.start = engine.start;
+    this.start = engine.startFor(task);
     this.burst = burst;
     this.propagation = propagation;
   }
@@ -33,8 +35,14 @@ export class InProcessEvaluator implements Evaluator {
    * Starts the engine `build` (src/physics/engine.ts): one this runtime cannot run is an
    * EngineUnavailableError, one that cannot start an EngineStartError.
    */
-  static async create(build: EngineBuild, burst: BurstSettings, propagation: Propagation, simd?: boolean): Promise<InProcessEvaluator> {
-    return new InProcessEvaluator(await startEngine(build, simd), burst, propagation);
+  static async create(
+    build: EngineBuild,
+    burst: BurstSettings,
+    propagation: Propagation,
+    simd?: boolean,
+    task: Task = FLOOR_SIT,
+  ): Promise<InProcessEvaluator> {
+    return new InProcessEvaluator(await startEngine(build, simd), burst, propagation, task);
   }
 
   /** Runs physics-audit probes in this thread (as the pool's `probe` does in its workers). */
@@ -46,7 +54,12 @@ export class InProcessEvaluator implements Evaluator {
     });
   }
 
-  /** The settled seated start's bodies, in BODY_BONES order. */
+  /** The task the evaluations get up from. */
+  get task(): Task {
+    return this.start.task;
+  }
+
+  /** The task's settled start's bodies, in BODY_BONES order. */
   async startBodies(): Promise<readonly BodyPose[]> {
     return poseList(this.start.bodies);
   }

@@ -96,6 +96,8 @@ export interface MuscleSnapshot {
   readonly step: number;
   readonly riseProgress: number;
   readonly timing: MotionTiming | null;
+  /** Whether the motion rises from a seat (MuscleModel.perform). */
+  readonly seated: boolean;
   /** The gather, crouch and stance targets, the blend's start and the holds' anchors, axis by axis. */
   readonly targets: Float64Array;
   /** The joint angles the last update read (the next one's previous angles, for the joints' rates). */
@@ -121,6 +123,14 @@ export class MuscleModel {
   private readonly sense: BodySense;
   /** The motion's timings; null: no motion (the seated start settling, tests): brace only. */
   private timing: MotionTiming | null = null;
+  /**
+   * Whether the crouch rises from a seat (a task with one, src/core/task): the hip strategy then
+   * waits for the rise. Seated, the hips cannot move back, so the strategy, which flexes them to
+   * move them back under a centre of mass ahead, only pitched the trunk forward off the seat
+   * (and back over it, with the weight behind the feet): of 60 random genomes of the chair task,
+   * none stood with it in the crouch, 2 without it (measured).
+   */
+  private seated = false;
 
   // One entry per joint axis (39), struct of arrays.
   /** Engine joint handles: Rapier's handles are the raw bits of a u64 read as an f64 (tiny denormals), so they need a Float64Array. */
@@ -250,9 +260,10 @@ export class MuscleModel {
     return REFLEX_PHASES.has(this.mode);
   }
 
-  /** The motion to perform from now on (the genome's motion genes, decoded). */
-  perform(plan: MotionPlan): void {
+  /** The motion to perform from now on (the genome's motion genes, decoded), from a seat if `seated`. */
+  perform(plan: MotionPlan, seated = false): void {
     this.timing = plan.timing;
+    this.seated = seated;
     this.axisJoints.forEach(({ name, axis }, a) => {
       this.gather[a] = plan.poses.gather[name]?.[axis] ?? 0;
       this.crouch[a] = plan.poses.crouch[name]?.[axis] ?? 0;
@@ -289,13 +300,14 @@ export class MuscleModel {
     this.motionTargets().forEach((a, k) => {
       targets.set(a, k * n);
     });
-    const { mode, phaseStartStep, step, riseProgress, timing } = this;
+    const { mode, phaseStartStep, step, riseProgress, timing, seated } = this;
     return {
       mode,
       phaseStartStep,
       step,
       riseProgress,
       timing,
+      seated,
       targets,
       angles: Float64Array.from(this.angles),
       configured: Float64Array.from(this.configured),
@@ -313,6 +325,7 @@ export class MuscleModel {
     this.step = saved.step;
     this.riseProgress = saved.riseProgress;
     this.timing = saved.timing;
+    this.seated = saved.seated;
     const n = this.anchor.length;
     this.motionTargets().forEach((a, k) => {
       a.set(saved.targets.subarray(k * n, (k + 1) * n));
@@ -466,6 +479,8 @@ export class MuscleModel {
       this.mode === 'stand'
         ? Math.max(-b.ankleSagittalMax, Math.min(b.ankleSagittalMax, b.ankleSagittal * sagittal))
         : b.ankleSagittal * sagittal;
+    // Seated, the hip strategy waits for the rise (see `seated`).
+    const hipsWait = this.seated && this.mode === 'crouch';
     for (let a = 0; a < this.anchor.length; a++) {
       let target: number;
       if (rise === null) target = from[a]! * (1 - blend) + to[a]! * blend;
@@ -486,7 +501,7 @@ export class MuscleModel {
           target += b.hipLateral * lateral;
           break;
         case BalanceRole.HipSagittal:
-          target += b.hipSagittal * sagittal;
+          if (!hipsWait) target += b.hipSagittal * sagittal;
           break;
         case BalanceRole.None:
           break;

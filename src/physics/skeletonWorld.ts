@@ -9,17 +9,19 @@ import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import type { Rapier } from './rapier';
 import { ANG_AXES } from './rapier';
 import { PHYSICS } from './model';
-import type { BodyPose, BoneDef, BoneName, JointDef, MotionPlan, PoseSpec, Vec3 } from '../core/body';
+import type { BodyPose, BoneDef, BoneName, Box, JointDef, MotionPlan, PoseSpec, Vec3 } from '../core/body';
 import {
   ARTICULATED_JOINTS,
   BODY_BONES,
   BONES,
+  add,
   bodyOrigin,
   bone,
   engineLimits,
   jointFrameRotation,
   localPoint,
   poseOnGround,
+  scale,
   sub,
 } from '../core/body';
 import { BodyState, bodyIndex } from './bodyState';
@@ -130,10 +132,11 @@ export class SkeletonWorld {
   }
 
   /**
-   * Builds the ground and a skeleton at rest, either in a pose given as data (its lowest point
-   * resting on the ground) or with explicit body transforms (a settled start state).
+   * Builds the ground, the seat (a fixed box, as hard and rough as the ground; none when null) and
+   * a skeleton at rest, either in a pose given as data (its lowest point resting on the ground) or
+   * with explicit body transforms (a settled start state).
    */
-  static create(rapier: Rapier, pose: PoseSpec | ReadonlyMap<BoneName, BodyPose>): SkeletonWorld {
+  static create(rapier: Rapier, pose: PoseSpec | ReadonlyMap<BoneName, BodyPose>, seat: Box | null = null): SkeletonWorld {
     const world = new rapier.World({ x: 0, y: PHYSICS.gravity, z: 0 });
     world.timestep = PHYSICS.dt;
     world.numSolverIterations = PHYSICS.solver.contact.iterations;
@@ -145,6 +148,17 @@ export class SkeletonWorld {
       rapier.ColliderDesc.cuboid(50, 0.5, 50).setFriction(PHYSICS.groundFriction).setCollisionGroups(groups(GROUP_GROUND, 0xffff)),
       ground,
     );
+    if (seat) {
+      const half = scale(sub(seat.max, seat.min), 0.5);
+      const centre = add(seat.min, half);
+      const prop = world.createRigidBody(rapier.RigidBodyDesc.fixed().setTranslation(centre[0], centre[1], centre[2]));
+      world.createCollider(
+        rapier.ColliderDesc.cuboid(half[0], half[1], half[2])
+          .setFriction(PHYSICS.groundFriction)
+          .setCollisionGroups(groups(GROUP_GROUND, 0xffff)),
+        prop,
+      );
+    }
 
     const placed = pose instanceof Map ? pose : poseOnGround(pose as PoseSpec);
     const bodies = new Map<BoneName, RigidBody>();
@@ -261,9 +275,9 @@ export class SkeletonWorld {
     return this.muscles.phase;
   }
 
-  /** The motion the muscles perform from now on (a genome's motion genes, decoded). */
-  perform(plan: MotionPlan): void {
-    this.muscles.perform(plan);
+  /** The motion the muscles perform from now on (a genome's motion genes, decoded), from a seat if `seated`. */
+  perform(plan: MotionPlan, seated = false): void {
+    this.muscles.perform(plan, seated);
   }
 
   /** Standing placement: the reflex holds the standing pose from the first step. */

@@ -14,6 +14,7 @@
  */
 import { EngineStartError, EvaluationError } from '../core/run';
 import type { BodyPose, BurstSettings, Genome, PackedFrames } from '../core/body';
+import type { Task } from '../core/task';
 import type { EngineBuild, EvaluationOutcome, EvaluationRequest, Evaluator, Propagation } from '../core/run';
 import type { EvaluationJob, FromWorker, MemoryReply, StartInfo, ToWorker } from './protocol';
 import type { Probe, ProbeReport } from '../physics/audit';
@@ -53,6 +54,8 @@ export interface PoolOptions {
   readonly simd: boolean;
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
+  /** What the bodies get up from (its sites are the burst's). */
+  readonly task: Task;
   /** Physics steps per recorded pose frame (0, the default: record none). */
   readonly frameStride?: number;
   /** Test hook: the first N workers the pool starts report an engine-start failure. */
@@ -102,6 +105,8 @@ interface Slot {
   engineBytes: number | null;
   /** Memory requests waiting for their reply, oldest first. */
   readonly memoryWaiters: ((reply: WorkerMemory) => void)[];
+  /** Start-info requests waiting for their reply, oldest first (null: the worker died first). */
+  readonly startWaiters: ((reply: StartInfo | null) => void)[];
 }
 
 /** A promise with its resolve and reject, marked handled (a rejection nobody waits for is no unhandled rejection). */
@@ -144,9 +149,10 @@ export class EvaluatorPool implements Evaluator {
   /** The engine build the workers run (useEngine changes it). */
   engine: EngineBuild;
   private readonly simd: boolean;
-  /** Burst and propagation of the next evaluations (the page changes them on restart). */
+  /** Burst, propagation and task of the next evaluations (the page changes them on restart). */
   burst: BurstSettings;
   propagation: Propagation;
+  task: Task;
   /** Physics steps per recorded pose frame of the next evaluations (0: none). */
   frameStride: number;
   /** Workers replaced so far (after dying or failing to start their engine). */
@@ -182,6 +188,7 @@ export class EvaluatorPool implements Evaluator {
     this.simd = options.simd;
     this.burst = options.burst;
     this.propagation = options.propagation;
+    this.task = options.task;
     this.frameStride = options.frameStride ?? 0;
     this.simulatedEngineFailures = options.simulatedEngineFailures ?? 0;
   }
@@ -199,9 +206,26 @@ export class EvaluatorPool implements Evaluator {
     return this.started.promise;
   }
 
-  /** The settled seated start's bodies, in BODY_BONES order (starting the workers if needed). */
+  /**
+   * The settled start of `task` (the pool's task by default), its boxes and its seat, starting
+   * the workers if needed; a worker that dies before it answers is asked again of another.
+   */
+  async startInfo(task: Task = this.task): Promise<StartInfo> {
+    for (;;) {
+      await this.start();
+      const slot = this.slots.find((s) => s.ready);
+      if (!slot) continue;
+      const reply = await new Promise<StartInfo | null>((resolve) => {
+        slot.startWaiters.push(resolve);
+        slot.port.postMessage({ type: 'start-info', task });
+      });
+      if (reply) return reply;
+    }
+  }
+
+  /** The settled start's bodies of the pool's task, in BODY_BONES order (starting the workers if needed). */
   async startBodies(): Promise<readonly BodyPose[]> {
-    return (await this.start()).startBodies;
+    return (await this.startInfo()).startBodies;
   }
 
   /** Simulates the requests (after any batch already queued); outcomes in request order. */
@@ -322,7 +346,7 @@ export class EvaluatorPool implements Evaluator {
 
   private spawn(): Slot {
     const port = this.spawnPort();
-    const slot: Slot = { port, ready: false, job: null, engineBytes: null, memoryWaiters: [] };
+    const slot: Slot = { port, ready: false, job: null, engineBytes: null, memoryWaiters: [], startWaiters: [] };
     port.onmessage = (message) => this.handle(slot, message);
     port.ondeath = (reason) => this.workerDied(slot, reason);
     const simulateEngineFailure = this.simulatedEngineFailures > 0;
@@ -337,8 +361,11 @@ export class EvaluatorPool implements Evaluator {
       case 'ready':
         slot.ready = true;
         this.startFailuresInARow = 0;
-        this.started?.resolve({ startBodies: message.startBodies, boxes: message.boxes });
+        this.started?.resolve({ startBodies: message.startBodies, boxes: message.boxes, seat: message.seat });
         this.dispatch();
+        return;
+      case 'start-info':
+        slot.startWaiters.shift()?.({ startBodies: message.startBodies, boxes: message.boxes, seat: message.seat });
         return;
       case 'engine-error':
         this.workerDied(slot, `a physics worker could not start its engine: ${message.message}`);
@@ -393,6 +420,7 @@ export class EvaluatorPool implements Evaluator {
         request,
         burst: this.burst,
         propagation: this.propagation,
+        task: this.task,
         jobs: [
           {
             id: job.id,
@@ -442,6 +470,7 @@ export class EvaluatorPool implements Evaluator {
     slot.port.ondeath = null;
     slot.port.terminate();
     for (const waiter of slot.memoryWaiters.splice(0)) waiter(NO_MEMORY);
+    for (const waiter of slot.startWaiters.splice(0)) waiter(null);
   }
 
   /** The engine cannot start: every worker ends, and the start and the batch fail with `error`. */

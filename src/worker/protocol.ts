@@ -9,8 +9,9 @@
  * it has since reset (the token) or to a job it has since given to another worker (the id). Pose
  * frames travel as transferred Float32Arrays packed by src/core/frames.ts.
  */
-import type { BodyPose, BurstSettings, FitnessBoxes, PackedFrames } from '../core/body';
+import type { BodyPose, Box, BurstSettings, FitnessBoxes, PackedFrames } from '../core/body';
 import type { EngineBuild, EvaluationOutcome, Propagation } from '../core/run';
+import type { Task } from '../core/task';
 import type { Probe, ProbeReport } from '../physics/audit';
 import type { Recording } from '../physics/record';
 
@@ -55,7 +56,15 @@ export interface EvaluateRequest {
   readonly request: number;
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
+  /** The task the jobs get up from, as data: the worker settles its start the first time it sees it. */
+  readonly task: Task;
   readonly jobs: readonly EvaluationJob[];
+}
+
+/** Asks for a task's settled start (the worker settles it the first time it is asked). */
+export interface StartInfoRequest {
+  readonly type: 'start-info';
+  readonly task: Task;
 }
 
 /** Asks for the worker's memory figures (between generations). */
@@ -68,15 +77,21 @@ export interface CrashRequest {
   readonly type: 'crash';
 }
 
-export type ToWorker = StartRequest | EvaluateRequest | MemoryRequest | CrashRequest;
+export type ToWorker = StartRequest | EvaluateRequest | StartInfoRequest | MemoryRequest | CrashRequest;
 
 // Worker → pool ---------------------------------------------------------------------------------
 
-/** The settled seated start every evaluation begins from, and its fitness boxes. */
+/** A task's settled start, its fitness boxes and its seat (the ready reply's: the paper's, floor-sit). */
 export interface StartInfo {
   /** Body transforms in BODY_BONES order. */
   readonly startBodies: readonly BodyPose[];
   readonly boxes: FitnessBoxes;
+  /** The seat in the world (m), or null. */
+  readonly seat: Box | null;
+}
+
+export interface StartInfoReply extends StartInfo {
+  readonly type: 'start-info';
 }
 
 export interface ReadyReply extends StartInfo {
@@ -131,4 +146,4 @@ export interface MemoryReply {
   readonly engineBytes: number | null;
 }
 
-export type FromWorker = ReadyReply | EngineErrorReply | ResultReply | DoneReply | EvaluationErrorReply | MemoryReply;
+export type FromWorker = ReadyReply | EngineErrorReply | ResultReply | DoneReply | EvaluationErrorReply | StartInfoReply | MemoryReply;

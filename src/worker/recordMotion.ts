@@ -8,12 +8,15 @@ import type { BodyPose, Genome, Motion, PackedFrames } from '../core/body';
 import { STEP_SECONDS, decodeFrames, motionFromStart, poseMap } from '../core/body';
 import type { EvaluationOutcome } from '../core/run';
 import type { RecordExtras } from './pool';
+import type { Task } from '../core/task';
 
 /** What can record a genome again: the evaluator pool, or the command line's in-process evaluator. */
 export interface MotionRecorder {
   record(genome: Genome, stride: number, options?: RecordExtras): Promise<{ outcome: EvaluationOutcome; motion: PackedFrames }>;
-  /** The settled seated start every evaluation begins from, in BODY_BONES order. */
+  /** The settled start every evaluation begins from, in BODY_BONES order. */
   startBodies(): Promise<readonly BodyPose[]>;
+  /** The task the recordings get up from. */
+  readonly task: Task;
 }
 
 export interface ExportMotionOptions {
@@ -31,6 +34,9 @@ export function exportStride(fps: 30 | 60): number {
 
 /** Simulates `genome` again and returns its motion as the exports write it. */
 export async function recordExportMotion(recorder: MotionRecorder, genome: Genome, options: ExportMotionOptions): Promise<Motion> {
+  // The stored intro ends in the floor-sit's pose: another task's start would follow it with a jump.
+  if (options.withIntro && !recorder.task.start.intro)
+    throw new Error(`task ${recorder.task.name} has no stored intro to start the motion with`);
   const stride = exportStride(options.fps);
   const { motion } = await recorder.record(genome, stride, { holdSeconds: options.holdSeconds, exact: true });
   return motionFromStart(stride * STEP_SECONDS, poseMap(await recorder.startBodies()), decodeFrames(motion), options.withIntro);

@@ -13,7 +13,9 @@ import { recordEvaluation } from '../physics/record';
 import { runProbe } from '../physics/audit';
 import { errorMessage } from '../core/run';
 import { encodeFrames, poseList } from '../core/body';
-import type { EvaluateRequest, FromWorker, ToWorker } from './protocol';
+import { FLOOR_SIT } from '../core/task';
+import type { EvaluateRequest, FromWorker, StartInfo, ToWorker } from './protocol';
+import type { Task } from '../core/task';
 
 /** What a host gives the worker side: its message channel to the pool and its heap figure. */
 export interface WorkerEndpoint {
@@ -40,12 +42,7 @@ export function serveEvaluations(endpoint: WorkerEndpoint): void {
         ).then(
           (started) => {
             engine = started;
-            endpoint.post({
-              type: 'ready',
-              engine: started.build,
-              startBodies: poseList(started.start.bodies),
-              boxes: started.start.boxes,
-            });
+            endpoint.post({ type: 'ready', engine: started.build, ...startInfo(started, FLOOR_SIT) });
           },
           (e: unknown) => endpoint.post({ type: 'engine-error', message: errorMessage(e) }),
         );
@@ -57,6 +54,10 @@ export function serveEvaluations(endpoint: WorkerEndpoint): void {
         } catch (e) {
           endpoint.post({ type: 'evaluation-error', token: message.token, request: message.request, message: errorMessage(e) });
         }
+        return;
+      case 'start-info':
+        if (!engine) throw new Error('the physics engine has not started');
+        endpoint.post({ type: 'start-info', ...startInfo(engine, message.task) });
         return;
       case 'memory':
         endpoint.post({ type: 'memory', heapBytes: endpoint.heapBytes(), engineBytes: engine ? engineHeapBytes(engine.build) : null });
@@ -72,11 +73,17 @@ export function serveEvaluations(endpoint: WorkerEndpoint): void {
   });
 }
 
+function startInfo(engine: Engine, task: Task): StartInfo {
+  const start = engine.startFor(task);
+  return { startBodies: poseList(start.bodies), boxes: start.boxes, seat: start.seat };
+}
+
 function evaluate(endpoint: WorkerEndpoint, request: EvaluateRequest, engine: Engine): void {
   const options = { burst: request.burst, propagation: request.propagation };
+  const start = engine.startFor(request.task);
   for (const job of request.jobs) {
-    const probed = job.probe ? runProbe(engine.rapier, engine.start, job.genome, options, job.probe) : null;
-    const recorded = probed ? null : recordEvaluation(engine.rapier, engine.start, job.genome, { ...options, ...job.recording });
+    const probed = job.probe ? runProbe(engine.rapier, start, job.genome, options, job.probe) : null;
+    const recorded = probed ? null : recordEvaluation(engine.rapier, start, job.genome, { ...options, ...job.recording });
     const result = probed?.result ?? recorded!.result;
     const { frames, frameCount } = encodeFrames(recorded?.poses ?? [], job.recording.exact);
     endpoint.post(

@@ -33,19 +33,29 @@ export interface FitnessBoxes {
  */
 export const FEET_CONTACT_TOLERANCE = 0.02;
 
+/** Where the three boxes lie relative to a point on the ground (m): each box's centre and half extents. */
+export interface BoxLayout {
+  readonly feetCenter: Vec3;
+  readonly feetHalf: Vec3;
+  readonly hipsCenter: Vec3;
+  readonly hipsHalf: Vec3;
+  readonly headCenter: Vec3;
+  readonly headHalf: Vec3;
+}
+
 /**
- * Box layout relative to the seat (m). A skeleton that stands up from the seated pose rises
+ * The paper's box layout (the floor-sit task's), relative to the seat (m). A skeleton that stands up from the seated pose rises
  * over its seat, its feet coming in under the hips; the seated feet rest about 0.55 m ahead of
  * the seat, inside B1 too. Heights: the hip centre of the standing pose is at 0.94 m and the
  * head centre at 1.635 m (bones.ts); B2 and B3 allow a bent-knee or leaning stance.
  */
-export const BOX_LAYOUT = {
-  feetCenter: [0, 0, 0.2] as Vec3,
-  feetHalf: [0.4, FEET_CONTACT_TOLERANCE, 0.45] as Vec3,
-  hipsCenter: [0, 0.925, 0.2] as Vec3,
-  hipsHalf: [0.25, 0.125, 0.4] as Vec3,
-  headCenter: [0, 1.63, 0.2] as Vec3,
-  headHalf: [0.3, 0.13, 0.45] as Vec3,
+export const BOX_LAYOUT: BoxLayout = {
+  feetCenter: [0, 0, 0.2],
+  feetHalf: [0.4, FEET_CONTACT_TOLERANCE, 0.45],
+  hipsCenter: [0, 0.925, 0.2],
+  hipsHalf: [0.25, 0.125, 0.4],
+  headCenter: [0, 1.63, 0.2],
+  headHalf: [0.3, 0.13, 0.45],
 };
 
 function boxAround(center: Vec3, half: Vec3): Box {
@@ -55,13 +65,13 @@ function boxAround(center: Vec3, half: Vec3): Box {
   };
 }
 
-/** The three boxes for a skeleton whose seat is at `seat` (a point on the ground). */
-export function boxesForSeat(seat: Vec3): FitnessBoxes {
+/** The three boxes of `layout` for a skeleton whose seat is at `seat` (a point on the ground; the paper's layout by default). */
+export function boxesForSeat(seat: Vec3, layout: BoxLayout = BOX_LAYOUT): FitnessBoxes {
   const ground: Vec3 = [seat[0], 0, seat[2]];
   return {
-    feet: boxAround(add(ground, BOX_LAYOUT.feetCenter), BOX_LAYOUT.feetHalf),
-    hips: boxAround(add(ground, BOX_LAYOUT.hipsCenter), BOX_LAYOUT.hipsHalf),
-    head: boxAround(add(ground, BOX_LAYOUT.headCenter), BOX_LAYOUT.headHalf),
+    feet: boxAround(add(ground, layout.feetCenter), layout.feetHalf),
+    hips: boxAround(add(ground, layout.hipsCenter), layout.hipsHalf),
+    head: boxAround(add(ground, layout.headCenter), layout.headHalf),
   };
 }
 

@@ -18,13 +18,24 @@ export interface BurstSettings {
   readonly maxStart: number;
   /** Multiplies every impulse interval (1 = the table below; 0 = zero forces). */
   readonly impulseScale: number;
+  /** A_B: the bones the bursts act on, in Table 1 order (the task's; none: the muscles alone, no impulse gene). */
+  readonly sites: readonly BoneName[];
+  /**
+   * The task's own intervals [min, max] of motion genes, by gene name, where they differ from
+   * MOTION_GENES' (absent: none differ). With the sites, the burst settings say what every gene
+   * of a genome is and where it may lie.
+   */
+  readonly motionIntervals?: MotionIntervals;
 }
+
+/** Intervals [min, max] of motion genes by name (a task's, see BurstSettings.motionIntervals). */
+export type MotionIntervals = Readonly<Record<string, readonly [number, number]>>;
 
 /**
  * χ = 10 impulses Δt = 0.1 s apart: a burst acts for about a second, long enough to lift the
  * body over its feet rather than throw it (a throw lands chaotically; see docs/model.md, "Forces").
  */
-export const DEFAULT_BURST: BurstSettings = { count: 10, interval: 0.1, maxStart: 0.3, impulseScale: 1 };
+export const DEFAULT_BURST: BurstSettings = { count: 10, interval: 0.1, maxStart: 0.3, impulseScale: 1, sites: ACTIVE_BONES };
 
 export type { Genome };
 
@@ -34,7 +45,7 @@ export function genesPerBone(burst: BurstSettings): number {
 
 /** Genes of Eq. 1's impulses; the motion genes follow them. */
 export function impulseGeneCount(burst: BurstSettings): number {
-  return ACTIVE_BONES.length * genesPerBone(burst);
+  return burst.sites.length * genesPerBone(burst);
 }
 
 export function genomeLength(burst: BurstSettings): number {
@@ -79,7 +90,7 @@ export function impulseInterval(name: BoneName, burst: BurstSettings): [number, 
 export function geneBounds(burst: BurstSettings): { readonly min: number[]; readonly max: number[] } {
   const min: number[] = [];
   const max: number[] = [];
-  for (const name of ACTIVE_BONES) {
+  for (const name of burst.sites) {
     min.push(0);
     max.push(burst.maxStart);
     const [alpha, beta] = impulseInterval(name, burst);
@@ -89,8 +100,9 @@ export function geneBounds(burst: BurstSettings): { readonly min: number[]; read
     }
   }
   for (const gene of MOTION_GENES) {
-    min.push(gene.min);
-    max.push(gene.max);
+    const own = burst.motionIntervals?.[gene.name];
+    min.push(own ? own[0] : gene.min);
+    max.push(own ? own[1] : gene.max);
   }
   return { min, max };
 }
@@ -183,7 +195,7 @@ export function burstSchedule(genome: Genome, burst: BurstSettings): ScheduledIm
   if (genome.length !== genomeLength(burst)) throw new Error(`a genome has ${genomeLength(burst)} genes, got ${genome.length}`);
   const out: ScheduledImpulse[] = [];
   const per = genesPerBone(burst);
-  ACTIVE_BONES.forEach((name, j) => {
+  burst.sites.forEach((name, j) => {
     const start = genome[j * per]!;
     for (let k = 1; k <= burst.count; k++) {
       const impulse = genome[j * per + k]!;

@@ -10,6 +10,7 @@ import { SIGMA_SCHEDULE, createStrategy, strategyFromState } from '../search';
 import type { RunSettings } from './settings';
 import type { EngineBuild } from './engine';
 import { EngineUnavailableError } from './errors';
+import { taskByName } from '../task';
 
 /**
  * How an evaluation ended: at rest (scored), at the simulated-time cap still moving, or with a
@@ -41,9 +42,16 @@ export interface Evaluator {
   evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]>;
 }
 
-/** The burst settings a run uses: zero forces pin every impulse bound (and start time) to 0. */
+/**
+ * The burst settings a run uses: its task's sites (none: no impulse gene) and motion-gene
+ * intervals; zero forces pin every impulse bound (and start time) to 0.
+ */
 export function burstForSettings(settings: RunSettings, base: BurstSettings = DEFAULT_BURST): BurstSettings {
-  return settings.zeroForces ? { ...base, impulseScale: 0, maxStart: 0 } : base;
+  const task = taskByName(settings.task);
+  const sites = task.burstSites;
+  const own = Object.keys(task.motionIntervals).length ? { motionIntervals: task.motionIntervals } : {};
+  const burst = sites === base.sites && !own.motionIntervals ? base : { ...base, sites, ...own };
+  return settings.zeroForces ? { ...burst, impulseScale: 0, maxStart: 0 } : burst;
 }
 
 /** The strategy settings of a run: its η, σ, replacement rule and strategy, over the genome's bounds. */
@@ -66,8 +74,8 @@ export interface FinalSkeleton {
 }
 
 export interface RunResult {
-  /** 8 (earlier formats are refused by parseRunFile, which says why: runFile.ts). */
-  readonly formatVersion: 8;
+  /** 9 (format 8, without the task, is read as the floor-sit's; earlier formats are refused by parseRunFile, which says why: runFile.ts). */
+  readonly formatVersion: 9;
   /** The engine build that simulated the run (LEGACY_ENGINE for a file saved before this was recorded). */
   readonly engine: EngineBuild;
   readonly seed: number;
@@ -204,7 +212,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
   function snapshot(isSolved: boolean): RunResult {
     const last = outcomes as EvaluationOutcome[];
     return {
-      formatVersion: 8,
+      formatVersion: 9,
       engine: evaluator.engine,
       seed: settings.seed,
       populationSize: settings.populationSize,

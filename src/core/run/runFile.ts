@@ -4,8 +4,10 @@
  */
 import type { GeneBounds, Genome, GenerationRecord, Json } from '../search';
 import { SchemaError, arr, bool, fail, int, num, obj, parseStrategyState, rank } from '../search';
-import type { BurstSettings } from '../body';
+import type { BoneName, BurstSettings, MotionIntervals } from '../body';
 import { BODY_BONES, geneBounds, genomeLength } from '../body';
+import type { TaskName } from '../task';
+import { DEFAULT_TASK, FLOOR_SIT, taskByName } from '../task';
 import type { EvaluationOutcome, EvaluationStatus, RunResult } from './loop';
 import { EVALUATION_STATUSES } from './loop';
 import type { RunSettings } from './settings';
@@ -14,7 +16,13 @@ import { errorMessage } from './errors';
 import type { EngineBuild } from './engine';
 import { ENGINE_BUILDS, LEGACY_ENGINE, isEngineBuild } from './engine';
 
-export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 8;
+export const RUN_FORMAT_VERSION: RunResult['formatVersion'] = 9;
+
+/**
+ * Format 8 is format 9 without the task: its runs are all the paper's (`floor-sit`), bursts on
+ * Table 1's active bones. It is read as that, and saved again as format 9.
+ */
+const TASKLESS_FORMAT = 8;
 
 /**
  * Why files of earlier formats are refused rather than converted. Format 1 holds the impulses of
@@ -70,8 +78,9 @@ const EARLIER_FORMAT_REFUSALS: Readonly<Record<number, string>> = {
 /** A run file that does not fit the schema (or is not JSON); the message names the field. */
 export { SchemaError as RunFileError };
 
-function settingsOf(v: Json): RunSettings {
-  const o = obj(v, 'settings');
+function settingsOf(v: Json, version: number): RunSettings {
+  const given = obj(v, 'settings');
+  const o = version === TASKLESS_FORMAT && given.task === undefined ? { ...given, task: DEFAULT_TASK } : given;
   const out: Record<string, unknown> = {};
   for (const spec of SETTING_SPECS) {
     const raw = o[spec.key];
@@ -91,6 +100,32 @@ function settingsOf(v: Json): RunSettings {
   } catch (e) {
     fail('settings', errorMessage(e));
   }
+}
+
+/** The burst's sites, which are its task's: the genome's impulse genes are laid out by them. */
+function sitesOf(v: Json, task: TaskName): readonly BoneName[] {
+  const sites = arr(v, 'burst.sites').map((x, i) => {
+    if (typeof x !== 'string') fail(`burst.sites[${i}]`, `expected a bone name, got ${JSON.stringify(x)}`);
+    return x;
+  });
+  const expected = taskByName(task).burstSites;
+  if (sites.length !== expected.length || sites.some((name, i) => name !== expected[i])) {
+    fail('burst.sites', `${JSON.stringify(sites)} are not the sites of task ${task} (${JSON.stringify(expected)})`);
+  }
+  return expected;
+}
+
+/** The burst's motion-gene intervals, which are its task's (absent when the task has none of its own). */
+function motionIntervalsOf(v: Json, task: TaskName): { motionIntervals?: MotionIntervals } {
+  const expected = taskByName(task).motionIntervals;
+  const own = Object.keys(expected).length > 0;
+  if (v === undefined) {
+    if (own) fail('burst.motionIntervals', `missing: task ${task} has its own motion-gene intervals`);
+    return {};
+  }
+  if (JSON.stringify(v) !== JSON.stringify(expected))
+    fail('burst.motionIntervals', `are not the motion-gene intervals of task ${task} (${JSON.stringify(expected)})`);
+  return own ? { motionIntervals: expected } : {};
 }
 
 /** A genome whose every gene lies in its feasible interval [α_j, β_j] (of the file's burst). */
@@ -162,10 +197,10 @@ export function validateRunFile(value: Json): RunResult {
   if (version > RUN_FORMAT_VERSION) fail('formatVersion', `version ${version} is newer than this program reads (${RUN_FORMAT_VERSION})`);
   const refusal = EARLIER_FORMAT_REFUSALS[version];
   if (refusal) fail('formatVersion', refusal);
-  if (version !== RUN_FORMAT_VERSION) fail('formatVersion', `unknown version ${version}`);
+  if (version !== RUN_FORMAT_VERSION && version !== TASKLESS_FORMAT) fail('formatVersion', `unknown version ${version}`);
   // Absent in files saved before the build was recorded: they were all made with LEGACY_ENGINE.
   const engine: EngineBuild = o.engine === undefined ? LEGACY_ENGINE : engineOf(o.engine);
-  const settings = settingsOf(o.settings);
+  const settings = settingsOf(o.settings, version);
   const n = settings.populationSize;
   if (int(o.seed, 'seed', 0, 0xffffffff) !== settings.seed) fail('seed', 'differs from settings.seed');
   if (int(o.populationSize, 'populationSize', 2, 1000) !== n) fail('populationSize', 'differs from settings.populationSize');
@@ -175,6 +210,8 @@ export function validateRunFile(value: Json): RunResult {
     interval: num(b.interval, 'burst.interval'),
     maxStart: num(b.maxStart, 'burst.maxStart'),
     impulseScale: num(b.impulseScale, 'burst.impulseScale'),
+    sites: version === TASKLESS_FORMAT ? FLOOR_SIT.burstSites : sitesOf(b.sites, settings.task),
+    ...(version === TASKLESS_FORMAT ? {} : motionIntervalsOf(b.motionIntervals, settings.task)),
   };
   const length = genomeLength(burst);
   // Zero-forces runs have intervals of width 0: every gene is 0.

@@ -4,6 +4,8 @@
  */
 import type { ReplaceCount, StrategyName } from '../search';
 import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../search';
+import type { TaskName } from '../task';
+import { TASKS, TASK_NAMES } from '../task';
 
 export type Propagation = 'subtree' | 'bone';
 
@@ -27,6 +29,8 @@ export interface RunSettings {
   readonly zeroForces: boolean;
   /** The optimiser (`STRATEGY_DESCRIPTIONS` says what each does). */
   readonly strategy: StrategyName;
+  /** What the body gets up from (src/core/task: the start, its seat, the bursts' sites, the boxes). */
+  readonly task: TaskName;
 }
 
 export const DEFAULT_SETTINGS: RunSettings = {
@@ -38,6 +42,7 @@ export const DEFAULT_SETTINGS: RunSettings = {
   propagation: 'subtree',
   zeroForces: false,
   strategy: 'paper',
+  task: 'floor-sit',
 };
 
 export type SettingKey = keyof RunSettings;
@@ -144,6 +149,16 @@ export const SETTING_SPECS: readonly SettingSpec[] = [
         { value: 'subtree', label: 'subtree (the paper)' },
         { value: 'bone', label: 'that bone only' },
       ],
+    },
+  },
+  {
+    key: 'task',
+    name: 'task',
+    label: 'Task',
+    description: `what the body gets up from: ${TASK_NAMES.map((name) => `"${name}" (${TASKS[name].description})`).join(', ')}`,
+    value: {
+      kind: 'choice',
+      options: TASK_NAMES.map((name) => ({ value: name, label: TASKS[name].label })),
     },
   },
   {
