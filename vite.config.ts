@@ -49,6 +49,7 @@ const SLOW_TESTS = [
   'tests/glb.test.ts',
   'tests/runFile.test.ts',
   'tests/motionEvolution.test.ts',
+  'tests/tasks.test.ts',
 ];
 /**
  * The test files that need Redis: each starts its own redis-server (Debian's, /usr/bin/redis-server)

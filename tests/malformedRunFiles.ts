@@ -26,7 +26,22 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
     make: () => JSON.stringify({ name: 'standup-evolution', version: '0.1.0' }),
     message: /formatVersion: missing: this is not a stand-up run file/,
   },
-  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 9)), message: /formatVersion: version 9 is newer/ },
+  { name: 'a future version', make: editRunFile((o) => (o.formatVersion = 10)), message: /formatVersion: version 10 is newer/ },
+  {
+    name: 'an unknown task',
+    make: editRunFile((o) => (o.settings.task = 'trampoline')),
+    message: /settings\.task: .*expected one of floor-sit, chair, got "trampoline"/,
+  },
+  {
+    name: 'burst sites that are not its task’s',
+    make: editRunFile((o) => o.burst.sites.pop()),
+    message: /burst\.sites: .* are not the sites of task floor-sit/,
+  },
+  {
+    name: 'motion-gene intervals its task does not have',
+    make: editRunFile((o) => (o.burst.motionIntervals = { 'rise.seconds': [1, 2] })),
+    message: /burst\.motionIntervals: are not the motion-gene intervals of task floor-sit/,
+  },
   {
     name: 'a file of format 1 (impulse-only genomes)',
     make: editRunFile((o) => (o.formatVersion = 1)),

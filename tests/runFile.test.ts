@@ -51,6 +51,19 @@ describe('saved runs', () => {
     expect(sameSettings(reordered, saved.settings)).toBe(true);
   });
 
+  it('reads a file of format 8, from before tasks, as the floor-sit task, and saves it as format 9', () => {
+    const format8 = editRunFile((o) => {
+      o.formatVersion = 8;
+      delete o.settings.task;
+      delete o.burst.sites;
+    })(partText);
+    const saved = parseRunFile(format8);
+    expect(saved.formatVersion).toBe(9);
+    expect(saved.settings.task).toBe('floor-sit');
+    expect(saved.burst.sites).toEqual(burstForSettings(settings).sites);
+    expect(JSON.parse(JSON.stringify(saved))).toEqual(JSON.parse(partText));
+  });
+
   it('has at least ten malformed files to try', () => expect(MALFORMED_RUN_FILES.length).toBeGreaterThanOrEqual(10));
   it.each(MALFORMED_RUN_FILES)('rejects $name with a message naming what is wrong', ({ make, message }) => {
     expect(() => parseRunFile(make(partText))).toThrowError(RunFileError);
@@ -80,9 +93,9 @@ describe('saved runs', () => {
   it('npm run evolve -- --resume names the problem of a bad file and exits 2, writing nothing', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'resume-'));
     const bad = join(dir, 'bad.json');
-    writeFileSync(bad, editRunFile((o) => (o.formatVersion = 9))(partText));
+    writeFileSync(bad, editRunFile((o) => (o.formatVersion = 10))(partText));
     const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--resume', bad, '--out', join(dir, 'out.json')]).catch((e) => e);
     expect(err.code).toBe(2);
-    expect(err.stderr).toMatch(/--resume: .*bad\.json is not a usable run: formatVersion: version 9 is newer/);
+    expect(err.stderr).toMatch(/--resume: .*bad\.json is not a usable run: formatVersion: version 10 is newer/);
   });
 });

@@ -66,6 +66,8 @@ export function exposeForAutomation(source: AutomationSource): void {
     shown: () => Array.from({ length: source.populationSize() }, (_, i) => view.isShown(i)),
     boxesDrawn: () => Array.from({ length: source.populationSize() }, (_, i) => view.boxesDrawn(i)),
     seats: () => view.seats(),
+    /** How many of the task's seats (the props the bodies sit on) are drawn: one per skeleton, or none. */
+    seatProps: () => view.seatPropsDrawn(),
     engineHeapBytes: () => evaluator.engineHeapBytes(),
     /** Where (client px) skeleton `index`'s second trunk body hangs from the first, as last drawn. */
     spineOnScreen: (index: number) => view.bodyOnScreen(index, 1),

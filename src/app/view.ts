@@ -198,6 +198,12 @@ export class StandupView {
     this.rig.setLayout(layout);
   }
 
+  /** How many of the task's seats (props) are drawn: one per skeleton, or 0 for a task without one. */
+  seatPropsDrawn(): number {
+    const slabs = this.row?.seats?.meshes[0];
+    return slabs?.visible ? slabs.count : 0;
+  }
+
   /**
    * Where every shown skeleton's seat, its highest point now (over its head) and its outermost
    * bodies to either side and to the front and back fall in the view, in normalised device

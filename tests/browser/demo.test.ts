@@ -39,11 +39,12 @@ import type { Row, Marks } from './harness';
 
 describe('the live demo', { timeout: 900_000 }, () => {
   it.each([
-    ['scalar', SCALAR_ENGINE],
-    ['simd', SIMD_ENGINE],
+    ['scalar', SCALAR_ENGINE, 'floor-sit'],
+    ['simd', SIMD_ENGINE, 'floor-sit'],
+    ['simd', SIMD_ENGINE, 'chair'],
   ] as const)(
-    'runs the same evolution as `npm run evolve` on the %s build: every cell of Table 2 and every Ψ are equal; only that build is fetched',
-    async (choice, build) => {
+    'runs the same evolution as `npm run evolve` on the %s build, task %s: every cell of Table 2 and every Ψ are equal; only that build is fetched',
+    async (choice, build, task) => {
       // Seed 17 fills every kind of cell: standing 1, 1 and 2 of 4, lists of several, and empty lists (–).
       const query = { seed: 17, population: 4, gens: 3 };
       const dir = mkdtempSync(join(tmpdir(), 'demo-'));
@@ -59,15 +60,16 @@ describe('the live demo', { timeout: 900_000 }, () => {
           '--max-generations',
           String(query.gens),
         ],
-        ...['--engine', choice, '--out', out, '--quiet'],
+        ...['--engine', choice, '--task', task, '--out', out, '--quiet'],
       ]);
       const { page, errors, cspViolations, requests } = await openPage(
         browser,
-        `${served.url}?seed=${query.seed}&population=${query.population}&max-generations=${query.gens}&speed=skip&engine=${choice}`,
+        `${served.url}?seed=${query.seed}&population=${query.population}&max-generations=${query.gens}&speed=skip&engine=${choice}&task=${task}`,
       );
       await cli;
       const saved = JSON.parse(readFileSync(out, 'utf8'));
       expect(saved.engine).toBe(build);
+      expect(saved.settings.task).toBe(task);
       const expected = saved.history as Row[];
       expect(expected).toHaveLength(query.gens);
       await waitForGeneration(page, expected.length);
@@ -91,6 +93,8 @@ describe('the live demo', { timeout: 900_000 }, () => {
       expect(engineChunks.length).toBeGreaterThan(0);
       expect([...new Set(engineChunks)]).toEqual([build.replace(/^@dimforge\/(.*)@.*$/, '$1')]);
       expect(await canvasIsDrawn(page)).toBe(true);
+      // The chair's seats are drawn, one under each skeleton; the floor has none.
+      expect(await page.evaluate('window.standup.seatProps()')).toBe(task === 'chair' ? query.population : 0);
       expect(errors).toEqual([]);
       expect(await cspViolations()).toEqual([]);
       await page.context().close();
