@@ -295,6 +295,8 @@ describe('motion diversity', () => {
     airborneSeconds: seed / 10,
     totalImpulseNs: 600 + seed,
     riseSeconds,
+    seatOffToUprightSeconds: riseSeconds,
+    peakTrunkFlexionRad: seed / 100,
     finalPosture: final,
     risePostures: [final, final],
     liftPostures: [lift, lift],

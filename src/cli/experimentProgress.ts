@@ -105,6 +105,8 @@ function motionOf(v: Json, path: string): StanderMotion {
     airborneSeconds: n('airborneSeconds'),
     totalImpulseNs: n('totalImpulseNs'),
     riseSeconds: nullable(m.riseSeconds, () => n('riseSeconds')),
+    seatOffToUprightSeconds: nullable(m.seatOffToUprightSeconds, () => n('seatOffToUprightSeconds')),
+    peakTrunkFlexionRad: n('peakTrunkFlexionRad'),
     finalPosture: numberArray(m.finalPosture, `${path}.finalPosture`),
     risePostures: arr(m.risePostures, `${path}.risePostures`).map((p, i) => numberArray(p, `${path}.risePostures[${i}]`)),
     liftPostures: arr(m.liftPostures, `${path}.liftPostures`).map((p, i) => numberArray(p, `${path}.liftPostures[${i}]`)),

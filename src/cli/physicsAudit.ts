@@ -1,5 +1,5 @@
 /**
- * `npm run physics-audit -- [--genomes N] [--seeds A..B] [--json] [--workers N] [--engine auto|scalar|simd]`
+ * `npm run physics-audit -- [--task NAME] [--genomes N] [--seeds A..B] [--json] [--workers N] [--engine auto|scalar|simd]`
  * Measures the physical credibility of the model through the real engine: uniform random
  * genomes and the final skeletons of the seeds' default runs, their invariants at every step,
  * standers simulated on for a minute, chest pushes, and the seated start at rest.
@@ -7,7 +7,7 @@
 import { BURST_CEILING, randomGenome, strongestGenome, noImpulseGenome } from '../core/body';
 import type { Genome } from '../core/body';
 import { Rng } from '../core/search';
-import { DEFAULT_SETTINGS, burstForSettings, runEvolution } from '../core/run';
+import { burstForSettings, runEvolution } from '../core/run';
 import type { HoldReport, InvariantsReport, Probe, PushDirection, PushReport, SeatedReport } from '../physics/audit';
 import { ENERGY_RATE_WINDOW, HELD_FOOT_DRIFT, LIMIT_TURN_LARGE, PUSH_DIRECTIONS } from '../physics/audit';
 import { probeFreeJointLimits } from '../physics/limitProbe';
@@ -38,7 +38,8 @@ const EXTRA: OptionSpec[] = [
     description: 'physics worker threads (1 = in-process)',
   },
 ];
-const USAGE = `usage: npm run physics-audit -- [options]\n${describeOptions([], EXTRA)}`;
+const SETTINGS = ['task'];
+const USAGE = `usage: npm run physics-audit -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
 /** A stander 3 s after its evaluation ended is pushed on the chest; it must still stand 10 s later. */
 const PUSH_IMPULSES = [20, 40] as const;
@@ -59,7 +60,7 @@ function quantile(values: readonly number[], q: number): number {
 const round = (x: number, digits: number) => Number(x.toFixed(digits));
 
 runMain(USAGE, async () => {
-  const args = parseArgs(process.argv.slice(2), [], EXTRA);
+  const args = parseArgs(process.argv.slice(2), SETTINGS, EXTRA);
   const genomeCount = parseCount(args.values.get('genomes'), 'genomes', 200, 0, 100000);
   const seedsRaw = args.values.get('seeds') ?? '1..5';
   const seeds = seedsRaw === 'none' ? [] : parseSeeds(seedsRaw);
@@ -73,7 +74,7 @@ runMain(USAGE, async () => {
   const progress = (what: string, total: number) => (done: number) => {
     if (!json && process.stderr.isTTY) process.stderr.write(`\r${what}: ${done}/${total}${done === total ? '\n' : ''}`);
   };
-  const settings = DEFAULT_SETTINGS;
+  const settings = args.settings;
   const burst = burstForSettings(settings);
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
   const common = poolSetup(engine, settings);
@@ -175,6 +176,7 @@ runMain(USAGE, async () => {
   const reflexStarted = random.filter((e) => e.reflexStartedAirborne !== null);
   const figures = {
     engine,
+    task: settings.task,
     genomes: genomeCount,
     seeds: seeds.length ? `${seeds[0]}..${seeds[seeds.length - 1]}` : null,
     standersHeld: held,

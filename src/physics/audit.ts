@@ -17,6 +17,8 @@ import {
   ARTICULATED_JOINTS,
   BODY_BONES,
   bodyOrigin,
+  bone,
+  boneWorldPoint,
   burstSchedule,
   distance,
   engineLimits,
@@ -28,6 +30,7 @@ import {
   postureOf,
   quatConjugate,
   quatMultiply,
+  sub,
   totalImpulse,
   transformPoint,
   noImpulseGenome,
@@ -211,6 +214,12 @@ export const RISE_SAMPLE_SECONDS = 0.1;
 /** The rise ends where the hip centre first comes within this (m) of its height at the end of the evaluation. */
 export const RISE_END_TOLERANCE = 0.02;
 /**
+ * Seat-off (sit-to-stand's measure, Schenkman et al. 1990): the step at which the hip centre first
+ * stands this far (m) above its height in the settled start; from a chair, the thighs then leave
+ * the seat. Upright is the rise's end (RISE_END_TOLERANCE).
+ */
+export const SEAT_OFF_LIFT = 0.02;
+/**
  * Static stability (after Tao et al. 2022): every STABILITY_SAMPLE_SECONDS from the first lift
  * (the hip centre STABILITY_LIFT m above its seated height) until the stance is reached, the muscle
  * targets are frozen; the point is statically stable if after STABILITY_HOLD_SECONDS no body has
@@ -242,6 +251,10 @@ export interface MotionReport {
   readonly totalImpulseNs: number;
   /** From the hip centre first passing RISE_ALIGN_HEIGHT to its reaching its final height (s); null: it never passed. */
   readonly riseSeconds: number | null;
+  /** From seat-off (SEAT_OFF_LIFT) to the hip centre at its final height (s); null: it never left its seat. */
+  readonly seatOffToUprightSeconds: number | null;
+  /** The trunk's largest angle from the vertical (rad): the line from the hip centre to the base of the neck (Spine3's end). */
+  readonly peakTrunkFlexionRad: number;
   /** Posture at the end of the evaluation (src/core/body/posture.ts). */
   readonly finalPosture: readonly number[];
   /** Postures every RISE_SAMPLE_SECONDS over RISE_COMPARE_SECONDS from the start of the muscles' rise (empty: it never rose). */
@@ -470,6 +483,9 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
   const risePostures: number[][] = [];
   const liftPostures: number[][] = [];
   let risingAt: number | null = null;
+  let seatOffAt: number | null = null;
+  let peakTrunkFlexionRad = 0;
+  const neckBase = bone('Spine3').tail;
   const frozen: { readonly world: WorldSnapshot; readonly muscles: MuscleSnapshot }[] = [];
   const result = evaluateGenome(rapier, start, genome, {
     ...options,
@@ -486,6 +502,11 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
         risePostures.push([...postureOf(sw.readPose())]);
       }
       if (liftedAt === null && hip > seatedHip + STABILITY_LIFT) liftedAt = step;
+      if (seatOffAt === null && hip > seatedHip + SEAT_OFF_LIFT) seatOffAt = step;
+      const pose = sw.readPose();
+      const trunk = sub(boneWorldPoint('Spine3', pose, neckBase), fitnessPoints(pose).hipCenter);
+      const flexion = Math.acos(trunk[1] / Math.hypot(trunk[0], trunk[1], trunk[2]));
+      if (flexion > peakTrunkFlexionRad) peakTrunkFlexionRad = flexion;
       if (stoodAt === null && sw.musclePhase === 'stand') stoodAt = step;
       if (liftedAt !== null && stoodAt === null && (step - liftedAt) % sampleSteps === 0) {
         frozen.push({ world: sw.snapshot(), muscles: sw.muscles.save() });
@@ -501,6 +522,12 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
     const end = hips.findIndex((h, i) => i + 1 >= alignedAt! && Math.abs(h - final) < RISE_END_TOLERANCE);
     if (end >= 0) riseSeconds = (end + 1 - alignedAt) * dt;
   }
+  let seatOffToUprightSeconds: number | null = null;
+  if (seatOffAt !== null) {
+    const final = hips[hips.length - 1]!;
+    const end = hips.findIndex((h, i) => i + 1 >= seatOffAt! && Math.abs(h - final) < RISE_END_TOLERANCE);
+    if (end >= 0) seatOffToUprightSeconds = (end + 1 - seatOffAt) * dt;
+  }
   const stablePoints = frozen.filter((point) => holdsStill(SkeletonWorld.restoreFrozen(rapier, point.world))).length;
   const pausedStablePoints = frozen.filter((point) => holdsPaused(SkeletonWorld.restorePaused(rapier, point.world, point.muscles))).length;
   const report: MotionReport = {
@@ -509,6 +536,8 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
     airborneSeconds: airborneSteps * dt,
     totalImpulseNs: totalImpulse(genome, options.burst),
     riseSeconds,
+    seatOffToUprightSeconds,
+    peakTrunkFlexionRad,
     finalPosture: [...postureOf(poseMap(result.bodies))],
     risePostures: risePostures.length > riseSamples ? risePostures : [],
     liftPostures: liftPostures.length > riseSamples ? liftPostures : [],

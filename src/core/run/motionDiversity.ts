@@ -13,6 +13,9 @@ export interface StanderMotion {
   readonly airborneSeconds: number;
   readonly totalImpulseNs: number;
   readonly riseSeconds: number | null;
+  /** From seat-off (the hip centre 2 cm above its start) to upright (s), and the trunk's largest angle from the vertical (rad). */
+  readonly seatOffToUprightSeconds: number | null;
+  readonly peakTrunkFlexionRad: number;
   readonly finalPosture: Posture;
   /** Postures over the first 1.5 s of the rise (from where the muscles begin it) and of the lift (from where the hips first pass 0.5 m). */
   readonly risePostures: readonly Posture[];
@@ -38,6 +41,9 @@ export interface MotionDiversity {
   readonly riseSecondsMin: number | null;
   readonly riseSecondsMax: number | null;
   readonly riseSecondsSpan: number | null;
+  /** Median time from seat-off to upright (s) and median peak trunk flexion (rad): sit-to-stand's figures. */
+  readonly seatOffToUprightMedianSeconds: number | null;
+  readonly peakTrunkFlexionMedianRad: number | null;
   /** Median time with no part touching the ground (s) and median total impulse (N s). */
   readonly airborneMedianSeconds: number | null;
   readonly impulseMedianNs: number | null;
@@ -76,6 +82,10 @@ export function motionDiversity(standers: readonly StanderMotion[]): MotionDiver
     riseSecondsMin: durations.length ? Math.min(...durations) : null,
     riseSecondsMax: durations.length ? Math.max(...durations) : null,
     riseSecondsSpan: durations.length ? Math.max(...durations) - Math.min(...durations) : null,
+    seatOffToUprightMedianSeconds: medianOrNull(
+      standers.flatMap((s) => (s.seatOffToUprightSeconds === null ? [] : [s.seatOffToUprightSeconds])),
+    ),
+    peakTrunkFlexionMedianRad: medianOrNull(standers.map((s) => s.peakTrunkFlexionRad)),
     airborneMedianSeconds: medianOrNull(standers.map((s) => s.airborneSeconds)),
     impulseMedianNs: medianOrNull(standers.map((s) => s.totalImpulseNs)),
     staticStabilityShare: points ? stable / points : null,
