@@ -30,6 +30,7 @@ const SETUP = {
   burst: burstForSettings(DEFAULT_SETTINGS),
   propagation: DEFAULT_SETTINGS.propagation,
   task: FLOOR_SIT,
+  strength: 1,
 };
 /** A genome whose first gene is this makes a scripted worker reply with an evaluation error. */
 const THROWS = -1;

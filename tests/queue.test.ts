@@ -34,7 +34,7 @@ import { QueueEvaluator, TEST_CORRUPT_JOB_VARIABLE } from '../src/cli/queueEvalu
 import type { RedisServer, Watched } from './redisServer';
 import { TINY, command, runCommand, startRedis, startWorker, stopWorker } from './redisServer';
 
-const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree', FLOOR_SIT);
+const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree', FLOOR_SIT, 1);
 
 describe('job payloads', () => {
   it('numbers travel exactly, -0, NaN and the infinities included', () => {
@@ -75,6 +75,7 @@ describe('job payloads', () => {
     burst: DEFAULT_BURST,
     propagation: 'subtree',
     task: FLOOR_SIT,
+    strength: 1,
     genome: encodeExact(referenceGenome(DEFAULT_BURST)),
   };
   const withGene = (i: number, v: number) => {
@@ -237,6 +238,7 @@ describe('runs through the queue with two worker processes', () => {
         burst: DEFAULT_BURST,
         propagation: 'subtree',
         task: FLOOR_SIT,
+        strength: 1,
         genome: encodeExact(genome),
       };
       const bad: [EvaluationJobData, string][] = [
@@ -416,7 +418,7 @@ describe('the order of results', () => {
     );
     const evaluator = await QueueEvaluator.connect(
       parseQueueUrl(redis.url),
-      { engine: SIMD_ENGINE, burst: DEFAULT_BURST, propagation: 'subtree', task: FLOOR_SIT },
+      { engine: SIMD_ENGINE, burst: DEFAULT_BURST, propagation: 'subtree', task: FLOOR_SIT, strength: 1 },
       queueName,
     );
     try {

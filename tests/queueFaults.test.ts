@@ -29,7 +29,7 @@ import {
 import type { RedisServer } from './redisServer';
 import { command, freePort, runCommand, startRedis, startWorker, stopWorker } from './redisServer';
 
-const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree', FLOOR_SIT);
+const FINGERPRINT = modelFingerprint(DEFAULT_BURST, 'subtree', FLOOR_SIT, 1);
 
 describe('a queue nobody serves, and one nobody can reach', () => {
   let redis: RedisServer;
@@ -73,6 +73,7 @@ describe('a queue nobody serves, and one nobody can reach', () => {
         burst: DEFAULT_BURST,
         propagation: 'subtree',
         task: FLOOR_SIT,
+        strength: 1,
         genome: encodeExact(referenceGenome(DEFAULT_BURST)),
       };
       const job = await queue.add('evaluate', data, { jobId: 'no-simd-here' });
@@ -110,6 +111,7 @@ describe('a queue nobody serves, and one nobody can reach', () => {
         burst: DEFAULT_BURST,
         propagation: 'subtree',
         task: FLOOR_SIT,
+        strength: 1,
         genome: encodeExact(referenceGenome(DEFAULT_BURST)),
       };
       const job = await queue.add('evaluate', data, { jobId: 'other-version' });

@@ -55,11 +55,13 @@ describe('saved runs', () => {
     const format8 = editRunFile((o) => {
       o.formatVersion = 8;
       delete o.settings.task;
+      delete o.settings.strength;
       delete o.burst.sites;
     })(partText);
     const saved = parseRunFile(format8);
     expect(saved.formatVersion).toBe(9);
     expect(saved.settings.task).toBe('floor-sit');
+    expect(saved.settings.strength).toBe(1);
     expect(saved.burst.sites).toEqual(burstForSettings(settings).sites);
     expect(JSON.parse(JSON.stringify(saved))).toEqual(JSON.parse(partText));
   });

@@ -43,6 +43,9 @@ describe('tasks', () => {
     expect(() => parseSetting(specByName('task')!, 'trampoline')).toThrowError('task: expected one of floor-sit, chair, got "trampoline"');
     expect(parseSetting(specByName('task')!, 'chair')).toBe('chair');
     expect(DEFAULT_SETTINGS.task).toBe('floor-sit');
+    expect(() => parseSetting(specByName('strength')!, '0.3')).toThrowError('strength: must be between 0.4 and 1, got 0.3');
+    expect(parseSetting(specByName('strength')!, '0.6')).toBe(0.6);
+    expect(DEFAULT_SETTINGS.strength).toBe(1);
   });
 
   it.each([
@@ -50,6 +53,7 @@ describe('tasks', () => {
     ['a name with spaces', (o: Json) => (o.name = 'low stool'), /^name: expected lower-case words joined by hyphens/],
     ['a seat 3 m high', (o: Json) => (o.seat.height = 3), /^seat\.height: expected a number from 0\.2 to 1, got 3/],
     ['no seat field', (o: Json) => delete o.seat, /^seat: missing \(null for none\)/],
+    ['no caption for the crouch', (o: Json) => delete o.keyPoseLabels.crouch, /^keyPoseLabels\.crouch: expected a non-empty text/],
     ['an unknown joint', (o: Json) => (o.start.pose.joints['L-Tail'] = [0, 0, 0]), /^start\.pose\.joints\.L-Tail: no such joint/],
     [
       'a knee bent backwards',

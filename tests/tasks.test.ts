@@ -14,6 +14,7 @@ import { runProbe } from '../src/physics/audit';
 import type { Engine } from '../src/physics/engine';
 import { startEngine } from '../src/physics/engine';
 import { evaluateGenome } from '../src/physics/evaluate';
+import { PHYSICS } from '../src/physics/model';
 import { TEST_ENGINE } from './testEngine';
 
 const chairBurst = burstForSettings({ ...DEFAULT_SETTINGS, task: 'chair' });
@@ -66,6 +67,29 @@ describe('the chair task', () => {
     expect(() =>
       evaluateGenome(engine.rapier, engine.startFor(CHAIR), chairStander, { burst: DEFAULT_BURST, propagation: 'subtree' }),
     ).toThrowError(/the burst's sites \(Spine1, .*\) are not those of task chair \(none\)/);
+  });
+});
+
+describe('a weaker body', () => {
+  it("caps every motor and the power peak at its strength: the chair stander at 0.4 stays within 0.4 of a person's peak and moves otherwise", () => {
+    const powerAt = (strength: number) => {
+      let bound = 0;
+      const result = evaluateGenome(engine.rapier, engine.startFor(CHAIR, strength), chairStander, {
+        ...options,
+        atEnd: (sw) => {
+          bound = sw.muscles.peakPowerBoundW;
+        },
+      });
+      return { bound, result };
+    };
+    const full = powerAt(1);
+    const weak = powerAt(0.4);
+    expect(full.bound).toBeGreaterThan(0);
+    expect(weak.bound).toBeLessThanOrEqual(0.4 * PHYSICS.muscle.peakPowerW * (1 + 1e-9));
+    expect(weak.result.bodies).not.toEqual(full.result.bodies);
+    // Each strength settles its own start (the brace holds with a share of the strength).
+    expect(engine.startFor(CHAIR, 0.4)).not.toBe(engine.startFor(CHAIR, 1));
+    expect(engine.startFor(CHAIR, 0.4).snapshot.strength).toBe(0.4);
   });
 });
 

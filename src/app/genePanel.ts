@@ -3,18 +3,13 @@
  * three key poses (side-view stick figures of the gather, the crouch and the stance), its
  * timings and efforts in a sentence, and every motion gene with its interval.
  */
-import type { BurstSettings, FigureSegment, Genome, KeyPoseName, MotionGene } from '../core/body';
-import { KEY_POSES, MOTION_GENES, impulseGeneCount, keyPoseSpecs, motionPlan, stickFigure, totalImpulse } from '../core/body';
+import type { BurstSettings, FigureSegment, Genome, MotionGene } from '../core/body';
+import { KEY_POSES, MOTION_GENES, geneBounds, impulseGeneCount, keyPoseSpecs, motionPlan, stickFigure, totalImpulse } from '../core/body';
+import type { Task } from '../core/task';
 
 const SVG = 'http://www.w3.org/2000/svg';
 /** Side view: metres of the figure's box (forward z by height y) and its drawing size (px). */
 const VIEW = { minZ: -0.7, width: 1.4, height: 1.9, pixels: 96 };
-
-const CAPTIONS: Record<KeyPoseName, string> = {
-  gather: 'gather (while the bursts lift)',
-  crouch: 'crouch (on the feet)',
-  stance: 'stance (standing)',
-};
 
 function formatGene(gene: MotionGene, value: number): string {
   if (gene.unit === 'rad') return `${((value * 180) / Math.PI).toFixed(0)}°`;
@@ -103,23 +98,27 @@ export class GenePanel {
   }
 
   /** Skeleton `skeleton` (0-based) of generation `generation`, with its genome. */
-  show(generation: number, skeleton: number, picked: boolean, genome: Genome, burst: BurstSettings): void {
+  show(generation: number, skeleton: number, picked: boolean, genome: Genome, burst: BurstSettings, task: Task): void {
     const plan = motionPlan(genome, burst);
     const offset = impulseGeneCount(burst);
-    const specs = keyPoseSpecs(plan);
+    const specs = keyPoseSpecs(plan, task.start.pose.rootRotation);
     const who = picked ? 'picked' : 'the best';
     this.target.textContent = `Skeleton ${skeleton + 1} of generation ${generation} (${who}): the motion its genes decide.`;
-    this.poses.replaceChildren(...KEY_POSES.map((name) => figureSvg(stickFigure(specs[name]), CAPTIONS[name])));
+    this.poses.replaceChildren(...KEY_POSES.map((name) => figureSvg(stickFigure(specs[name]), task.keyPoseLabels[name])));
     const t = plan.timing;
     const pct = (x: number) => `${Math.round(x * 100)} %`;
     const s = (x: number) => `${x.toFixed(2)} s`;
     this.timing.textContent =
       `Gathers from ${s(t.gatherStart)} over ${s(t.gatherSeconds)} at ${pct(t.gatherEffort)} of its strength; ` +
       `once its weight is over a foot, crouches in ${s(t.crouchSeconds)} at ${pct(t.crouchEffort)}, holds it at least ${s(t.crouchHold)}; ` +
-      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag, t.riseLegLag)}, the trunk leaning ${((t.riseLean * 180) / Math.PI).toFixed(0)}° further at its middle.${stanceShift(plan.stanceFootShift)} Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.`;
+      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag, t.riseLegLag)}, the trunk leaning ${((t.riseLean * 180) / Math.PI).toFixed(0)}° further at its middle.${stanceShift(plan.stanceFootShift)} ${burst.sites.length ? ` Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.` : ' No bursts: the muscles alone.'}`;
+    // The intervals are the run's: a task may give genes its own (src/core/task).
+    const bounds = geneBounds(burst);
     this.rows.replaceChildren(
       ...MOTION_GENES.map((gene, i) => {
         const value = genome[offset + i]!;
+        const min = bounds.min[offset + i]!;
+        const max = bounds.max[offset + i]!;
         const row = document.createElement('tr');
         const name = document.createElement('th');
         name.scope = 'row';
@@ -127,11 +126,11 @@ export class GenePanel {
         const cell = document.createElement('td');
         cell.textContent = formatGene(gene, value);
         const interval = document.createElement('td');
-        interval.textContent = `${formatGene(gene, gene.min)} to ${formatGene(gene, gene.max)}`;
+        interval.textContent = `${formatGene(gene, min)} to ${formatGene(gene, max)}`;
         const where = document.createElement('td');
         const meter = document.createElement('meter');
-        meter.min = gene.min;
-        meter.max = gene.max;
+        meter.min = min;
+        meter.max = max;
         meter.value = value;
         meter.title = `${formatGene(gene, value)} in ${interval.textContent}`;
         where.append(meter);

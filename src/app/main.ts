@@ -47,7 +47,7 @@ class StandupApp {
   /** The engine build of new runs (the page's `engine` setting, resolved for this browser). */
   private readonly newRunEngine: EngineBuild;
   /** The settled start of the task on screen (null: not known yet, or another build's). */
-  private start: { readonly task: Task; readonly info: StartInfo } | null = null;
+  private start: { readonly task: Task; readonly strength: number; readonly info: StartInfo } | null = null;
   private readonly status = new StatusLine(this.ui, () => this.session);
   /** The run on screen; replaced, never reset, by a new run. */
   private session: RunSession;
@@ -77,6 +77,7 @@ class StandupApp {
       simd: this.simd,
       burst: burstForSettings(this.settings.run),
       task: taskByName(this.settings.run.task),
+      strength: this.settings.run.strength,
       propagation: this.settings.run.propagation,
       simulatedEngineFailures: parsed.testEngineFailures,
     });
@@ -156,9 +157,11 @@ class StandupApp {
       autosave: this.autosave,
       status: this.status,
       settings: () => this.settings,
-      startInfo: async (task) => {
-        // Each task settles its own start; a run shows one at a time.
-        if (this.start?.task !== task) this.start = { task, info: await this.evaluator.startInfo(task) };
+      startInfo: async (task, strength) => {
+        // Each task and strength settles its own start; a run shows one at a time.
+        if (this.start?.task !== task || this.start.strength !== strength) {
+          this.start = { task, strength, info: await this.evaluator.startInfo(task, strength) };
+        }
         return this.start.info;
       },
       autosaved: (ms) => (this.autosaveSerializeMs = ms),

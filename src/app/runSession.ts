@@ -60,7 +60,7 @@ export interface SessionDependencies {
   /** The page's settings: their run settings are the session's (read once); the speed applies live. */
   readonly settings: () => PageSettings;
   /** The settled seated start (the engine started once for the page). */
-  readonly startInfo: (task: Task) => Promise<StartInfo>;
+  readonly startInfo: (task: Task, strength: number) => Promise<StartInfo>;
   /** A generation was autosaved; its run took this long (ms) to serialise on the main thread. */
   readonly autosaved: (serializeMs: number) => void;
 }
@@ -191,6 +191,7 @@ export class RunSession implements RunFacts, FrameContent {
     evaluator.burst = burstForSettings(run);
     evaluator.propagation = run.propagation;
     evaluator.task = task;
+    evaluator.strength = run.strength;
     evaluator.motions.clear();
     ui.pauseButton.textContent = 'Pause';
     ui.reset(run.populationSize, run.strategy);
@@ -198,7 +199,7 @@ export class RunSession implements RunFacts, FrameContent {
     view.setBalloons(-1, -1);
     status.set({ kind: 'loading' });
     try {
-      const start = await this.live(this.deps.startInfo(task));
+      const start = await this.live(this.deps.startInfo(task, run.strength));
       const n = run.populationSize;
       this.finals = new Array(n).fill(start.startBodies);
       view.setPopulation(n, start.boxes, start.seat);
@@ -573,7 +574,15 @@ export class RunSession implements RunFacts, FrameContent {
     if (!last) return;
     const skeleton = this.picked ?? last.best - 1;
     const genome = this.genomes[skeleton];
-    if (genome) this.deps.ui.genes.show(last.generation, skeleton, this.picked !== null, genome, burstForSettings(this.settings));
+    if (genome)
+      this.deps.ui.genes.show(
+        last.generation,
+        skeleton,
+        this.picked !== null,
+        genome,
+        burstForSettings(this.settings),
+        taskByName(this.settings.task),
+      );
   }
 
   setPicked(index: number | null): void {

@@ -30,7 +30,18 @@ import { writeBvh } from '../export/bvh';
 import { writeGlb } from '../export/glb';
 import { DEFAULT_KEEP_STILL_SECONDS, trimStillTail } from '../export/trim';
 
-const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'task', 'zero-forces'];
+const SETTINGS = [
+  'seed',
+  'population',
+  'max-generations',
+  'sigma',
+  'replace',
+  'propagation',
+  'strategy',
+  'task',
+  'strength',
+  'zero-forces',
+];
 const EXTRA: OptionSpec[] = [
   { name: 'out', kind: 'value', value: 'file', description: 'write the run as JSON to this file' },
   {
@@ -143,7 +154,7 @@ runMain(USAGE, async () => {
   if (!quiet) {
     console.log(
       `seed ${s.seed}, ${s.populationSize} skeletons, up to ${s.maxGenerations} generations, σ ${s.sigma}, ` +
-        `task ${s.task}, replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}` +
+        `task ${s.task}${s.strength === 1 ? '' : `, strength ${s.strength}`}, replace ${s.replace}, propagation ${s.propagation}, strategy ${s.strategy}${s.zeroForces ? ', zero forces' : ''}, engine ${engine}` +
         (evaluator instanceof QueueEvaluator ? `, through the queue at ${evaluator.shownAddress}` : ''),
     );
   }

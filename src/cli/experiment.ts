@@ -79,7 +79,7 @@ import { EvaluationRate, ProgressLine, estimateRemainingSeconds, formatExperimen
  * machines (docs/command-line.md, "Running across machines").
  */
 const QUEUE_CONCURRENT_RUNS = 16;
-const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'task', 'zero-forces'];
+const SETTINGS = ['population', 'max-generations', 'sigma', 'propagation', 'task', 'strength', 'zero-forces'];
 const EXTRA: OptionSpec[] = [
   {
     name: 'strategy',
@@ -501,7 +501,7 @@ runMain(USAGE, async () => {
     else console.log(line);
   };
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
-  const model = modelFingerprint(burstForSettings(base), base.propagation, taskByName(base.task));
+  const model = modelFingerprint(burstForSettings(base), base.propagation, taskByName(base.task), base.strength);
   if (resumed && resumed.model !== model) {
     throw new UsageError(
       `--resume: ${resumePath} was made by a version of this project with another model (fingerprint ${resumed.model}, this one's ${model}): its runs would not continue as they began`,
@@ -546,7 +546,7 @@ runMain(USAGE, async () => {
     await queue?.close();
   };
   print(
-    `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, task ${base.task}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}` +
+    `${arms.map((a) => a.label).join(', ')}: seeds ${seeds[0]}..${seeds[seeds.length - 1]}, task ${base.task}, strength ${base.strength}, ${base.populationSize} skeletons, at most ${maxEvaluations} evaluations per run, engine ${engine}` +
       (concurrentRuns > 1 ? `, ${concurrentRuns} runs at once` : '') +
       (queue ? `, through the queue at ${queue.evaluator.shownAddress}` : ''),
   );
@@ -801,6 +801,7 @@ runMain(USAGE, async () => {
       propagation: base.propagation,
       zeroForces: base.zeroForces,
       task: base.task,
+      strength: base.strength,
     };
     const report = {
       seeds,

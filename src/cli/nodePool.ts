@@ -21,11 +21,19 @@ export interface PoolSetup {
   readonly burst: BurstSettings;
   readonly propagation: Propagation;
   readonly task: Task;
+  /** The body's strength (RunSettings.strength). */
+  readonly strength: number;
 }
 
-/** What a run of `settings` simulates with on `engine`: its burst, propagation and task. */
+/** What a run of `settings` simulates with on `engine`: its burst, propagation, task and strength. */
 export function poolSetup(engine: EngineBuild, settings: RunSettings): PoolSetup {
-  return { engine, burst: burstForSettings(settings), propagation: settings.propagation, task: taskByName(settings.task) };
+  return {
+    engine,
+    burst: burstForSettings(settings),
+    propagation: settings.propagation,
+    task: taskByName(settings.task),
+    strength: settings.strength,
+  };
 }
 
 /**
@@ -109,7 +117,14 @@ export async function createCliEvaluator(
   options: { readonly threads?: boolean } = {},
 ): Promise<{ evaluator: CliEvaluator; close: () => void }> {
   if (workers <= 1 && !options.threads) {
-    const evaluator = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd(), setup.task);
+    const evaluator = await InProcessEvaluator.create(
+      setup.engine,
+      setup.burst,
+      setup.propagation,
+      runtimeHasSimd(),
+      setup.task,
+      setup.strength,
+    );
     return { evaluator, close: () => {} };
   }
   const pool = createNodePool(workers, setup);

@@ -38,7 +38,7 @@ const EXTRA: OptionSpec[] = [
     description: 'physics worker threads (1 = in-process)',
   },
 ];
-const SETTINGS = ['task'];
+const SETTINGS = ['task', 'strength'];
 const USAGE = `usage: npm run physics-audit -- [options]\n${describeOptions(SETTINGS, EXTRA)}`;
 
 /** A stander 3 s after its evaluation ended is pushed on the chest; it must still stand 10 s later. */

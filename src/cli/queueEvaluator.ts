@@ -142,7 +142,7 @@ export class QueueEvaluator implements CliEvaluator {
     this.setup = setup;
     this.engine = setup.engine;
     this.local = local;
-    this.fingerprint = modelFingerprint(setup.burst, setup.propagation, setup.task);
+    this.fingerprint = modelFingerprint(setup.burst, setup.propagation, setup.task, setup.strength);
     this.reference = reference;
     const connection = connectionOptions(address);
     this.queue = new Queue(queueName, {
@@ -181,7 +181,14 @@ export class QueueEvaluator implements CliEvaluator {
    */
   static async connect(address: QueueAddress, setup: PoolSetup, queueName = QUEUE_NAME): Promise<QueueEvaluator> {
     await checkReachable(address);
-    const local = await InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd(), setup.task);
+    const local = await InProcessEvaluator.create(
+      setup.engine,
+      setup.burst,
+      setup.propagation,
+      runtimeHasSimd(),
+      setup.task,
+      setup.strength,
+    );
     const [outcome] = await local.evaluate([{ index: 0, genome: referenceGenome(setup.burst) }]);
     const reference = outcomeHash(outcome!);
     const evaluator = new QueueEvaluator(address, setup, local, reference, queueName);
@@ -302,6 +309,7 @@ export class QueueEvaluator implements CliEvaluator {
       burst: this.setup.burst,
       propagation: this.setup.propagation,
       task: this.setup.task,
+      strength: this.setup.strength,
       genome: encodeExact(genome),
     };
   }

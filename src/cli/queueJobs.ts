@@ -186,11 +186,11 @@ function sha256(text: string): string {
 /**
  * Fingerprint of everything besides the engine build that decides an evaluation's numbers: the
  * physical constants (src/physics/model.ts), the skeleton's bones and joints, the gene table and
- * its bounds, the task (its start, seat, sites and boxes), the burst settings and the propagation. Two processes with the
+ * its bounds, the task (its start, seat, sites and boxes), the body's strength, the burst settings and the propagation. Two processes with the
  * same fingerprint and build run the same physics, unless their platform's arithmetic differs
  * (which the reference genome catches).
  */
-export function modelFingerprint(burst: BurstSettings, propagation: Propagation, task: Task): string {
+export function modelFingerprint(burst: BurstSettings, propagation: Propagation, task: Task, strength: number): string {
   return sha256(
     JSON.stringify({
       physics: PHYSICS,
@@ -199,6 +199,7 @@ export function modelFingerprint(burst: BurstSettings, propagation: Propagation,
       motionGenes: MOTION_GENES,
       impulseIntervals: IMPULSE_INTERVALS,
       task,
+      strength,
       bounds: geneBounds(burst),
       burst,
       propagation,
@@ -240,6 +241,8 @@ export interface EvaluationJobData {
   readonly propagation: Propagation;
   /** The task, as data (parseTask checks it). */
   readonly task: Task;
+  /** The body's strength (0.4 to 1). */
+  readonly strength: number;
   /** The genome, in encodeExact's JSON. */
   readonly genome: string;
 }
@@ -315,6 +318,9 @@ export function validateJob(data: EvaluationJobData): Genome {
   const sites = burst.sites;
   if (!Array.isArray(sites) || sites.length !== task.burstSites.length || sites.some((s, i) => s !== task.burstSites[i])) {
     throw new MalformedJobError(`burst sites ${JSON.stringify(sites)} are not the sites of the job's task ${task.name}`);
+  }
+  if (typeof data.strength !== 'number' || !(data.strength >= 0.4 && data.strength <= 1)) {
+    throw new MalformedJobError(`strength must be a number from 0.4 to 1, got ${String(data.strength)}`);
   }
   if (JSON.stringify(burst.motionIntervals ?? {}) !== JSON.stringify(task.motionIntervals)) {
     throw new MalformedJobError(`the burst's motion-gene intervals are not those of the job's task ${task.name}`);

@@ -101,12 +101,20 @@ runMain(USAGE, async () => {
     if (next) next(pool);
     else set.free.push(pool);
   };
-  const simulate = async (build: EngineBuild, burst: BurstSettings, propagation: Propagation, task: Task, genome: readonly number[]) => {
+  const simulate = async (
+    build: EngineBuild,
+    burst: BurstSettings,
+    propagation: Propagation,
+    task: Task,
+    strength: number,
+    genome: readonly number[],
+  ) => {
     const pool = await acquire(build);
     try {
       pool.burst = burst;
       pool.propagation = propagation;
       pool.task = task;
+      pool.strength = strength;
       const before = pool.steps;
       const [outcome] = await pool.evaluate([{ index: 0, genome }]);
       return { outcome: outcome!, steps: pool.steps - before };
@@ -116,11 +124,17 @@ runMain(USAGE, async () => {
   };
   // This worker's reference outcome hash per build and model, computed once each.
   const references = new Map<string, Promise<string>>();
-  const referenceOf = (build: EngineBuild, burst: BurstSettings, propagation: Propagation, task: Task): Promise<string> => {
-    const field = referenceField(build, modelFingerprint(burst, propagation, task));
+  const referenceOf = (
+    build: EngineBuild,
+    burst: BurstSettings,
+    propagation: Propagation,
+    task: Task,
+    strength: number,
+  ): Promise<string> => {
+    const field = referenceField(build, modelFingerprint(burst, propagation, task, strength));
     let hash = references.get(field);
     if (!hash) {
-      hash = simulate(build, burst, propagation, task, referenceGenome(burst)).then((r) => outcomeHash(r.outcome));
+      hash = simulate(build, burst, propagation, task, strength, referenceGenome(burst)).then((r) => outcomeHash(r.outcome));
       references.set(field, hash);
     }
     return hash;
@@ -128,8 +142,8 @@ runMain(USAGE, async () => {
 
   // The start-up check, for the default run settings on the default build.
   const defaultPropagation = DEFAULT_SETTINGS.propagation;
-  const fingerprint = modelFingerprint(DEFAULT_BURST, defaultPropagation, FLOOR_SIT);
-  const mine = await referenceOf(defaultBuild, DEFAULT_BURST, defaultPropagation, FLOOR_SIT);
+  const fingerprint = modelFingerprint(DEFAULT_BURST, defaultPropagation, FLOOR_SIT, 1);
+  const mine = await referenceOf(defaultBuild, DEFAULT_BURST, defaultPropagation, FLOOR_SIT, 1);
   const connection = connectionOptions(address);
   const name = `${hostname()}-${process.pid}`;
   const worker = new Worker<EvaluationJobData, string>(QUEUE_NAME, (job, token) => serve(job, token), {
@@ -191,7 +205,7 @@ runMain(USAGE, async () => {
       process.stderr.write(`refused job ${job.id}: ${e.message}\n`);
       throw new UnrecoverableError(e.message);
     }
-    const localFingerprint = modelFingerprint(data.burst, data.propagation, data.task);
+    const localFingerprint = modelFingerprint(data.burst, data.propagation, data.task, data.strength);
     if (data.fingerprint !== localFingerprint) {
       return refuse(
         job,
@@ -199,10 +213,10 @@ runMain(USAGE, async () => {
         `the coordinator's model fingerprint is ${data.fingerprint}, this worker's ${localFingerprint} (another version of the project)`,
       );
     }
-    const reference = await referenceOf(build, data.burst, data.propagation, data.task);
+    const reference = await referenceOf(build, data.burst, data.propagation, data.task, data.strength);
     if (reference !== data.reference) return refuse(job, token, refusal(build, reference, data.reference));
     if (logJobs) process.stdout.write(`started ${job.id}\n`);
-    const { outcome, steps } = await simulate(build, data.burst, data.propagation, data.task, genome);
+    const { outcome, steps } = await simulate(build, data.burst, data.propagation, data.task, data.strength, genome);
     void client.hincrby(SERVED_KEY, name, 1).catch(() => {});
     evaluations++;
     if (logJobs) process.stdout.write(`finished ${job.id}\n`);

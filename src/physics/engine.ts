@@ -16,8 +16,8 @@ import { FLOOR_SIT } from '../core/task';
 export interface Engine {
   readonly build: EngineBuild;
   readonly rapier: Rapier;
-  /** The task's settled start, settled the first time it is asked for and kept. */
-  startFor(task: Task): StartState;
+  /** The task's settled start for a body of `strength` (1: full), settled the first time it is asked for and kept. */
+  startFor(task: Task, strength?: number): StartState;
 }
 
 /** Tasks are told apart by their whole data: a task file may reuse a shipped task's name with other values. */
@@ -36,11 +36,11 @@ export async function startEngine(build: EngineBuild, simd: boolean = wasmSimdSu
     throw new EngineStartError(`the physics engine ${build} could not start: ${errorMessage(e)}`);
   }
   const starts = new Map<string, StartState>();
-  const startFor = (task: Task) => {
-    const key = taskKey(task);
+  const startFor = (task: Task, strength = 1) => {
+    const key = `${strength} ${taskKey(task)}`;
     let start = starts.get(key);
     if (!start) {
-      start = settleStart(rapier, task);
+      start = settleStart(rapier, task, strength);
       starts.set(key, start);
     }
     return start;

@@ -72,6 +72,8 @@ export function applySharedImpulse(world: SkeletonWorld, shares: readonly Impuls
 export interface StartState {
   /** The task the start is of. */
   readonly task: Task;
+  /** The body's strength (a share of every joint's and of the power peak): its brace settled the start. */
+  readonly strength: number;
   /** The task's seat in the world, or null (seatBox). */
   readonly seat: Box | null;
   readonly bodies: ReadonlyMap<BoneName, BodyPose>;
@@ -82,22 +84,25 @@ export interface StartState {
   readonly seatedFitness: number;
 }
 
-/** The task's start: its pose placed on the ground (on its seat, if it has one) and settled, braced, for PHYSICS.settleSeconds. */
-export function settleStart(rapier: Rapier, task: Task): StartState {
+/**
+ * The task's start for a body of `strength`: its pose placed on the ground (on its seat, if it
+ * has one) and settled, braced, for PHYSICS.settleSeconds.
+ */
+export function settleStart(rapier: Rapier, task: Task, strength = 1): StartState {
   const seat = seatBox(task);
-  const sw = SkeletonWorld.create(rapier, placedStart(task), seat);
+  const sw = SkeletonWorld.create(rapier, placedStart(task), seat, strength);
   const steps = Math.round(PHYSICS.settleSeconds / PHYSICS.dt);
   for (let i = 0; i < steps; i++) sw.step();
   const bodies = sw.readPose();
   sw.free();
   // The start is the settled pose at rest (zero velocities, no contact history): a world built
   // once in that pose is saved, and every evaluation restores it.
-  const fresh = SkeletonWorld.create(rapier, bodies, seat);
+  const fresh = SkeletonWorld.create(rapier, bodies, seat, strength);
   const snapshot = fresh.snapshot();
   fresh.free();
   const hip = fitnessPoints(bodies).hipCenter;
   const boxes = boxesForSeat([hip[0], 0, hip[2]], task.boxes);
-  return { task, seat, bodies, snapshot, boxes, seatedFitness: fitness(bodies, boxes).total };
+  return { task, strength, seat, bodies, snapshot, boxes, seatedFitness: fitness(bodies, boxes).total };
 }
 
 export interface EvaluateOptions {

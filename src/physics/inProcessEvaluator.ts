@@ -23,10 +23,10 @@ export class InProcessEvaluator implements Evaluator {
   /** Physics steps simulated so far (for benchmarks). */
   steps = 0;
 
-  private constructor(engine: Engine, burst: BurstSettings, propagation: Propagation, task: Task) {
+  private constructor(engine: Engine, burst: BurstSettings, propagation: Propagation, task: Task, strength: number) {
     this.engine = engine.build;
     this.rapier = engine.rapier;
-    this.start = engine.startFor(task);
+    this.start = engine.startFor(task, strength);
     this.burst = burst;
     this.propagation = propagation;
   }
@@ -41,8 +41,9 @@ export class InProcessEvaluator implements Evaluator {
     propagation: Propagation,
     simd?: boolean,
     task: Task = FLOOR_SIT,
+    strength = 1,
   ): Promise<InProcessEvaluator> {
-    return new InProcessEvaluator(await startEngine(build, simd), burst, propagation, task);
+    return new InProcessEvaluator(await startEngine(build, simd), burst, propagation, task, strength);
   }
 
   /** Runs physics-audit probes in this thread (as the pool's `probe` does in its workers). */

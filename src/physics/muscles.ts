@@ -139,6 +139,8 @@ export class MuscleModel {
   /** Index into the joint-angle buffer (3 per joint). */
   private readonly angleIndex: Uint16Array;
   private readonly capNegative: Float64Array;
+  /** The power peak the governor holds the motors to (W): a person's (PHYSICS.muscle.peakPowerW) times the body's strength. */
+  private readonly peakPowerW: number;
   private readonly capPositive: Float64Array;
   private readonly passive: Float64Array;
   private readonly stiffness: Float64Array;
@@ -186,6 +188,8 @@ export class MuscleModel {
   /**
    * `configure` false leaves the motors as the engine has them (a restored world whose muscle
    * targets are to stay frozen, see SkeletonWorld.restoreFrozen); true braces the current pose.
+   * `strength` scales every joint's strength and the power peak (0.4 to 1, a weaker body's, as
+   * Learning to Get Up's weak character, Tao et al. 2022).
    */
   constructor(
     raw: RAPIER_NS.ImpulseJointSet['raw'],
@@ -193,6 +197,7 @@ export class MuscleModel {
     state: BodyState,
     sense: BodySense,
     configure = true,
+    strength = 1,
   ) {
     this.raw = raw;
     this.state = state;
@@ -207,8 +212,9 @@ export class MuscleModel {
     this.angleIndex = Uint16Array.from(axes, (a) => a.joint * 3 + a.axis);
     const strengths = ARTICULATED_JOINTS.map(engineStrength);
     const limits = ARTICULATED_JOINTS.map(engineLimits);
-    this.capNegative = Float64Array.from(axes, (a) => strengths[a.joint]![a.axis]![0]);
-    this.capPositive = Float64Array.from(axes, (a) => strengths[a.joint]![a.axis]![1]);
+    this.capNegative = Float64Array.from(axes, (a) => strength * strengths[a.joint]![a.axis]![0]);
+    this.capPositive = Float64Array.from(axes, (a) => strength * strengths[a.joint]![a.axis]![1]);
+    this.peakPowerW = strength * PHYSICS.muscle.peakPowerW;
     this.passive = Float64Array.from(axes, (a) => a.def.passiveFriction);
     this.stiffness = Float64Array.from(axes, (a) => a.def.toneStiffness);
     this.maxSpeed = Float64Array.from(axes, (a) => PHYSICS.muscle.maxSpeed[jointGroup(a.def)]);
@@ -566,7 +572,7 @@ export class MuscleModel {
     const n = this.shortening.length;
     let power = 0;
     for (let a = 0; a < n; a++) power += this.pending[a * 4 + 3]! * this.shortening[a]!;
-    const limit = PHYSICS.muscle.peakPowerW;
+    const limit = this.peakPowerW;
     const scale = power > limit ? limit / power : 1;
     if (power * scale > this.peakPowerBoundW) this.peakPowerBoundW = power * scale;
     const cfg = this.configured;

@@ -64,6 +64,8 @@ export interface WorldSnapshot {
   /** The ground's body, and each foot's planted lock (FOOT_BONES order; null: not planted). */
   readonly groundHandle: number;
   readonly plantedHandles: readonly (number | null)[];
+  /** The body's strength (a share of every joint's and of the power peak, see MuscleModel). */
+  readonly strength: number;
 }
 
 /**
@@ -119,7 +121,8 @@ export class SkeletonWorld {
     jointHandles: readonly number[],
     ground: RigidBody,
     planted: (RAPIER_NS.ImpulseJoint | null)[],
-    configureMuscles = true,
+    configureMuscles: boolean,
+    readonly strength: number,
   ) {
     this.world = world;
     this.bodies = bodies;
@@ -128,7 +131,7 @@ export class SkeletonWorld {
     this.planted = planted;
     this.state = new BodyState(BODY_BONES.map((n) => bodies.get(n)!));
     this.sense = new BodySense(this.state);
-    this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state, this.sense, configureMuscles);
+    this.muscles = new MuscleModel(world.impulseJoints.raw, jointHandles, this.state, this.sense, configureMuscles, strength);
   }
 
   /**
@@ -136,7 +139,7 @@ export class SkeletonWorld {
    * a skeleton at rest, either in a pose given as data (its lowest point resting on the ground) or
    * with explicit body transforms (a settled start state).
    */
-  static create(rapier: Rapier, pose: PoseSpec | ReadonlyMap<BoneName, BodyPose>, seat: Box | null = null): SkeletonWorld {
+  static create(rapier: Rapier, pose: PoseSpec | ReadonlyMap<BoneName, BodyPose>, seat: Box | null = null, strength = 1): SkeletonWorld {
     const world = new rapier.World({ x: 0, y: PHYSICS.gravity, z: 0 });
     world.timestep = PHYSICS.dt;
     world.numSolverIterations = PHYSICS.solver.contact.iterations;
@@ -206,7 +209,7 @@ export class SkeletonWorld {
       }
       handles.push(joint.handle);
     }
-    return new SkeletonWorld(rapier, world, bodies, handles, ground, [null, null]);
+    return new SkeletonWorld(rapier, world, bodies, handles, ground, [null, null], true, strength);
   }
 
   /**
@@ -257,6 +260,7 @@ export class SkeletonWorld {
       world.getRigidBody(snapshot.groundHandle),
       planted,
       configureMuscles,
+      snapshot.strength,
     );
   }
 
@@ -268,6 +272,7 @@ export class SkeletonWorld {
       jointHandles: this.jointHandles,
       groundHandle: this.ground.handle,
       plantedHandles: this.planted.map((j) => j?.handle ?? null),
+      strength: this.strength,
     };
   }
 

@@ -56,6 +56,8 @@ export interface PoolOptions {
   readonly propagation: Propagation;
   /** What the bodies get up from (its sites are the burst's). */
   readonly task: Task;
+  /** The body's strength (1: full). */
+  readonly strength: number;
   /** Physics steps per recorded pose frame (0, the default: record none). */
   readonly frameStride?: number;
   /** Test hook: the first N workers the pool starts report an engine-start failure. */
@@ -153,6 +155,7 @@ export class EvaluatorPool implements Evaluator {
   burst: BurstSettings;
   propagation: Propagation;
   task: Task;
+  strength: number;
   /** Physics steps per recorded pose frame of the next evaluations (0: none). */
   frameStride: number;
   /** Workers replaced so far (after dying or failing to start their engine). */
@@ -189,6 +192,7 @@ export class EvaluatorPool implements Evaluator {
     this.burst = options.burst;
     this.propagation = options.propagation;
     this.task = options.task;
+    this.strength = options.strength;
     this.frameStride = options.frameStride ?? 0;
     this.simulatedEngineFailures = options.simulatedEngineFailures ?? 0;
   }
@@ -207,17 +211,17 @@ export class EvaluatorPool implements Evaluator {
   }
 
   /**
-   * The settled start of `task` (the pool's task by default), its boxes and its seat, starting
+   * The settled start of `task` for a body of `strength` (the pool's by default), its boxes and its seat, starting
    * the workers if needed; a worker that dies before it answers is asked again of another.
    */
-  async startInfo(task: Task = this.task): Promise<StartInfo> {
+  async startInfo(task: Task = this.task, strength = this.strength): Promise<StartInfo> {
     for (;;) {
       await this.start();
       const slot = this.slots.find((s) => s.ready);
       if (!slot) continue;
       const reply = await new Promise<StartInfo | null>((resolve) => {
         slot.startWaiters.push(resolve);
-        slot.port.postMessage({ type: 'start-info', task });
+        slot.port.postMessage({ type: 'start-info', task, strength });
       });
       if (reply) return reply;
     }
@@ -421,6 +425,7 @@ export class EvaluatorPool implements Evaluator {
         burst: this.burst,
         propagation: this.propagation,
         task: this.task,
+        strength: this.strength,
         jobs: [
           {
             id: job.id,

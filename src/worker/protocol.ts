@@ -58,6 +58,8 @@ export interface EvaluateRequest {
   readonly propagation: Propagation;
   /** The task the jobs get up from, as data: the worker settles its start the first time it sees it. */
   readonly task: Task;
+  /** The body's strength (1: full; RunSettings.strength). */
+  readonly strength: number;
   readonly jobs: readonly EvaluationJob[];
 }
 
@@ -65,6 +67,7 @@ export interface EvaluateRequest {
 export interface StartInfoRequest {
   readonly type: 'start-info';
   readonly task: Task;
+  readonly strength: number;
 }
 
 /** Asks for the worker's memory figures (between generations). */

@@ -57,7 +57,7 @@ export function serveEvaluations(endpoint: WorkerEndpoint): void {
         return;
       case 'start-info':
         if (!engine) throw new Error('the physics engine has not started');
-        endpoint.post({ type: 'start-info', ...startInfo(engine, message.task) });
+        endpoint.post({ type: 'start-info', ...startInfo(engine, message.task, message.strength) });
         return;
       case 'memory':
         endpoint.post({ type: 'memory', heapBytes: endpoint.heapBytes(), engineBytes: engine ? engineHeapBytes(engine.build) : null });
@@ -73,14 +73,14 @@ export function serveEvaluations(endpoint: WorkerEndpoint): void {
   });
 }
 
-function startInfo(engine: Engine, task: Task): StartInfo {
-  const start = engine.startFor(task);
+function startInfo(engine: Engine, task: Task, strength = 1): StartInfo {
+  const start = engine.startFor(task, strength);
   return { startBodies: poseList(start.bodies), boxes: start.boxes, seat: start.seat };
 }
 
 function evaluate(endpoint: WorkerEndpoint, request: EvaluateRequest, engine: Engine): void {
   const options = { burst: request.burst, propagation: request.propagation };
-  const start = engine.startFor(request.task);
+  const start = engine.startFor(request.task, request.strength);
   for (const job of request.jobs) {
     const probed = job.probe ? runProbe(engine.rapier, start, job.genome, options, job.probe) : null;
     const recorded = probed ? null : recordEvaluation(engine.rapier, start, job.genome, { ...options, ...job.recording });

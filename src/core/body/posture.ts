@@ -57,13 +57,13 @@ export function motionDistance(a: readonly Posture[], b: readonly Posture[]): nu
 }
 
 /**
- * The key poses of a motion plan as poses (what the page draws): the gather on the seat's tilt
- * (the seated start's root rotation), the crouch with its pelvis tilted forward by its gene, the
- * stance upright. Joints the key pose leaves out stand at 0.
+ * The key poses of a motion plan as poses (what the page draws): the gather on the start's tilt
+ * (its root rotation, the paper's seated start's by default), the crouch with its pelvis tilted
+ * forward by its gene, the stance upright. Joints the key pose leaves out stand at 0.
  */
-export function keyPoseSpecs(plan: MotionPlan): Record<KeyPoseName, PoseSpec> {
+export function keyPoseSpecs(plan: MotionPlan, startTilt: Vec3 = SEATED_POSE.rootRotation): Record<KeyPoseName, PoseSpec> {
   return {
-    gather: { rootRotation: SEATED_POSE.rootRotation, joints: plan.poses.gather },
+    gather: { rootRotation: startTilt, joints: plan.poses.gather },
     crouch: { rootRotation: [plan.crouchPelvisTilt, 0, 0], joints: plan.poses.crouch },
     stance: { rootRotation: [0, 0, 0], joints: plan.poses.stance },
   };

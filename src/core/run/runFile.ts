@@ -80,7 +80,7 @@ export { SchemaError as RunFileError };
 
 function settingsOf(v: Json, version: number): RunSettings {
   const given = obj(v, 'settings');
-  const o = version === TASKLESS_FORMAT && given.task === undefined ? { ...given, task: DEFAULT_TASK } : given;
+  const o = version === TASKLESS_FORMAT ? { ...given, task: given.task ?? DEFAULT_TASK, strength: given.strength ?? 1 } : given;
   const out: Record<string, unknown> = {};
   for (const spec of SETTING_SPECS) {
     const raw = o[spec.key];

@@ -31,6 +31,11 @@ export interface RunSettings {
   readonly strategy: StrategyName;
   /** What the body gets up from (src/core/task: the start, its seat, the bursts' sites, the boxes). */
   readonly task: TaskName;
+  /**
+   * A share of every joint's strength and of the power peak (0.4 to 1): a weaker body, as Learning
+   * to Get Up's weak character (Tao et al. 2022) at 0.4.
+   */
+  readonly strength: number;
 }
 
 export const DEFAULT_SETTINGS: RunSettings = {
@@ -43,6 +48,7 @@ export const DEFAULT_SETTINGS: RunSettings = {
   zeroForces: false,
   strategy: 'paper',
   task: 'floor-sit',
+  strength: 1,
 };
 
 export type SettingKey = keyof RunSettings;
@@ -160,6 +166,13 @@ export const SETTING_SPECS: readonly SettingSpec[] = [
       kind: 'choice',
       options: TASK_NAMES.map((name) => ({ value: name, label: TASKS[name].label })),
     },
+  },
+  {
+    key: 'strength',
+    name: 'strength',
+    label: 'Strength',
+    description: "share of every joint's strength and of the power peak: 1 a healthy adult's, 0.4 a weak one's",
+    value: { kind: 'decimal', min: 0.4, max: 1 },
   },
   {
     key: 'zeroForces',

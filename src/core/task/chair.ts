@@ -74,4 +74,5 @@ export const CHAIR: Task = {
     headHalf: [0.3, 0.13, 0.45],
   },
   motionIntervals: CHAIR_MOTION,
+  keyPoseLabels: { gather: 'gather (leaning forward)', crouch: 'crouch (seat-off)', stance: 'stance (standing)' },
 };

@@ -15,4 +15,5 @@ export const FLOOR_SIT: Task = {
   burstSites: ACTIVE_BONES,
   boxes: BOX_LAYOUT,
   motionIntervals: {},
+  keyPoseLabels: { gather: 'gather (while the bursts lift)', crouch: 'crouch (on the feet)', stance: 'stance (standing)' },
 };

@@ -3,8 +3,8 @@
  * is built from it: a task that is wrong is refused with a SchemaError naming the field
  * (`seat.height: expected a number from 0.2 to 1, got 3`).
  */
-import type { BoneName, BoxLayout, JointName, MotionIntervals, PoseSpec, Vec3 } from '../body';
-import { ARTICULATED_JOINTS, IMPULSE_INTERVALS, MOTION_GENES, SEATED_POSE, bone } from '../body';
+import type { BoneName, BoxLayout, JointName, KeyPoseName, MotionIntervals, PoseSpec, Vec3 } from '../body';
+import { ARTICULATED_JOINTS, IMPULSE_INTERVALS, KEY_POSES, MOTION_GENES, SEATED_POSE, bone } from '../body';
 import type { Json } from '../search';
 import { arr, bool, fail, num, obj } from '../search';
 import type { SeatProp, Task } from './task';
@@ -112,6 +112,12 @@ function intervalsOf(v: Json): MotionIntervals {
   return out;
 }
 
+/** A caption for each key pose (KEY_POSES). */
+function keyPoseLabelsOf(v: Json): Record<KeyPoseName, string> {
+  const o = obj(v, 'keyPoseLabels');
+  return Object.fromEntries(KEY_POSES.map((name) => [name, text(o[name], `keyPoseLabels.${name}`, 60)])) as Record<KeyPoseName, string>;
+}
+
 /** Whether two poses are the same joint angles (missing joints are 0). */
 function samePose(a: PoseSpec, b: PoseSpec): boolean {
   const angles = (p: PoseSpec, name: JointName) => p.joints[name] ?? [0, 0, 0];
@@ -140,6 +146,7 @@ export function parseTask(value: Json): Task {
     burstSites: sitesOf(o.burstSites),
     boxes: boxesOf(o.boxes),
     motionIntervals: intervalsOf(o.motionIntervals),
+    keyPoseLabels: keyPoseLabelsOf(o.keyPoseLabels),
   };
 }
 

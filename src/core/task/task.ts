@@ -7,7 +7,7 @@
  * The stand criterion stays the paper's for every task: Ψ = 0 over the task's boxes after the
  * paper's rest rule (5 s static, section 3).
  */
-import type { BoneName, BoxLayout, MotionIntervals, PoseSpec } from '../body';
+import type { BoneName, BoxLayout, KeyPoseName, MotionIntervals, PoseSpec } from '../body';
 
 /** A seat: a fixed box the body sits on at the start (m; the skeleton faces +z, its left is +x). */
 export interface SeatProp {
@@ -51,4 +51,6 @@ export interface Task {
    * by gene name: the key poses a get-up from this start can use.
    */
   readonly motionIntervals: MotionIntervals;
+  /** What each key pose is in this get-up, as the page's "What evolution decided" captions it. */
+  readonly keyPoseLabels: Readonly<Record<KeyPoseName, string>>;
 }
