@@ -14,7 +14,18 @@ import { SCALAR_ENGINE, SIMD_ENGINE, parseRunFile } from '../src/core/run';
 import { BONE_NAMES } from '../src/core/body';
 
 const run = promisify(execFile);
-const SETTINGS = ['seed', 'population', 'max-generations', 'sigma', 'replace', 'propagation', 'strategy', 'zero-forces'];
+const SETTINGS = [
+  'seed',
+  'population',
+  'max-generations',
+  'sigma',
+  'replace',
+  'propagation',
+  'strategy',
+  'task',
+  'strength',
+  'zero-forces',
+];
 
 describe('command-line parsing', () => {
   it('reads every documented option', () => {
@@ -69,6 +80,8 @@ describe('command-line parsing', () => {
       /--replace: strategy cmaes resamples every skeleton each generation; only "all" applies, got 2/,
     ],
     [['--strategy', 'es', '--sigma', '0'], /--sigma: the initial step size of strategy es must be above 0, got 0/],
+    [['--task', 'bed'], /--task: expected one of floor-sit, chair, got "bed"/],
+    [['--strength', '1.5'], /--strength: must be between 0\.4 and 1, got 1\.5/],
   ])('rejects %j naming the option', (argv, message) => {
     expect(() => parseArgs(argv, SETTINGS, [])).toThrowError(UsageError);
     expect(() => parseArgs(argv, SETTINGS, [])).toThrowError(message);
@@ -607,6 +620,14 @@ describe('npm run experiment', () => {
     expect(other.code).toBe(2);
     expect(other.stderr).toContain(`error: --progress: ${file} exists; continue its experiment with --resume ${file}, or give a new file`);
     expect(readProgressFile(file).finished).toHaveLength(3);
+  });
+
+  it('refuses an export with the stored intro for a task that has none, before simulating', async () => {
+    const err = await run('npx', ['tsx', 'src/cli/evolve.ts', '--task', 'chair', '--with-intro', '--bvh', join(tmpdir(), 'x.bvh')]).catch(
+      (e) => e,
+    );
+    expect(err.code).toBe(2);
+    expect(err.stderr).toBe(`error: --with-intro: task chair has no stored intro (it ends in the floor-sit's seated pose) ${HELP_HINT}\n`);
   });
 
   it('a bad option prints one line and exits 2', async () => {

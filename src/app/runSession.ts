@@ -192,6 +192,7 @@ export class RunSession implements RunFacts, FrameContent {
     evaluator.propagation = run.propagation;
     evaluator.task = task;
     evaluator.strength = run.strength;
+    ui.setIntroAvailable(task.start.intro);
     evaluator.motions.clear();
     ui.pauseButton.textContent = 'Pause';
     ui.reset(run.populationSize, run.strategy);

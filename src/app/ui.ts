@@ -113,6 +113,17 @@ export class StandupUi {
   }
 
   /** Empties Table 2, the chart and the picker for a new run; says how Table 2 reads for its optimiser. */
+  /**
+   * Whether the exports may start with the stored intro: it ends in the floor-sit's pose, so a
+   * task that starts elsewhere has none (the box is then unticked and disabled, saying why).
+   */
+  setIntroAvailable(available: boolean): void {
+    const box = document.querySelector('#export-intro') as HTMLInputElement;
+    box.disabled = !available;
+    if (!available) box.checked = false;
+    box.parentElement!.title = available ? '' : 'this task starts where it settles: the stored intro ends in the floor-sit pose';
+  }
+
   reset(populationSize: number, strategy: StrategyName): void {
     this.table2Meaning.textContent = STRATEGY_DESCRIPTIONS[strategy].table2;
     this.tbody.replaceChildren();

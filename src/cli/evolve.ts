@@ -24,6 +24,7 @@ import {
   writeOutput,
 } from './args';
 import { formatGenerationRow, formatSummary } from './format';
+import { taskByName } from '../core/task';
 import type { OptionSpec } from './args';
 import { recordExportMotion } from '../worker/recordMotion';
 import { writeBvh } from '../export/bvh';
@@ -127,6 +128,10 @@ runMain(USAGE, async () => {
     checkEngineRuns(resume.engine, runtimeHasSimd());
     const limit = process.argv.some((a) => a.startsWith('--max-generations')) ? s.maxGenerations : resume.settings.maxGenerations;
     s = { ...resume.settings, maxGenerations: limit };
+  }
+  // The stored intro ends in the floor-sit's pose: another task's start would follow it with a jump.
+  if (args.switches.has('with-intro') && !taskByName(s.task).start.intro) {
+    throw new UsageError(`--with-intro: task ${s.task} has no stored intro (it ends in the floor-sit's seated pose)`);
   }
   const engine: EngineBuild = resume?.engine ?? engineFor(parseEngineOption(args.values.get('engine')));
   const workers = parseWorkers(args.values.get('workers'), defaultWorkerCount());
