@@ -12,6 +12,7 @@ import { command, runCommand } from './redisServer';
 import { TEST_ENGINE_FAILURES_VARIABLE, TEST_NO_SIMD_VARIABLE } from '../src/cli/nodePool';
 import { SCALAR_ENGINE, SIMD_ENGINE, parseRunFile } from '../src/core/run';
 import { BONE_NAMES } from '../src/core/body';
+import { CHAIR } from '../src/core/task';
 
 const run = promisify(execFile);
 const SETTINGS = [
@@ -620,6 +621,31 @@ describe('npm run experiment', () => {
     expect(other.code).toBe(2);
     expect(other.stderr).toContain(`error: --progress: ${file} exists; continue its experiment with --resume ${file}, or give a new file`);
     expect(readProgressFile(file).finished).toHaveLength(3);
+  });
+
+  it('runs a task from a task file, writes its data into the run and resumes it from there; a bad task file is named', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'task-file-'));
+    const file = join(dir, 'low-stool.json');
+    const stool = { ...CHAIR, name: 'low-stool', label: 'From a low stool', seat: { ...CHAIR.seat, height: 0.4 } };
+    writeFileSync(file, JSON.stringify(stool));
+    const out = join(dir, 'run.json');
+    await run('npx', ['tsx', 'src/cli/evolve.ts', '--task', file, '--population', '3', '--max-generations', '1', '--quiet', '--out', out]);
+    const saved = parseRunFile(readFileSync(out, 'utf8'));
+    expect(saved.settings.task).toBe('low-stool');
+    expect(saved.task).toEqual(JSON.parse(JSON.stringify(stool)));
+    expect(saved.burst.sites).toEqual([]);
+    const more = join(dir, 'more.json');
+    await run('npx', ['tsx', 'src/cli/evolve.ts', '--resume', out, '--max-generations', '2', '--quiet', '--out', more]);
+    const resumed = parseRunFile(readFileSync(more, 'utf8'));
+    expect(resumed.task).toEqual(saved.task);
+    expect(resumed.history.slice(0, 1)).toEqual(saved.history);
+    writeFileSync(file, JSON.stringify({ ...stool, seat: { ...stool.seat, height: 3 } }));
+    const bad = await run('npx', ['tsx', 'src/cli/evolve.ts', '--task', file]).catch((e) => e);
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toMatch(/--task: .*low-stool\.json is not a usable task: seat\.height: expected a number from 0\.2 to 1, got 3/);
+    writeFileSync(file, JSON.stringify({ ...stool, name: 'chair' }));
+    const clash = await run('npx', ['tsx', 'src/cli/evolve.ts', '--task', file]).catch((e) => e);
+    expect(clash.stderr).toMatch(/--task: .*names its task "chair", a shipped task's name; give it a name of its own/);
   });
 
   it('refuses an export with the stored intro for a task that has none, before simulating', async () => {

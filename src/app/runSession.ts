@@ -13,7 +13,7 @@ import { cloneMakeupOf, rank } from '../core/search';
 import type { BodyPose, Genome, PackedFrames } from '../core/body';
 import { INTRO_SECONDS, STEP_SECONDS, introPose } from '../core/body';
 import type { Task } from '../core/task';
-import { taskByName } from '../core/task';
+import { FLOOR_SIT, taskByName } from '../core/task';
 import type { EvaluatorPool } from '../worker/pool';
 import type { StartInfo } from '../worker/protocol';
 import type { AutosaveStore } from './autosaveStore';
@@ -82,6 +82,8 @@ export class RunSession implements RunFacts, FrameContent {
   /** Generations simulated so far (the last may not be shown yet: for automation). */
   simulatedGenerations = 0;
   private intro: Playing | null = null;
+  /** The task of the run on screen (set when it starts). */
+  private task: Task = FLOOR_SIT;
   private shownGenerations = 0;
   private readonly history: GenerationRecord[] = [];
   private isFinished = false;
@@ -187,8 +189,10 @@ export class RunSession implements RunFacts, FrameContent {
     const { ui, view, evaluator, status } = this.deps;
     const run = this.settings;
     evaluator.invalidate();
-    const task = taskByName(run.task);
-    evaluator.burst = burstForSettings(run);
+    // A loaded run carries its task's data (a task file's, made on the command line); a new run's is a shipped one.
+    const task = resume?.task ?? taskByName(run.task);
+    this.task = task;
+    evaluator.burst = burstForSettings(run, undefined, task);
     evaluator.propagation = run.propagation;
     evaluator.task = task;
     evaluator.strength = run.strength;
@@ -581,8 +585,8 @@ export class RunSession implements RunFacts, FrameContent {
         skeleton,
         this.picked !== null,
         genome,
-        burstForSettings(this.settings),
-        taskByName(this.settings.task),
+        burstForSettings(this.settings, undefined, this.task),
+        this.task,
       );
   }
 

@@ -2,10 +2,12 @@
  * Command-line parsing shared by the CLI entry points: `--name value` pairs and boolean
  * switches, validated through the core's setting specs. Errors name the option.
  */
-import { closeSync, openSync, statSync, unlinkSync, writeFileSync } from 'node:fs';
+import { closeSync, openSync, readFileSync, statSync, unlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, dirname, extname, join, resolve } from 'node:path';
 import type { EngineChoice, RunSettings } from '../core/run';
+import type { Task } from '../core/task';
+import { isTaskName, parseTaskFile, taskByName } from '../core/task';
 import {
   DEFAULT_SETTINGS,
   ENGINE_CHOICES,
@@ -60,8 +62,33 @@ export const HELP_HINT = '(run with --help for the options)';
 
 export interface ParsedArgs {
   readonly settings: RunSettings;
+  /** The task settings.task names: a shipped one, or the one `--task FILE.json` read. */
+  readonly task: Task;
   readonly values: ReadonlyMap<string, string>;
   readonly switches: ReadonlySet<string>;
+}
+
+/**
+ * A task file (`--task FILE.json`): its JSON checked field by field (docs/tasks.md); a file that
+ * cannot be read, is not a task or takes a shipped task's name is a UsageError saying so.
+ */
+export function readTaskFile(path: string): Task {
+  let text: string;
+  try {
+    text = readFileSync(path, 'utf8');
+  } catch (e) {
+    throw new UsageError(`--task: cannot read ${path} (${errorMessage(e)})`);
+  }
+  let task: Task;
+  try {
+    task = parseTaskFile(text);
+  } catch (e) {
+    throw new UsageError(`--task: ${path} is not a usable task: ${errorMessage(e)}`);
+  }
+  if (isTaskName(task.name)) {
+    throw new UsageError(`--task: ${path} names its task "${task.name}", a shipped task's name; give it a name of its own`);
+  }
+  return task;
 }
 
 /**
@@ -75,6 +102,7 @@ export function parseArgs(
   defaults: Partial<RunSettings> = {},
 ): ParsedArgs {
   let settings: RunSettings = { ...DEFAULT_SETTINGS, ...defaults };
+  let fileTask: Task | null = null;
   const values = new Map<string, string>();
   const switches = new Set<string>();
   for (let i = 0; i < argv.length; i++) {
@@ -91,6 +119,11 @@ export function parseArgs(
       return next;
     };
     const spec = settingNames.includes(name) ? specByName(name) : undefined;
+    if (spec?.key === 'task' && /\.json$/i.test(inline ?? argv[i + 1] ?? '')) {
+      fileTask = readTaskFile(takeValue());
+      settings = { ...settings, task: fileTask.name };
+      continue;
+    }
     if (spec?.value.kind === 'switch') {
       settings = { ...settings, [spec.key]: true };
       continue;
@@ -115,7 +148,7 @@ export function parseArgs(
     if (e instanceof SettingError) throw new UsageError(`--${e.message}`);
     throw e;
   }
-  return { settings, values, switches };
+  return { settings, task: fileTask ?? taskByName(settings.task), values, switches };
 }
 
 /**

@@ -24,7 +24,6 @@ import {
   writeOutput,
 } from './args';
 import { formatGenerationRow, formatSummary } from './format';
-import { taskByName } from '../core/task';
 import type { OptionSpec } from './args';
 import { recordExportMotion } from '../worker/recordMotion';
 import { writeBvh } from '../export/bvh';
@@ -130,7 +129,8 @@ runMain(USAGE, async () => {
     s = { ...resume.settings, maxGenerations: limit };
   }
   // The stored intro ends in the floor-sit's pose: another task's start would follow it with a jump.
-  if (args.switches.has('with-intro') && !taskByName(s.task).start.intro) {
+  const task = resume?.task ?? args.task;
+  if (args.switches.has('with-intro') && !task.start.intro) {
     throw new UsageError(`--with-intro: task ${s.task} has no stored intro (it ends in the floor-sit's seated pose)`);
   }
   const engine: EngineBuild = resume?.engine ?? engineFor(parseEngineOption(args.values.get('engine')));
@@ -146,7 +146,7 @@ runMain(USAGE, async () => {
     if (path !== undefined) checkOutputPath(option, path, extension);
   }
   const holdSeconds = parseCount(args.values.get('hold'), 'hold', 0, 0, 3600);
-  const setup = poolSetup(engine, s);
+  const setup = poolSetup(engine, s, task);
   const queueUrl = args.values.get('queue');
   if (queueUrl !== undefined && args.values.has('workers'))
     throw new UsageError('--workers: the local pool is not used with --queue (the workers say how many evaluations they run at once)');
@@ -171,6 +171,7 @@ runMain(USAGE, async () => {
   let result: RunResult;
   try {
     result = await runEvolution(s, runEvaluator, {
+      task,
       resume,
       onGeneration: ({ record, result: snapshot }) => {
         soFar.last = { generation: record.generation, result: snapshot };

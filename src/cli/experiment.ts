@@ -47,7 +47,6 @@ import type { CliEvaluator } from './nodePool';
 import { QueueEvaluator, createQueueEvaluator, stalledLine, workersLine } from './queueEvaluator';
 import { createCliEvaluator, defaultWorkerCount, engineFor, poolSetup } from './nodePool';
 import { modelFingerprint } from './queueJobs';
-import { taskByName } from '../core/task';
 import type { ExperimentProgressFile, FinishedRun, RunKey } from './experimentProgress';
 import { ProgressFileError, ProgressWriter, readProgressFile, runKeyText } from './experimentProgress';
 import type { OptionSpec } from './args';
@@ -501,7 +500,7 @@ runMain(USAGE, async () => {
     else console.log(line);
   };
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
-  const model = modelFingerprint(burstForSettings(base), base.propagation, taskByName(base.task), base.strength);
+  const model = modelFingerprint(burstForSettings(base, undefined, args.task), base.propagation, args.task, base.strength);
   if (resumed && resumed.model !== model) {
     throw new UsageError(
       `--resume: ${resumePath} was made by a version of this project with another model (fingerprint ${resumed.model}, this one's ${model}): its runs would not continue as they began`,
@@ -527,7 +526,7 @@ runMain(USAGE, async () => {
     runs,
     parseConcurrentRuns(args.values.get('concurrent-runs'), queueUrl === undefined ? workers : QUEUE_CONCURRENT_RUNS),
   );
-  const setup = poolSetup(engine, base);
+  const setup = poolSetup(engine, base, args.task);
   // Through the queue every run sends its jobs, named after it, to the one queue. Locally each run at
   // once gets its own evaluator, the workers shared out between them: a run's generation waits for
   // its slowest skeleton, so runs side by side keep every worker busy.
@@ -671,6 +670,7 @@ runMain(USAGE, async () => {
     let run: RunResult;
     try {
       run = await runEvolution(settings, runEvaluator, {
+        task: args.task,
         maxEvaluations,
         resume: before?.run,
         onGeneration: ({ record, evaluated, result }) => {

@@ -26,12 +26,12 @@ export interface PoolSetup {
 }
 
 /** What a run of `settings` simulates with on `engine`: its burst, propagation, task and strength. */
-export function poolSetup(engine: EngineBuild, settings: RunSettings): PoolSetup {
+export function poolSetup(engine: EngineBuild, settings: RunSettings, task: Task = taskByName(settings.task)): PoolSetup {
   return {
     engine,
-    burst: burstForSettings(settings),
+    burst: burstForSettings(settings, undefined, task),
     propagation: settings.propagation,
-    task: taskByName(settings.task),
+    task,
     strength: settings.strength,
   };
 }

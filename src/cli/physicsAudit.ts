@@ -75,9 +75,9 @@ runMain(USAGE, async () => {
     if (!json && process.stderr.isTTY) process.stderr.write(`\r${what}: ${done}/${total}${done === total ? '\n' : ''}`);
   };
   const settings = args.settings;
-  const burst = burstForSettings(settings);
+  const burst = burstForSettings(settings, undefined, args.task);
   const engine = engineFor(parseEngineOption(args.values.get('engine')));
-  const common = poolSetup(engine, settings);
+  const common = poolSetup(engine, settings, args.task);
 
   const { evaluator, close } = await createCliEvaluator(workers, common);
   const probe = async <R>(what: string, genomes: readonly Genome[], make: (genome: Genome) => Probe): Promise<R[]> => {
@@ -96,7 +96,7 @@ runMain(USAGE, async () => {
   const finalStanders: { seed: number; skeleton: number; genome: Genome; best: boolean }[] = [];
   const finalGenomes: Genome[] = [];
   for (const seed of seeds) {
-    const result = await runEvolution({ ...settings, seed }, evaluator);
+    const result = await runEvolution({ ...settings, seed }, evaluator, { task: args.task });
     const last = result.genomes[result.genomes.length - 1]!;
     const record = result.history[result.history.length - 1]!;
     last.forEach((genome, i) => {

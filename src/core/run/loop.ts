@@ -10,6 +10,7 @@ import { SIGMA_SCHEDULE, createStrategy, strategyFromState } from '../search';
 import type { RunSettings } from './settings';
 import type { EngineBuild } from './engine';
 import { EngineUnavailableError } from './errors';
+import type { Task } from '../task';
 import { taskByName } from '../task';
 
 /**
@@ -46,8 +47,11 @@ export interface Evaluator {
  * The burst settings a run uses: its task's sites (none: no impulse gene) and motion-gene
  * intervals; zero forces pin every impulse bound (and start time) to 0.
  */
-export function burstForSettings(settings: RunSettings, base: BurstSettings = DEFAULT_BURST): BurstSettings {
-  const task = taskByName(settings.task);
+export function burstForSettings(
+  settings: RunSettings,
+  base: BurstSettings = DEFAULT_BURST,
+  task: Task = taskByName(settings.task),
+): BurstSettings {
   const sites = task.burstSites;
   const own = Object.keys(task.motionIntervals).length ? { motionIntervals: task.motionIntervals } : {};
   const burst = sites === base.sites && !own.motionIntervals ? base : { ...base, sites, ...own };
@@ -81,6 +85,8 @@ export interface RunResult {
   readonly seed: number;
   readonly populationSize: number;
   readonly settings: RunSettings;
+  /** The task the run gets up from, as data (settings.task is its name). */
+  readonly task: Task;
   readonly burst: BurstSettings;
   /** True when every skeleton stands. */
   readonly solved: boolean;
@@ -130,6 +136,8 @@ export interface GenerationEvent {
 
 export interface RunOptions {
   readonly burst?: BurstSettings;
+  /** The task's data (default: the shipped task settings.task names; a resumed run's own). */
+  readonly task?: Task;
   readonly onGeneration?: (event: GenerationEvent) => void;
   /** Checked before each generation; a true value stops the run where it is. */
   readonly shouldStop?: () => boolean;
@@ -150,8 +158,10 @@ function sameGenome(a: Genome, b: Genome): boolean {
 
 /** Runs evolution until every skeleton stands or the generation limit. */
 export async function runEvolution(settings: RunSettings, evaluator: Evaluator, options: RunOptions = {}): Promise<RunResult> {
-  const burst = burstForSettings(settings, options.burst);
   const saved = options.resume;
+  const task = options.task ?? saved?.task ?? taskByName(settings.task);
+  if (task.name !== settings.task) throw new Error(`the run's task is ${settings.task}, but task ${task.name} was given`);
+  const burst = burstForSettings(settings, options.burst, task);
   // Another build gives other numbers: the resumed run would not be the run it continues.
   if (saved && saved.engine !== evaluator.engine) {
     throw new EngineUnavailableError(`the run was made with ${saved.engine}; it cannot be continued with ${evaluator.engine}`);
@@ -217,6 +227,7 @@ export async function runEvolution(settings: RunSettings, evaluator: Evaluator, 
       seed: settings.seed,
       populationSize: settings.populationSize,
       settings,
+      task,
       burst,
       solved: isSolved,
       generations: history.length,

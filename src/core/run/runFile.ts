@@ -6,8 +6,8 @@ import type { GeneBounds, Genome, GenerationRecord, Json } from '../search';
 import { SchemaError, arr, bool, fail, int, num, obj, parseStrategyState, rank } from '../search';
 import type { BoneName, BurstSettings, MotionIntervals } from '../body';
 import { BODY_BONES, geneBounds, genomeLength } from '../body';
-import type { TaskName } from '../task';
-import { DEFAULT_TASK, FLOOR_SIT, taskByName } from '../task';
+import type { Task } from '../task';
+import { DEFAULT_TASK, FLOOR_SIT, isTaskName, parseTask, taskByName } from '../task';
 import type { EvaluationOutcome, EvaluationStatus, RunResult } from './loop';
 import { EVALUATION_STATUSES } from './loop';
 import type { RunSettings } from './settings';
@@ -89,6 +89,12 @@ function settingsOf(v: Json, version: number): RunSettings {
       out[spec.key] = bool(raw, `settings.${spec.key}`);
       continue;
     }
+    // A task is named here and given as data in the file's `task` (taskOf checks the two agree).
+    if (spec.key === 'task') {
+      if (typeof raw !== 'string' || raw === '') fail('settings.task', `expected a task's name, got ${JSON.stringify(raw)}`);
+      out.task = raw;
+      continue;
+    }
     try {
       out[spec.key] = parseSetting(spec, String(raw));
     } catch (e) {
@@ -102,29 +108,51 @@ function settingsOf(v: Json, version: number): RunSettings {
   }
 }
 
+/**
+ * The file's task, as data: a task file's, or a shipped task's, which must be as this version
+ * ships it (another version's chair would not replay the run). Format 8 runs are the floor-sit's.
+ */
+function taskOf(v: Json, version: number, name: string): Task {
+  if (version === TASKLESS_FORMAT) return FLOOR_SIT;
+  if (v === undefined) fail('task', 'missing');
+  let task: Task;
+  try {
+    task = parseTask(v);
+  } catch (e) {
+    // parseTask names the field within the task ("seat.height: ..."); here it is within the file.
+    const message = errorMessage(e);
+    throw new SchemaError(message.startsWith('task:') ? message : `task.${message}`);
+  }
+  if (task.name !== name) fail('task.name', `"${task.name}" differs from settings.task "${name}"`);
+  if (isTaskName(name) && JSON.stringify(task) !== JSON.stringify(taskByName(name))) {
+    fail('task', `differs from the shipped task ${name} of this version: the run cannot be replayed or continued as it was`);
+  }
+  return isTaskName(name) ? taskByName(name) : task;
+}
+
 /** The burst's sites, which are its task's: the genome's impulse genes are laid out by them. */
-function sitesOf(v: Json, task: TaskName): readonly BoneName[] {
+function sitesOf(v: Json, task: Task): readonly BoneName[] {
   const sites = arr(v, 'burst.sites').map((x, i) => {
     if (typeof x !== 'string') fail(`burst.sites[${i}]`, `expected a bone name, got ${JSON.stringify(x)}`);
     return x;
   });
-  const expected = taskByName(task).burstSites;
+  const expected = task.burstSites;
   if (sites.length !== expected.length || sites.some((name, i) => name !== expected[i])) {
-    fail('burst.sites', `${JSON.stringify(sites)} are not the sites of task ${task} (${JSON.stringify(expected)})`);
+    fail('burst.sites', `${JSON.stringify(sites)} are not the sites of task ${task.name} (${JSON.stringify(expected)})`);
   }
   return expected;
 }
 
 /** The burst's motion-gene intervals, which are its task's (absent when the task has none of its own). */
-function motionIntervalsOf(v: Json, task: TaskName): { motionIntervals?: MotionIntervals } {
-  const expected = taskByName(task).motionIntervals;
+function motionIntervalsOf(v: Json, task: Task): { motionIntervals?: MotionIntervals } {
+  const expected = task.motionIntervals;
   const own = Object.keys(expected).length > 0;
   if (v === undefined) {
-    if (own) fail('burst.motionIntervals', `missing: task ${task} has its own motion-gene intervals`);
+    if (own) fail('burst.motionIntervals', `missing: task ${task.name} has its own motion-gene intervals`);
     return {};
   }
   if (JSON.stringify(v) !== JSON.stringify(expected))
-    fail('burst.motionIntervals', `are not the motion-gene intervals of task ${task} (${JSON.stringify(expected)})`);
+    fail('burst.motionIntervals', `are not the motion-gene intervals of task ${task.name} (${JSON.stringify(expected)})`);
   return own ? { motionIntervals: expected } : {};
 }
 
@@ -204,14 +232,15 @@ export function validateRunFile(value: Json): RunResult {
   const n = settings.populationSize;
   if (int(o.seed, 'seed', 0, 0xffffffff) !== settings.seed) fail('seed', 'differs from settings.seed');
   if (int(o.populationSize, 'populationSize', 2, 1000) !== n) fail('populationSize', 'differs from settings.populationSize');
+  const task = taskOf(o.task, version, settings.task);
   const b = obj(o.burst, 'burst');
   const burst: BurstSettings = {
     count: int(b.count, 'burst.count', 1, 1000),
     interval: num(b.interval, 'burst.interval'),
     maxStart: num(b.maxStart, 'burst.maxStart'),
     impulseScale: num(b.impulseScale, 'burst.impulseScale'),
-    sites: version === TASKLESS_FORMAT ? FLOOR_SIT.burstSites : sitesOf(b.sites, settings.task),
-    ...(version === TASKLESS_FORMAT ? {} : motionIntervalsOf(b.motionIntervals, settings.task)),
+    sites: version === TASKLESS_FORMAT ? FLOOR_SIT.burstSites : sitesOf(b.sites, task),
+    ...(version === TASKLESS_FORMAT ? {} : motionIntervalsOf(b.motionIntervals, task)),
   };
   const length = genomeLength(burst);
   // Zero-forces runs have intervals of width 0: every gene is 0.
@@ -258,6 +287,7 @@ export function validateRunFile(value: Json): RunResult {
     seed: settings.seed,
     populationSize: n,
     settings,
+    task,
     burst,
     solved: bool(o.solved, 'solved'),
     generations: int(o.generations, 'generations', history.length, history.length),

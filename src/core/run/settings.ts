@@ -4,7 +4,6 @@
  */
 import type { ReplaceCount, StrategyName } from '../search';
 import { STRATEGY_DESCRIPTIONS, STRATEGY_NAMES, resamplesEveryone } from '../search';
-import type { TaskName } from '../task';
 import { TASKS, TASK_NAMES } from '../task';
 
 export type Propagation = 'subtree' | 'bone';
@@ -29,8 +28,12 @@ export interface RunSettings {
   readonly zeroForces: boolean;
   /** The optimiser (`STRATEGY_DESCRIPTIONS` says what each does). */
   readonly strategy: StrategyName;
-  /** What the body gets up from (src/core/task: the start, its seat, the bursts' sites, the boxes). */
-  readonly task: TaskName;
+  /**
+   * What the body gets up from, by name (src/core/task: the start, its seat, the bursts' sites,
+   * the boxes): a shipped task (TASKS), or on the command line one read from a task file, whose
+   * data the run carries (RunResult.task).
+   */
+  readonly task: string;
   /**
    * A share of every joint's strength and of the power peak (0.4 to 1): a weaker body, as Learning
    * to Get Up's weak character (Tao et al. 2022) at 0.4.
@@ -161,7 +164,7 @@ export const SETTING_SPECS: readonly SettingSpec[] = [
     key: 'task',
     name: 'task',
     label: 'Task',
-    description: `what the body gets up from: ${TASK_NAMES.map((name) => `"${name}" (${TASKS[name].description})`).join(', ')}`,
+    description: `what the body gets up from: ${TASK_NAMES.map((name) => `"${name}" (${TASKS[name].description})`).join(', ')}, or on the command line a task file, FILE.json (docs/tasks.md)`,
     value: {
       kind: 'choice',
       options: TASK_NAMES.map((name) => ({ value: name, label: TASKS[name].label })),
