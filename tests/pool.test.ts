@@ -2,7 +2,7 @@
  * The evaluator pool (src/worker/pool.ts): its dispatch and recovery against scripted workers
  * (fast, and every interleaving under the test's control), then on real Node worker threads.
  */
-import { FLOOR_SIT } from '../src/core/task';
+import { CHAIR, FLOOR_SIT } from '../src/core/task';
 import { describe, expect, it } from 'vitest';
 import {
   DEFAULT_SETTINGS,
@@ -206,6 +206,23 @@ describe('the evaluator pool, against scripted workers', () => {
     // The lost job went to another worker.
     const lostId = dying[0]!.type === 'evaluate' ? dying[0]!.jobs[0]!.id : -1;
     expect([...made[1]!.received, ...made[2]!.received].some((m) => m.type === 'evaluate' && m.jobs[0]!.id === lostId)).toBe(true);
+    pool.close();
+  });
+
+  it("asks a worker for a task's settled start, and asks another if it dies first; evaluations carry the task and strength", async () => {
+    const { pool, made } = scriptedPool(1);
+    await pool.start();
+    made[0]!.held = true;
+    const asked = pool.startInfo(CHAIR, 0.6);
+    await new Promise((resolve) => setTimeout(resolve, 10));
+    made[0]!.die('a WASM trap');
+    expect(await asked).toEqual({ startBodies: [], boxes: {}, seat: null });
+    expect(made).toHaveLength(2);
+    const startInfos = made[1]!.received.filter((m) => m.type === 'start-info');
+    expect(startInfos).toEqual([{ type: 'start-info', task: CHAIR, strength: 0.6 }]);
+    await pool.evaluate(requests([[1]]));
+    const sent = evaluations(made[1]!)[0]!;
+    expect(sent.type === 'evaluate' && [sent.task, sent.strength]).toEqual([FLOOR_SIT, 1]);
     pool.close();
   });
 

@@ -218,7 +218,11 @@ export class EvaluatorPool implements Evaluator {
     for (;;) {
       await this.start();
       const slot = this.slots.find((s) => s.ready);
-      if (!slot) continue;
+      if (!slot) {
+        // The ready worker died since the start resolved: its replacement is starting.
+        await new Promise((resolve) => setTimeout(resolve, 50));
+        continue;
+      }
       const reply = await new Promise<StartInfo | null>((resolve) => {
         slot.startWaiters.push(resolve);
         slot.port.postMessage({ type: 'start-info', task, strength });
