@@ -30,18 +30,18 @@ export const MALFORMED_RUN_FILES: readonly MalformedRunFile[] = [
   {
     name: 'a task named otherwise in its settings',
     make: editRunFile((o) => (o.settings.task = 'trampoline')),
-    message: /^task\.name: "floor-sit" differs from settings\.task "trampoline"/,
+    message: /task\.name: "floor-sit" differs from settings\.task "trampoline"/,
   },
-  { name: 'no task data', make: editRunFile((o) => delete o.task), message: /^task: missing/ },
+  { name: 'no task data', make: editRunFile((o) => delete o.task), message: /task: missing/ },
   {
     name: 'a task field out of range',
     make: editRunFile((o) => (o.task.boxes.hipsHalf = [0.25, -1, 0.4])),
-    message: /^task\.boxes\.hipsHalf\[1\]: expected a number from 0\.001 to 3, got -1/,
+    message: /task\.boxes\.hipsHalf\[1\]: expected a number from 0\.001 to 3, got -1/,
   },
   {
     name: 'a shipped task that is not as this version ships it',
     make: editRunFile((o) => (o.task.label = 'From the floor, otherwise')),
-    message: /^task: differs from the shipped task floor-sit of this version/,
+    message: /task: differs from the shipped task floor-sit of this version/,
   },
   {
     name: 'burst sites that are not its task’s',

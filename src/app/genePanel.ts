@@ -111,7 +111,7 @@ export class GenePanel {
     this.timing.textContent =
       `Gathers from ${s(t.gatherStart)} over ${s(t.gatherSeconds)} at ${pct(t.gatherEffort)} of its strength; ` +
       `once its weight is over a foot, crouches in ${s(t.crouchSeconds)} at ${pct(t.crouchEffort)}, holds it at least ${s(t.crouchHold)}; ` +
-      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag, t.riseLegLag)}, the trunk leaning ${((t.riseLean * 180) / Math.PI).toFixed(0)}° further at its middle.${stanceShift(plan.stanceFootShift)} ${burst.sites.length ? ` Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.` : ' No bursts: the muscles alone.'}`;
+      `rises over ${s(t.riseSeconds)} at ${pct(t.riseEffort)}, ${riseOrder(t.riseTrunkLag, t.riseLegLag)}, the trunk leaning ${((t.riseLean * 180) / Math.PI).toFixed(0)}° further at its middle.${stanceShift(plan.stanceFootShift)}${burst.sites.length ? ` Bursts: ${totalImpulse(genome, burst).toFixed(0)} N s in all.` : ' No bursts: the muscles alone.'}`;
     // The intervals are the run's: a task may give genes its own (src/core/task).
     const bounds = geneBounds(burst);
     this.rows.replaceChildren(

@@ -43,7 +43,7 @@ describe('the live demo', { timeout: 900_000 }, () => {
     ['simd', SIMD_ENGINE, 'floor-sit'],
     ['simd', SIMD_ENGINE, 'chair'],
   ] as const)(
-    'runs the same evolution as `npm run evolve` on the %s build, task %s: every cell of Table 2 and every Ψ are equal; only that build is fetched',
+    'runs the same evolution as `npm run evolve` on the %s build (%s), task %s: every cell of Table 2 and every Ψ are equal; only that build is fetched',
     async (choice, build, task) => {
       // Seed 17 fills every kind of cell: standing 1, 1 and 2 of 4, lists of several, and empty lists (–).
       const query = { seed: 17, population: 4, gens: 3 };
