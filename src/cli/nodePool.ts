@@ -104,6 +104,11 @@ export function createNodePool(size: number, setup: PoolSetup): EvaluatorPool {
   return pool;
 }
 
+/** An evaluator simulating `setup` in this thread (one worker, or a coordinator's own reference evaluations). */
+export function inProcessEvaluator(setup: PoolSetup): Promise<InProcessEvaluator> {
+  return InProcessEvaluator.create(setup.engine, setup.burst, setup.propagation, runtimeHasSimd(), setup.task, setup.strength);
+}
+
 /** What the command line simulates with: evaluations, recordings for the exports, physics-audit probes and a step count. */
 export type CliEvaluator = Evaluator & MotionRecorder & Pick<EvaluatorPool, 'probe' | 'steps'>;
 
@@ -117,14 +122,7 @@ export async function createCliEvaluator(
   options: { readonly threads?: boolean } = {},
 ): Promise<{ evaluator: CliEvaluator; close: () => void }> {
   if (workers <= 1 && !options.threads) {
-    const evaluator = await InProcessEvaluator.create(
-      setup.engine,
-      setup.burst,
-      setup.propagation,
-      runtimeHasSimd(),
-      setup.task,
-      setup.strength,
-    );
+    const evaluator = await inProcessEvaluator(setup);
     return { evaluator, close: () => {} };
   }
   const pool = createNodePool(workers, setup);

@@ -19,12 +19,12 @@ import type { Task } from '../core/task';
 import { EvaluationError, errorMessage } from '../core/run';
 import type { EngineBuild, EvaluationOutcome, EvaluationRequest, Evaluator, RunSettings } from '../core/run';
 import type { Probe, ProbeReport } from '../physics/audit';
-import { InProcessEvaluator } from '../physics/inProcessEvaluator';
+import type { InProcessEvaluator } from '../physics/inProcessEvaluator';
 import type { Deferred, RecordExtras } from '../worker/pool';
 import { deferred } from '../worker/pool';
 import { UsageError } from './args';
 import type { CliEvaluator, PoolSetup } from './nodePool';
-import { runtimeHasSimd } from './nodePool';
+import { inProcessEvaluator } from './nodePool';
 import type { EvaluationJobData, EvaluationJobResult, QueueAddress } from './queueJobs';
 import {
   EVENTS_KEPT,
@@ -181,14 +181,7 @@ export class QueueEvaluator implements CliEvaluator {
    */
   static async connect(address: QueueAddress, setup: PoolSetup, queueName = QUEUE_NAME): Promise<QueueEvaluator> {
     await checkReachable(address);
-    const local = await InProcessEvaluator.create(
-      setup.engine,
-      setup.burst,
-      setup.propagation,
-      runtimeHasSimd(),
-      setup.task,
-      setup.strength,
-    );
+    const local = await inProcessEvaluator(setup);
     const [outcome] = await local.evaluate([{ index: 0, genome: referenceGenome(setup.burst) }]);
     const reference = outcomeHash(outcome!);
     const evaluator = new QueueEvaluator(address, setup, local, reference, queueName);

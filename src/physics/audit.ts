@@ -516,18 +516,15 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
       peakMotorPowerBoundW = sw.muscles.peakPowerBoundW;
     },
   });
-  let riseSeconds: number | null = null;
-  if (alignedAt !== null) {
-    const final = hips[hips.length - 1]!;
-    const end = hips.findIndex((h, i) => i + 1 >= alignedAt! && Math.abs(h - final) < RISE_END_TOLERANCE);
-    if (end >= 0) riseSeconds = (end + 1 - alignedAt) * dt;
-  }
-  let seatOffToUprightSeconds: number | null = null;
-  if (seatOffAt !== null) {
-    const final = hips[hips.length - 1]!;
-    const end = hips.findIndex((h, i) => i + 1 >= seatOffAt! && Math.abs(h - final) < RISE_END_TOLERANCE);
-    if (end >= 0) seatOffToUprightSeconds = (end + 1 - seatOffAt) * dt;
-  }
+  // From `from` (a step) to the first step, from there on, with the hips within RISE_END_TOLERANCE of their final height (s).
+  const final = hips[hips.length - 1]!;
+  const toFinalHeight = (from: number | null): number | null => {
+    if (from === null) return null;
+    const end = hips.findIndex((h, i) => i + 1 >= from && Math.abs(h - final) < RISE_END_TOLERANCE);
+    return end >= 0 ? (end + 1 - from) * dt : null;
+  };
+  const riseSeconds = toFinalHeight(alignedAt);
+  const seatOffToUprightSeconds = toFinalHeight(seatOffAt);
   const stablePoints = frozen.filter((point) => holdsStill(SkeletonWorld.restoreFrozen(rapier, point.world))).length;
   const pausedStablePoints = frozen.filter((point) => holdsPaused(SkeletonWorld.restorePaused(rapier, point.world, point.muscles))).length;
   const report: MotionReport = {

@@ -4,8 +4,8 @@
  * its peak (Schenkman et al. 1990, "Whole-body movements during rising to standing from
  * sitting", Phys. Ther. 70:638-648); docs/tasks.md compares the evolved rises with these figures.
  */
-import type { MotionIntervals } from '../body';
-import { FEET_CONTACT_TOLERANCE } from '../body';
+import type { MotionIntervals, Vec3 } from '../body';
+import { BOX_LAYOUT, add } from '../body';
 import type { Task } from './task';
 
 /**
@@ -56,6 +56,9 @@ const CHAIR_MOTION: MotionIntervals = {
   'crouch.hold': [0.05, 0.3],
 };
 
+/** How far (m) the chair's boxes stand ahead of the paper's. */
+const BOXES_FORWARD: Vec3 = [0, 0, 0.25];
+
 export const CHAIR: Task = {
   name: 'chair',
   label: 'From a chair (muscles alone)',
@@ -66,12 +69,10 @@ export const CHAIR: Task = {
   // The body stands up in front of its seat, its feet about where they were seated (36-61 cm
   // ahead of the seated hip centre): the paper's boxes, moved 25 cm forward.
   boxes: {
-    feetCenter: [0, 0, 0.45],
-    feetHalf: [0.4, FEET_CONTACT_TOLERANCE, 0.45],
-    hipsCenter: [0, 0.925, 0.45],
-    hipsHalf: [0.25, 0.125, 0.4],
-    headCenter: [0, 1.63, 0.45],
-    headHalf: [0.3, 0.13, 0.45],
+    ...BOX_LAYOUT,
+    feetCenter: add(BOX_LAYOUT.feetCenter, BOXES_FORWARD),
+    hipsCenter: add(BOX_LAYOUT.hipsCenter, BOXES_FORWARD),
+    headCenter: add(BOX_LAYOUT.headCenter, BOXES_FORWARD),
   },
   motionIntervals: CHAIR_MOTION,
   keyPoseLabels: { gather: 'gather (leaning forward)', crouch: 'crouch (seat-off)', stance: 'stance (standing)' },

@@ -4,7 +4,7 @@
  * (`seat.height: expected a number from 0.2 to 1, got 3`).
  */
 import type { BoneName, BoxLayout, JointName, KeyPoseName, MotionIntervals, PoseSpec, Vec3 } from '../body';
-import { ARTICULATED_JOINTS, IMPULSE_INTERVALS, KEY_POSES, MOTION_GENES, SEATED_POSE, bone } from '../body';
+import { ARTICULATED_JOINTS, IMPULSE_INTERVALS, KEY_POSES, MOTION_GENES, SEATED_POSE } from '../body';
 import type { Json } from '../search';
 import { arr, bool, fail, num, obj } from '../search';
 import type { SeatProp, Task } from './task';
@@ -69,7 +69,7 @@ function sitesOf(v: Json): BoneName[] {
     }
     if (seen.has(name)) fail(at, `${name} is listed twice`);
     seen.add(name);
-    return bone(name as BoneName).name;
+    return name as BoneName;
   });
 }
 
