@@ -78,7 +78,11 @@ export function exposeForAutomation(source: AutomationSource): void {
       triangles: view.renderer.info.render.triangles,
       skeletonsPerDetailLevel: view.drawnPerLevel(),
       antialias: view.renderer.getContextAttributes()?.antialias ?? false,
+      /** Frames drawn since the page opened (the view draws only when something in the picture changed). */
+      framesDrawn: view.renderer.info.render.frame,
     }),
+    /** Draws every frame, changed or not (for `npm run bench:page`: the frames of a paused playback). */
+    drawEveryFrame: (on: boolean) => view.setDrawEveryFrame(on),
     camera: () => ({ position: view.camera.position.toArray(), target: view.controls.target.toArray(), fov: view.camera.fov }),
     cameraSettled: () => view.cameraSettled,
     seatAndTopInView: () => view.seatAndTopInView(),

@@ -63,9 +63,9 @@ export class FitnessBoxLines {
     this.states = new Uint8Array(offsets.length);
   }
 
-  /** Colours skeleton `index`'s boxes for its box state, if it changed. */
-  show(index: number, state: number): void {
-    if (state === this.states[index]) return;
+  /** Colours skeleton `index`'s boxes for its box state, if it changed; whether it did. */
+  show(index: number, state: number): boolean {
+    if (state === this.states[index]) return false;
     this.states[index] = state;
     const per = this.verticesPerBox;
     for (let bit = 0; bit < this.lines.length; bit++) {
@@ -74,6 +74,7 @@ export class FitnessBoxLines {
       for (let v = 0; v < per; v++) attr.setXYZ(index * per + v, colour.r, colour.g, colour.b);
       attr.needsUpdate = true;
     }
+    return true;
   }
 
   /**

@@ -150,17 +150,29 @@ export class SkeletonMeshes {
   /**
    * Poses skeleton `index` in a pose frame (BODY_BONES order, 7 floats a body) with its seat at
    * (dx, 0, dz); `shown` false leaves it out of the picture. Drawn at the next `prepare`.
+   * Whether anything of it changed.
    */
-  setPose(index: number, frame: ArrayLike<number>, dx: number, dz: number, shown: boolean): void {
+  setPose(index: number, frame: ArrayLike<number>, dx: number, dz: number, shown: boolean): boolean {
+    let changed = this.shown[index] !== shown;
     this.shown[index] = shown;
     for (let k = 0; k < this.bodies; k++) {
       const o = k * POSE_FLOATS;
       _position.set(frame[o]! + dx, frame[o + 1]!, frame[o + 2]! + dz);
       _quaternion.set(frame[o + 3]!, frame[o + 4]!, frame[o + 5]!, frame[o + 6]!);
       _matrix.compose(_position, _quaternion, _scale);
-      _matrix.toArray(this.poses, (index * this.bodies + k) * 16);
+      // Only a pose that moves is drawn again (StandupView.render draws on change).
+      const at = (index * this.bodies + k) * 16;
+      const e = _matrix.elements;
+      for (let i = 0; i < 16; i++) {
+        if (this.poses[at + i] !== Math.fround(e[i]!)) {
+          this.poses.set(e, at);
+          changed = true;
+          break;
+        }
+      }
     }
-    this.dirty = true;
+    if (changed) this.dirty = true;
+    return changed;
   }
 
   /** Tints skeleton `index` (0-based); null: none. */
@@ -172,9 +184,9 @@ export class SkeletonMeshes {
   /**
    * Before a render: every shown skeleton to the level its size on the screen calls for (its
    * standing height at its distance from `camera`, on a canvas `heightPixels` tall), and the
-   * instances written when a pose, the highlight or a level changed.
+   * instances written when a pose, the highlight or a level changed. Whether they were.
    */
-  prepare(camera: THREE.PerspectiveCamera, heightPixels: number): void {
+  prepare(camera: THREE.PerspectiveCamera, heightPixels: number): boolean {
     // A standing skeleton's height on the canvas (px) at a distance of 1 m; at d metres, this over d.
     const pixelsAtOne = (heightPixels * STANDING_HEIGHT * camera.zoom) / (2 * Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2));
     let changed = this.dirty;
@@ -191,7 +203,7 @@ export class SkeletonMeshes {
         changed = true;
       }
     }
-    if (!changed) return;
+    if (!changed) return false;
     this.dirty = false;
     this.drawn.fill(0);
     for (let i = 0; i < this.count; i++) {
@@ -219,6 +231,7 @@ export class SkeletonMeshes {
       mesh.boundingSphere = null;
       mesh.boundingBox = null;
     }
+    return true;
   }
 
   /** Where body `k` (BODY_BONES order) of skeleton `index` was last posed (its frame's origin, world m). */

@@ -79,6 +79,17 @@ export class StandupView {
   private readonly reach: HorizontalReach = { minX: 0, maxX: 0, minZ: 0, maxZ: 0 };
   /** The one skeleton shown during a replay of it alone, or null: every skeleton shown. */
   private solo: number | null = null;
+  /**
+   * Something drawn changed since the last render other than the camera (a pose, a box's colour,
+   * the highlight, the balloons, the row, the canvas's size): render draws only then or when the
+   * camera moved. A still picture drawn 60 times a second took most of two cores in software
+   * WebGL (headless Chromium, 1280x800, a finished run of 10), and takes them from the workers.
+   */
+  private changed = true;
+  /** The camera's world and projection matrices as last drawn (see render). */
+  private readonly drawnCamera = new Float64Array(32);
+  /** Draw every frame, changed or not (the page benchmark's paused playback, see setDrawEveryFrame). */
+  private drawEveryFrame = false;
 
   /** `antialias`: multisampled edges (see the page's `antialias` setting). */
   constructor(container: HTMLElement, antialias: boolean) {
@@ -128,6 +139,7 @@ export class StandupView {
     const h = Math.max(1, container.clientHeight);
     this.renderer.setSize(w, h, false);
     this.rig.setAspect(w / h);
+    this.changed = true;
   }
 
   /** Follows the best skeleton (true) or stops following (false). */
@@ -147,6 +159,14 @@ export class StandupView {
   /** The camera has no eased move under way (see CameraRig.settled; for automation). */
   get cameraSettled(): boolean {
     return this.rig.settled;
+  }
+
+  /**
+   * Draws every frame whether or not the picture changed (`npm run bench:page` times the frames
+   * of a paused playback, a picture that would otherwise be drawn once).
+   */
+  setDrawEveryFrame(on: boolean): void {
+    this.drawEveryFrame = on;
   }
 
   /** Frames the whole population (see CameraRig.frameAll). */
@@ -196,6 +216,7 @@ export class StandupView {
     this.sun.target.position.set(0, 0, middle);
     this.sun.position.set(-6, 14, 8 + middle);
     this.rig.setLayout(layout);
+    this.changed = true;
   }
 
   /** How many of the task's seats (props) are drawn: one per skeleton, or 0 for a task without one. */
@@ -314,7 +335,8 @@ export class StandupView {
     const row = this.row;
     const offset = row?.layout.offsets[index];
     if (!row || !offset) return;
-    row.skeletons.setPose(index, frame, offset.x, offset.z, this.isShown(index));
+    if (!row.skeletons.setPose(index, frame, offset.x, offset.z, this.isShown(index))) return;
+    this.changed = true;
     const f = frameFitness(frame, row.layout.boxes, _fitness);
     row.boxes.show(index, (f.feet === 0 ? FEET_HOLD : 0) | (f.hips === 0 ? HIPS_HOLD : 0) | (f.head === 0 ? HEAD_HOLD : 0));
     const head = f.headCenter;
@@ -373,6 +395,7 @@ export class StandupView {
   /** Tints skeleton `index` (0-based), the one the export and replay panel acts on; null: none. */
   setHighlight(index: number | null): void {
     this.row?.skeletons.setHighlight(index);
+    this.changed = true;
   }
 
   /**
@@ -382,6 +405,7 @@ export class StandupView {
    */
   setSolo(index: number | null): void {
     this.solo = index;
+    this.changed = true;
     this.row?.boxes.setSolo(index);
     // The numbers are one mesh: alone, the skeleton's number (in the status) is not needed.
     if (this.row) this.row.labels.visible = index === null;
@@ -454,6 +478,7 @@ export class StandupView {
   /** The balloon over the best skeleton and the one over the worst (0-based indices; -1 hides). */
   setBalloons(best: number, worst: number): void {
     this.balloons.set(best, worst);
+    this.changed = true;
   }
 
   /** The skeletons (0-based) the balloons are set over, -1 for none (for automation). */
@@ -466,11 +491,29 @@ export class StandupView {
     return this.balloons.position(which);
   }
 
-  /** Draws a frame; `wallSeconds` since the last one (for the camera's easing). Allocates nothing. */
-  render(wallSeconds = 0): void {
+  /**
+   * Draws a frame if anything in it changed (see `changed`; the canvas keeps the last one, its
+   * drawing buffer preserved); `wallSeconds` since the last call (for the camera's easing).
+   * Whether it drew. Allocates nothing.
+   */
+  render(wallSeconds = 0): boolean {
     this.balloons.place(this.heads, this.solo);
+    const camera = this.rig.camera;
     this.rig.update(wallSeconds, this.heads[this.balloons.bestSkeleton], this.highestShown(), this.reachShown());
-    this.row?.skeletons.prepare(this.rig.camera, this.renderer.domElement.height);
-    this.renderer.render(this.scene, this.rig.camera);
+    camera.updateMatrixWorld();
+    let moved = false;
+    const world = camera.matrixWorld.elements;
+    const projection = camera.projectionMatrix.elements;
+    const drawn = this.drawnCamera;
+    for (let i = 0; i < 16; i++) {
+      if (drawn[i] !== world[i] || drawn[16 + i] !== projection[i]) moved = true;
+      drawn[i] = world[i]!;
+      drawn[16 + i] = projection[i]!;
+    }
+    const levels = this.row?.skeletons.prepare(camera, this.renderer.domElement.height) ?? false;
+    if (!this.changed && !moved && !levels && !this.drawEveryFrame) return false;
+    this.changed = false;
+    this.renderer.render(this.scene, camera);
+    return true;
   }
 }

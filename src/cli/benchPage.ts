@@ -9,11 +9,12 @@
  * collection), its DOM node count and its workers' Rapier WASM heaps, after generation 10 and at
  * the end. With --baseline REV|DIR, instead, the frame rate and main-thread cost of this build and
  * another (a built app's directory, or a git revision built into a temporary worktree) side by
- * side in one run, over rounds that alternate between the two.
+ * side in one run, over rounds that alternate between the two. Both modes also measure a still
+ * picture (a run ended, nothing moving): Chromium's CPU over the window and the frames drawn.
  */
-import type { CDPSession, Page } from 'playwright-core';
+import type { Browser, CDPSession, Page } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, rmSync, symlinkSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { type Served, launch, servePreview, waitForPage } from './browser';
@@ -109,6 +110,8 @@ async function measureAllocations(page: Page, cdp: CDPSession) {
   const viewport = page.viewportSize();
   await waitForPage(page, "document.body.dataset.activity === 'playing'", { timeout: 900_000 });
   await page.click('#pause');
+  // A paused playback is a still picture, drawn once: drawn every frame here, as when it moves.
+  await page.evaluate('window.standup.drawEveryFrame(true)');
   await page.setViewportSize({ width: 560, height: 330 });
   const heapUsed = async () => {
     await cdp.send('HeapProfiler.collectGarbage');
@@ -134,6 +137,7 @@ async function measureAllocations(page: Page, cdp: CDPSession) {
   const { profile } = (await cdp.send('HeapProfiler.stopSampling')) as { profile: { head: SamplingNode } };
   const heapAfter = await heapUsed();
   if (viewport) await page.setViewportSize(viewport);
+  await page.evaluate('window.standup.drawEveryFrame(false)');
   await page.click('#pause');
   const bytes = allocatedBytes(profile.head);
   return {
@@ -167,66 +171,78 @@ runMain(USAGE, async () => {
     return compareBuilds(baseline, { population, seconds, rounds, engine, json: args.switches.has('json') });
   }
   if (args.values.has('rounds')) throw new UsageError('--rounds: only with --baseline');
-  await withAppPage(`?population=${population}&seed=1&engine=${engine}`, { initScript: FRAME_WRAPPER_SCRIPT }, async (page) => {
-    // Generation 1's simulation on the page's workers: from the status saying so to its playback
-    // (polled every 50 ms; 100 skeletons take a minute or more on two cores).
-    await waitForPage(page, "document.body.dataset.activity === 'simulating'", { timeout: 900_000, interval: 50 });
-    const simulating = performance.now();
-    // Measure while skeletons move: wait for the first generation's playback to start.
-    await waitForPage(page, "document.body.dataset.activity === 'playing'", { timeout: 900_000, interval: 50 });
-    const simulationSeconds = (performance.now() - simulating) / 1000;
-    const build = (await page.evaluate('document.body.dataset.engine')) as string;
-    const cdp = await page.context().newCDPSession(page);
-    await cdp.send('Performance.enable');
-    const measured = await measureFrames(page, cdp, seconds);
-    const renderInfo = await page.evaluate('window.standup.renderInfo()');
-    const allocations = await measureAllocations(page, cdp);
-    // The autosave of generation 1, once its playback has ended (the cost recurs every
-    // generation, growing with the run).
-    await waitForPage(page, 'Number(document.body.dataset.generation) >= 1', { timeout: 900_000 });
-    const autosave = (await page.evaluate('window.standup.autosave()')) as {
-      bytes: number;
-      serializeMs: number;
-      writeMs: number;
-      backend: string;
-    };
-    const replayStart = await measureReplayStart(page);
-    const { frames, scriptMsPerFrame: scriptMs, taskMsPerFrame: taskMs } = measured;
-    const figures = {
-      population,
-      engine: build,
-      generationSimulationSeconds: Number(simulationSeconds.toFixed(2)),
-      frames,
-      framesPerSecond: Number((frames / seconds).toFixed(1)),
-      scriptMsPerFrame: Number(scriptMs.toFixed(2)),
-      taskMsPerFrame: Number(taskMs.toFixed(2)),
-      renderInfo,
-      autosave,
-      allocations,
-      replayStart,
-    };
-    if (args.switches.has('json')) console.log(JSON.stringify(figures));
-    else {
-      console.log(`generation 1 of ${population} skeletons simulated in ${figures.generationSimulationSeconds} s on ${build}`);
-      console.log(`${population} skeletons, ${frames} frames in ${seconds} s: ${figures.framesPerSecond} frames/s (software WebGL)`);
-      console.log(`main-thread scripting: ${figures.scriptMsPerFrame} ms/frame; all main-thread tasks: ${figures.taskMsPerFrame} ms/frame`);
-      console.log(
-        `autosave after generation 1: ${autosave.bytes} characters, serialised in ${autosave.serializeMs.toFixed(2)} ms on the main thread, ` +
-          `committed to ${autosave.backend} ${autosave.writeMs.toFixed(0)} ms later (asynchronous: the wait includes the frames drawn meanwhile)`,
-      );
-      console.log(`draw calls per frame: ${JSON.stringify(renderInfo)}`);
-      console.log(
-        `replay of Table 2's row 1 starts ${replayStart.keptSeconds.toFixed(3)} s after the click from its kept recording ` +
-          `(${replayStart.keptGenerations} generation(s), ${(replayStart.keptBytes / 1e6).toFixed(2)} MB kept), ` +
-          `${replayStart.resimulatedSeconds.toFixed(2)} s when simulated again (${(replayStart.resimulatedSeconds / replayStart.keptSeconds).toFixed(0)} times longer)`,
-      );
-      console.log(
-        `allocations over ${allocations.frames} frames (${allocations.framesDrawingPlayback} of them drawing a paused generation's playback): ` +
-          `${allocations.frameCallbackBytesPerFrame} bytes/frame in the animation-frame callbacks, ` +
-          `${allocations.mainThreadBytesPerFrame} bytes/frame on the whole main thread; JS heap after GC grew ${allocations.heapGrowthKB} KB`,
-      );
-    }
-  });
+  await withAppPage(
+    `?population=${population}&seed=1&engine=${engine}`,
+    { initScript: FRAME_WRAPPER_SCRIPT },
+    async (page, _errors, app) => {
+      // Generation 1's simulation on the page's workers: from the status saying so to its playback
+      // (polled every 50 ms; 100 skeletons take a minute or more on two cores).
+      await waitForPage(page, "document.body.dataset.activity === 'simulating'", { timeout: 900_000, interval: 50 });
+      const simulating = performance.now();
+      // Measure while skeletons move: wait for the first generation's playback to start.
+      await waitForPage(page, "document.body.dataset.activity === 'playing'", { timeout: 900_000, interval: 50 });
+      const simulationSeconds = (performance.now() - simulating) / 1000;
+      const build = (await page.evaluate('document.body.dataset.engine')) as string;
+      const cdp = await page.context().newCDPSession(page);
+      await cdp.send('Performance.enable');
+      const measured = await measureFrames(page, cdp, seconds);
+      const renderInfo = await page.evaluate('window.standup.renderInfo()');
+      const allocations = await measureAllocations(page, cdp);
+      // The autosave of generation 1, once its playback has ended (the cost recurs every
+      // generation, growing with the run).
+      await waitForPage(page, 'Number(document.body.dataset.generation) >= 1', { timeout: 900_000 });
+      const autosave = (await page.evaluate('window.standup.autosave()')) as {
+        bytes: number;
+        serializeMs: number;
+        writeMs: number;
+        backend: string;
+      };
+      const replayStart = await measureReplayStart(page);
+      const still = await measureStill(app.browser, app.url, population, seconds);
+      const { frames, scriptMsPerFrame: scriptMs, taskMsPerFrame: taskMs } = measured;
+      const figures = {
+        population,
+        engine: build,
+        generationSimulationSeconds: Number(simulationSeconds.toFixed(2)),
+        frames,
+        framesPerSecond: Number((frames / seconds).toFixed(1)),
+        scriptMsPerFrame: Number(scriptMs.toFixed(2)),
+        taskMsPerFrame: Number(taskMs.toFixed(2)),
+        renderInfo,
+        autosave,
+        allocations,
+        replayStart,
+        still,
+      };
+      if (args.switches.has('json')) console.log(JSON.stringify(figures));
+      else {
+        console.log(`generation 1 of ${population} skeletons simulated in ${figures.generationSimulationSeconds} s on ${build}`);
+        console.log(`${population} skeletons, ${frames} frames in ${seconds} s: ${figures.framesPerSecond} frames/s (software WebGL)`);
+        console.log(
+          `main-thread scripting: ${figures.scriptMsPerFrame} ms/frame; all main-thread tasks: ${figures.taskMsPerFrame} ms/frame`,
+        );
+        console.log(
+          `autosave after generation 1: ${autosave.bytes} characters, serialised in ${autosave.serializeMs.toFixed(2)} ms on the main thread, ` +
+            `committed to ${autosave.backend} ${autosave.writeMs.toFixed(0)} ms later (asynchronous: the wait includes the frames drawn meanwhile)`,
+        );
+        console.log(`draw calls per frame: ${JSON.stringify(renderInfo)}`);
+        console.log(
+          `replay of Table 2's row 1 starts ${replayStart.keptSeconds.toFixed(3)} s after the click from its kept recording ` +
+            `(${replayStart.keptGenerations} generation(s), ${(replayStart.keptBytes / 1e6).toFixed(2)} MB kept), ` +
+            `${replayStart.resimulatedSeconds.toFixed(2)} s when simulated again (${(replayStart.resimulatedSeconds / replayStart.keptSeconds).toFixed(0)} times longer)`,
+        );
+        console.log(
+          `allocations over ${allocations.frames} frames (${allocations.framesDrawingPlayback} of them drawing a paused generation's playback): ` +
+            `${allocations.frameCallbackBytesPerFrame} bytes/frame in the animation-frame callbacks, ` +
+            `${allocations.mainThreadBytesPerFrame} bytes/frame on the whole main thread; JS heap after GC grew ${allocations.heapGrowthKB} KB`,
+        );
+        console.log(
+          `a still picture (a run of ${population} ended, ${seconds} s): Chromium's CPU ${still.chromiumCores.toFixed(2)} cores, ` +
+            `${still.framesDrawnPerSecond.toFixed(1)} frames drawn/s`,
+        );
+      }
+    },
+  );
 });
 
 /**
@@ -271,7 +287,7 @@ function memoryQuery(generations: string): string {
 async function withAppPage(
   query: string,
   options: { readonly initScript?: string },
-  use: (page: Page, errors: string[]) => Promise<void>,
+  use: (page: Page, errors: string[], app: { readonly browser: Browser; readonly url: string }) => Promise<void>,
 ): Promise<void> {
   const served = await servePreview();
   const browser = await launch();
@@ -281,7 +297,7 @@ async function withAppPage(
     page.on('pageerror', (e) => errors.push(e.message));
     if (options.initScript) await page.addInitScript(options.initScript);
     await page.goto(`${served.url}${query}`);
-    await use(page, errors);
+    await use(page, errors, { browser, url: served.url });
   } finally {
     await browser.close();
     await served.stop();
@@ -352,6 +368,67 @@ async function measureFrames(page: Page, cdp: CDPSession, seconds: number) {
   };
 }
 
+/** CPU seconds (user and system) the Chromium processes started by this process have used, from /proc (Linux); null elsewhere. */
+function chromiumCpuSeconds(): number | null {
+  if (!existsSync('/proc/self/stat')) return null;
+  const parents = new Map<number, number>();
+  const times = new Map<number, number>();
+  for (const entry of readdirSync('/proc')) {
+    if (!/^\d+$/.test(entry)) continue;
+    try {
+      // After the command's closing parenthesis: state, ppid, ..., utime (14th field), stime (15th).
+      const fields = readFileSync(`/proc/${entry}/stat`, 'utf8').split(') ')[1]!.split(' ');
+      parents.set(Number(entry), Number(fields[1]));
+      times.set(Number(entry), Number(fields[11]) + Number(fields[12]));
+    } catch {
+      // The process ended while the table was read.
+    }
+  }
+  const fromHere = (pid: number): boolean => {
+    for (let p = parents.get(pid); p !== undefined && p > 1; p = parents.get(p)) if (p === process.pid) return true;
+    return false;
+  };
+  let ticks = 0;
+  for (const [pid, t] of times) if (fromHere(pid)) ticks += t;
+  // Linux counts in clock ticks of 1/100 s (USER_HZ).
+  return ticks / 100;
+}
+
+interface StillPicture {
+  /** Chromium's CPU (all its processes) per wall second over the window; NaN where /proc is missing. */
+  readonly chromiumCores: number;
+  /** Frames the page drew per second over the window (the view draws on change; NaN for a build without the counter). */
+  readonly framesDrawnPerSecond: number;
+}
+
+/**
+ * Chromium's CPU while the page shows a still picture: a run of `population` ended after one
+ * generation at skip speed, the camera settled, nothing moving, over `seconds`. What a page left
+ * open in a class costs the machine (before 2026-12-25 it drew 60 frames a second regardless).
+ */
+async function measureStill(browser: Browser, url: string, population: number, seconds: number): Promise<StillPicture> {
+  const context = await browser.newContext({ viewport: { width: 1400, height: 820 } });
+  try {
+    const page = await context.newPage();
+    await page.goto(`${url}?population=${population}&seed=1&max-generations=1&speed=skip`);
+    await waitForPage(page, "['limit', 'solved'].includes(document.body.dataset.activity)", { timeout: 900_000, interval: 100 });
+    await waitForPage(page, 'window.standup.cameraSettled()', { timeout: 60_000, interval: 100 });
+    const drawn = () => page.evaluate('window.standup.renderInfo().framesDrawn ?? NaN') as Promise<number>;
+    const framesBefore = await drawn();
+    const cpuBefore = chromiumCpuSeconds();
+    const start = performance.now();
+    await new Promise((resolve) => setTimeout(resolve, seconds * 1000));
+    const wall = (performance.now() - start) / 1000;
+    const cpuAfter = chromiumCpuSeconds();
+    return {
+      chromiumCores: cpuBefore === null || cpuAfter === null ? Number.NaN : (cpuAfter - cpuBefore) / wall,
+      framesDrawnPerSecond: ((await drawn()) - framesBefore) / wall,
+    };
+  } finally {
+    await context.close();
+  }
+}
+
 /**
  * The directory of a built app for --baseline: DIR itself when it holds one, otherwise the git
  * revision REV checked out into a temporary worktree and built there with this checkout's
@@ -413,6 +490,7 @@ async function compareBuilds(
     for (const b of builds) served.push(await servePreview(b.dir));
     const drawn: { triangles: number; calls: number }[] = [];
     const windows: Awaited<ReturnType<typeof measureFrames>>[][] = builds.map(() => []);
+    const still: StillPicture[][] = builds.map(() => []);
     for (let r = 0; r < o.rounds; r++) {
       for (const [k, s] of served.entries()) {
         const context = await browser.newContext({ viewport: { width: 1400, height: 820 } });
@@ -421,11 +499,14 @@ async function compareBuilds(
         await waitForPage(page, "document.body.dataset.activity === 'playing'", { timeout: 900_000, interval: 100 });
         await page.click('#pause');
         await waitForPage(page, "document.body.dataset.activity === 'paused'");
+        // The paused playback drawn every frame (a build from before 2026-12-25 always did).
+        await page.evaluate('window.standup.drawEveryFrame?.(true)');
         const cdp = await context.newCDPSession(page);
         await cdp.send('Performance.enable');
         windows[k]!.push(await measureFrames(page, cdp, o.seconds));
         drawn[k] = (await page.evaluate('window.standup.renderInfo()')) as { triangles: number; calls: number };
         await context.close();
+        still[k]!.push(await measureStill(browser, s.url, o.population, o.seconds));
         console.error(`round ${r + 1} of ${o.rounds}, ${builds[k]!.label}: ${windows[k]!.at(-1)!.framesPerSecond.toFixed(2)} frames/s`);
       }
     }
@@ -442,12 +523,22 @@ async function compareBuilds(
       scriptMsPerFrame: Number(median(windows[k]!.map((w) => w.scriptMsPerFrame)).toFixed(2)),
       taskMsPerFrame: Number(median(windows[k]!.map((w) => w.taskMsPerFrame)).toFixed(1)),
       windows: windows[k]!.map((w) => Number(w.framesPerSecond.toFixed(2))),
+      stillChromiumCores: Number(median(still[k]!.map((w) => w.chromiumCores)).toFixed(2)),
+      stillFramesDrawnPerSecond: Number(median(still[k]!.map((w) => w.framesDrawnPerSecond)).toFixed(1)),
     }));
     const [now, then] = figures as [(typeof figures)[0], (typeof figures)[0]];
     const ratio = Number((now.framesPerSecond / then.framesPerSecond).toFixed(2));
+    const stillRatio = Number((now.stillChromiumCores / then.stillChromiumCores).toFixed(3));
     if (o.json)
       console.log(
-        JSON.stringify({ population: o.population, seconds: o.seconds, rounds: o.rounds, builds: figures, framesPerSecondRatio: ratio }),
+        JSON.stringify({
+          population: o.population,
+          seconds: o.seconds,
+          rounds: o.rounds,
+          builds: figures,
+          framesPerSecondRatio: ratio,
+          stillChromiumCoresRatio: stillRatio,
+        }),
       );
     else {
       console.log(
@@ -460,6 +551,11 @@ async function compareBuilds(
             `${f.triangles} triangles in ${f.drawCalls} draw calls a frame`,
         );
       console.log(`frames per second, this build over the baseline: ${ratio}×`);
+      console.log(
+        `a still picture (the run ended, ${o.population} skeletons, ${o.seconds} s), Chromium's CPU in cores (all its processes):`,
+      );
+      for (const f of figures) console.log(`  ${f.build}: ${f.stillChromiumCores} cores, ${f.stillFramesDrawnPerSecond} frames drawn/s`);
+      console.log(`Chromium's CPU on a still picture, this build over the baseline: ${stillRatio}×`);
     }
   } finally {
     await browser.close();

@@ -59,6 +59,41 @@ describe('the scene and the controls', { timeout: 900_000 }, () => {
     await page.context().close();
   });
 
+  it('draws only when the picture changes: a finished run is drawn once, a pick, a zoom or a resize draws again', async () => {
+    const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=4&max-generations=1&speed=skip`, {
+      viewport: { width: 1280, height: 800 },
+    });
+    await waitForGeneration(page, 1);
+    await waitFor(page, "['limit', 'solved'].includes(document.body.dataset.activity) && window.standup.cameraSettled()");
+    const framesDrawn = () => page.evaluate('window.standup.renderInfo().framesDrawn') as Promise<number>;
+    const afterFrames = (n: number) =>
+      page.evaluate(
+        `new Promise((resolve) => { let left = ${n}; const next = () => (--left > 0 ? requestAnimationFrame(next) : resolve(window.standup.renderInfo().framesDrawn)); requestAnimationFrame(next); })`,
+      ) as Promise<number>;
+    // Still: 30 animation frames go by without a frame drawn (software WebGL drew each before).
+    const still = await framesDrawn();
+    expect(still).toBeGreaterThan(0);
+    expect(await afterFrames(30)).toBe(still);
+    expect(await canvasIsDrawn(page)).toBe(true);
+    // A pick tints a skeleton: drawn again, then still.
+    await page.evaluate(() => (window as unknown as { standup: { pick: (i: number) => void } }).standup.pick(1));
+    const picked = await afterFrames(2);
+    expect(picked).toBeGreaterThan(still);
+    expect(await afterFrames(30)).toBe(picked);
+    // Zooming moves the camera, a resize changes the canvas: each is drawn.
+    const box = (await page.locator('#scene canvas').boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.wheel(0, -200);
+    await waitFor(page, `window.standup.renderInfo().framesDrawn > ${picked}`);
+    await waitFor(page, 'window.standup.cameraSettled()');
+    const zoomed = await afterFrames(2);
+    await page.setViewportSize({ width: 1000, height: 700 });
+    await waitFor(page, `window.standup.renderInfo().framesDrawn > ${zoomed}`);
+    expect(await canvasIsDrawn(page)).toBe(true);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
   it('frames the row to fill the stage at every population and aspect: big skeletons, little empty ground, all inside', async () => {
     // Framed as laid out, before generation 1 is simulated: the framing is that of standing
     // skeletons from the start (it never frames lower than the head boxes and the balloons).
