@@ -3,7 +3,8 @@
  * once per step from the bodies' state (read once into reused buffers, see bodyState.ts), along
  * the motion the genome's motion genes decide (src/core/body/motion.ts).
  *
- * Phases (docs/model.md, "Muscles"):
+ * Phases (docs/model.md, "Muscles"; which one, and what it aims at, the phase controller decides:
+ * src/core/body/phases.ts, over the steps of GET_UP_STEPS):
  * - brace: the seated start, until the gather begins. The muscles hold the pose the body is in,
  *   isometrically, with a fraction of their strength: a "stiction spring" towards an anchor
  *   angle that is dragged along once the load exceeds the hold (a velocity motor has no memory of
@@ -27,15 +28,16 @@
  */
 import type RAPIER_NS from '@dimforge/rapier3d-compat';
 import { PHYSICS } from './model';
-import type { JointDef, MotionPlan, MotionTiming, Quat, RiseBlends } from '../core/body';
+import type { JointDef, MotionPlan, MusclePhase, PhaseSense, PhaseState, PhaseThresholds, Quat, RiseBlends } from '../core/body';
 import {
   ARTICULATED_JOINTS,
+  GET_UP_STEPS,
   POSE_FLOATS,
+  PhaseController,
+  createPhaseAim,
   engineLimits,
   engineStrength,
   jointFrameRotation,
-  riseBlends,
-  smoothstep,
   toJointFrame,
 } from '../core/body';
 import type { BodyState } from './bodyState';
@@ -43,10 +45,17 @@ import { bodyIndex } from './bodyState';
 import { ANG_AXES } from './rapier';
 import type { BodySense } from './bodySense';
 import { PELVIS } from './bodySense';
-export type MusclePhase = 'brace' | 'gather' | 'crouch' | 'rise' | 'stand' | 'fallen';
+export type { MusclePhase };
 
-/** The phases after the get-up reflex started (the crouch's trigger). */
-const REFLEX_PHASES: ReadonlySet<MusclePhase> = new Set(['crouch', 'rise', 'stand']);
+/** The phase controller's thresholds, PHYSICS's (src/core/body/phases.ts). */
+const PHASE_THRESHOLDS: PhaseThresholds = {
+  dt: PHYSICS.dt,
+  reflexHipHeight: PHYSICS.reflexHipHeight,
+  reflexSupportRadius: PHYSICS.reflexSupportRadius,
+  footContactHeight: PHYSICS.footContactHeight,
+  riseMinHipHeight: PHYSICS.riseMinHipHeight,
+  fallenHipHeight: PHYSICS.fallenHipHeight,
+};
 
 /** Which balance term moves an axis's target (docs/model.md, "Muscles", Balance). */
 enum BalanceRole {
@@ -90,12 +99,7 @@ function jointGroup(def: JointDef): keyof typeof PHYSICS.muscle.maxSpeed {
 }
 
 /** A muscle model's motion state at one step, to continue it in a restored world (see MuscleModel.resume). */
-export interface MuscleSnapshot {
-  readonly mode: MusclePhase;
-  readonly phaseStartStep: number;
-  readonly step: number;
-  readonly riseProgress: number;
-  readonly timing: MotionTiming | null;
+export interface MuscleSnapshot extends PhaseState {
   /** Whether the motion rises from a seat (MuscleModel.perform). */
   readonly seated: boolean;
   /** The gather, crouch and stance targets, the blend's start and the holds' anchors, axis by axis. */
@@ -113,16 +117,14 @@ export class MuscleModel {
    * check, docs/model.md, "Motion genes").
    */
   private paused = false;
-  private mode: MusclePhase = 'brace';
-  private phaseStartStep = 0;
-  private step = 0;
-  /** Progress of the rise, 0 (crouch) to 1 (stance). */
-  private riseProgress = 0;
+  /** Which key pose the muscles aim at, step by step (src/core/body/phases.ts). */
+  private readonly controller = new PhaseController(GET_UP_STEPS, PHASE_THRESHOLDS);
+  /** What the controller's triggers read of the body. */
+  private readonly phaseSense: PhaseSense;
+  private readonly aim = createPhaseAim();
   private readonly raw: RAPIER_NS.ImpulseJointSet['raw'];
   private readonly state: BodyState;
   private readonly sense: BodySense;
-  /** The motion's timings; null: no motion (the seated start settling, tests): brace only. */
-  private timing: MotionTiming | null = null;
   /**
    * Whether the crouch rises from a seat (a task with one, src/core/task): the hip strategy then
    * waits for the rise. Seated, the hips cannot move back, so the strategy, which flexes them to
@@ -149,10 +151,8 @@ export class MuscleModel {
   /** The axis's range of motion (rad): no target lies beyond it. */
   private readonly limitLow: Float64Array;
   private readonly limitHigh: Float64Array;
-  /** The key poses' targets (rad) and the angles a blend starts from. */
-  private readonly gather: Float64Array;
-  private readonly crouch: Float64Array;
-  private readonly stance: Float64Array;
+  /** Each step's key-pose targets (rad, GET_UP_STEPS order) and the angles an approach starts from. */
+  private readonly keyPoses: Float64Array[];
   private readonly blendFrom: Float64Array;
   /** Joint name and axis of each motor axis, to read key poses into. */
   private readonly axisJoints: readonly { readonly name: JointDef['name']; readonly axis: number }[];
@@ -220,9 +220,7 @@ export class MuscleModel {
     this.maxSpeed = Float64Array.from(axes, (a) => PHYSICS.muscle.maxSpeed[jointGroup(a.def)]);
     this.limitLow = Float64Array.from(axes, (a) => limits[a.joint]![a.axis]![0]);
     this.limitHigh = Float64Array.from(axes, (a) => limits[a.joint]![a.axis]![1]);
-    this.gather = new Float64Array(n);
-    this.crouch = new Float64Array(n);
-    this.stance = new Float64Array(n);
+    this.keyPoses = GET_UP_STEPS.map(() => new Float64Array(n));
     this.blendFrom = new Float64Array(n);
     this.axisJoints = axes.map((a) => ({ name: a.def.name, axis: a.axis }));
     this.role = Uint8Array.from(axes, (a) => {
@@ -246,38 +244,42 @@ export class MuscleModel {
     this.jointChildren = Uint8Array.from(ARTICULATED_JOINTS, (d) => bodyIndex(d.child));
     this.jointFrames = ARTICULATED_JOINTS.map(jointFrameRotation);
     this.firstAxis = ARTICULATED_JOINTS.map((_, j) => axes.findIndex((a) => a.joint === j));
-    this.toJointFrames(this.gather);
-    this.toJointFrames(this.crouch);
-    this.toJointFrames(this.stance);
+    for (const targets of this.keyPoses) this.toJointFrames(targets);
     this.angles = new Float64Array(ARTICULATED_JOINTS.length * 3);
     this.previousAngles = new Float64Array(ARTICULATED_JOINTS.length * 3);
     this.readAngles();
     this.previousAngles.set(this.angles);
     this.resetAnchors();
+    this.phaseSense = {
+      hipHeight: () => sense.hipHeight(),
+      footOnGround: (height) => sense.footOnGround(height),
+      feetFlat: (height) => sense.feetFlat(height),
+      supportDistance: () => this.supportDistance(),
+    };
     if (configure) this.hold();
   }
 
   get phase(): MusclePhase {
-    return this.mode;
+    return this.controller.phase;
   }
 
   /** Whether the get-up reflex has started (the crouch's trigger fired and the body has not fallen). */
   get reflexStarted(): boolean {
-    return REFLEX_PHASES.has(this.mode);
+    return this.controller.reflexStarted;
   }
 
   /** The motion to perform from now on (the genome's motion genes, decoded), from a seat if `seated`. */
   perform(plan: MotionPlan, seated = false): void {
-    this.timing = plan.timing;
+    this.controller.perform(plan.timing);
     this.seated = seated;
-    this.axisJoints.forEach(({ name, axis }, a) => {
-      this.gather[a] = plan.poses.gather[name]?.[axis] ?? 0;
-      this.crouch[a] = plan.poses.crouch[name]?.[axis] ?? 0;
-      this.stance[a] = plan.poses.stance[name]?.[axis] ?? 0;
+    GET_UP_STEPS.forEach((step, k) => {
+      const targets = this.keyPoses[k]!;
+      const pose = plan.poses[step.pose];
+      this.axisJoints.forEach(({ name, axis }, a) => {
+        targets[a] = pose[name]?.[axis] ?? 0;
+      });
+      this.toJointFrames(targets);
     });
-    this.toJointFrames(this.gather);
-    this.toJointFrames(this.crouch);
-    this.toJointFrames(this.stance);
   }
 
   /** A key pose's targets (per axis, the zero pose's angles) read in the joints' frames, where a joint has one (JointDef.frame). */
@@ -294,8 +296,7 @@ export class MuscleModel {
 
   /** Standing placement (tests): the reflex holds the stance (the zero pose without a plan) from the first step. */
   holdStanding(): void {
-    this.mode = 'stand';
-    this.riseProgress = 1;
+    this.controller.holdStanding();
     this.drive();
   }
 
@@ -306,14 +307,9 @@ export class MuscleModel {
     this.motionTargets().forEach((a, k) => {
       targets.set(a, k * n);
     });
-    const { mode, phaseStartStep, step, riseProgress, timing, seated } = this;
     return {
-      mode,
-      phaseStartStep,
-      step,
-      riseProgress,
-      timing,
-      seated,
+      ...this.controller.save(),
+      seated: this.seated,
       targets,
       angles: Float64Array.from(this.angles),
       configured: Float64Array.from(this.configured),
@@ -326,11 +322,7 @@ export class MuscleModel {
    * phase (from the crouch on, the balance reflex balancing).
    */
   resume(saved: MuscleSnapshot, paused: boolean): void {
-    this.mode = saved.mode;
-    this.phaseStartStep = saved.phaseStartStep;
-    this.step = saved.step;
-    this.riseProgress = saved.riseProgress;
-    this.timing = saved.timing;
+    this.controller.restore(saved);
     this.seated = saved.seated;
     const n = this.anchor.length;
     this.motionTargets().forEach((a, k) => {
@@ -344,7 +336,7 @@ export class MuscleModel {
 
   /** The per-axis arrays a MuscleSnapshot's `targets` holds, in its order. */
   private motionTargets(): Float64Array[] {
-    return [this.gather, this.crouch, this.stance, this.blendFrom, this.anchor];
+    return [...this.keyPoses, this.blendFrom, this.anchor];
   }
 
   /** Runs the model for the coming step from the state read after the last one. */
@@ -353,65 +345,19 @@ export class MuscleModel {
     this.readAngles();
     this.state.centreOfMass(this.com);
     // Paused, the phase and its blends stay where they are; the muscles go on as in that phase.
-    if (!this.paused) this.advancePhase();
-    if (this.mode === 'brace' || this.mode === 'fallen') this.hold();
+    if (!this.paused) {
+      const change = this.controller.advance(this.phaseSense);
+      // A key pose is approached from where the joints are, not from where the last target was.
+      if (change === 'approach') {
+        for (let a = 0; a < this.blendFrom.length; a++) this.blendFrom[a] = this.angles[this.angleIndex[a]!]!;
+      } else if (change === 'fallen') {
+        // A fallen body gives up rising and braces the pose it fell in.
+        this.resetAnchors();
+      }
+    }
+    if (this.controller.bracing) this.hold();
     else this.drive();
-    if (!this.paused) this.step++;
-  }
-
-  /** The phase's triggers and the rise's progress, from the state read for this step. */
-  private advancePhase(): void {
-    const hip = this.sense.hipHeight();
-    const timing = this.timing;
-    const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
-    switch (this.mode) {
-      case 'brace':
-      case 'gather':
-        if (
-          timing &&
-          hip > PHYSICS.reflexHipHeight &&
-          this.sense.footOnGround(PHYSICS.footContactHeight) &&
-          this.supportDistance() < PHYSICS.reflexSupportRadius
-        ) {
-          this.enter('crouch');
-        } else if (timing && this.mode === 'brace' && this.step * PHYSICS.dt >= timing.gatherStart) {
-          this.enter('gather');
-        }
-        break;
-      case 'crouch':
-      case 'rise':
-      case 'stand':
-        if (hip < PHYSICS.fallenHipHeight) {
-          // A fallen body gives up rising and braces the pose it fell in.
-          this.enter('fallen');
-          this.resetAnchors();
-          break;
-        }
-        if (
-          this.mode === 'crouch' &&
-          inPhase >= timing!.crouchHold &&
-          this.sense.feetFlat(PHYSICS.footContactHeight) &&
-          hip > PHYSICS.riseMinHipHeight
-        ) {
-          this.enter('rise');
-        }
-        if (this.mode === 'rise') {
-          this.riseProgress = Math.min(1, this.riseProgress + PHYSICS.dt / timing!.riseSeconds);
-          if (this.riseProgress === 1) this.enter('stand');
-        }
-        break;
-      case 'fallen':
-        break;
-    }
-  }
-
-  private enter(phase: MusclePhase): void {
-    this.mode = phase;
-    this.phaseStartStep = this.step;
-    // A key pose is approached from where the joints are, not from where the last target was.
-    if (phase === 'gather' || phase === 'crouch') {
-      for (let a = 0; a < this.blendFrom.length; a++) this.blendFrom[a] = this.angles[this.angleIndex[a]!]!;
-    }
+    if (!this.paused) this.controller.tick();
   }
 
   private readAngles(): void {
@@ -446,53 +392,32 @@ export class MuscleModel {
   /** Gather, crouch, rise and stand: tone towards the phase's key pose, plus balance from the crouch on. */
   private drive(): void {
     // The phase's share of strength, and how far its targets have blended from `from` to `to`.
-    const t = this.timing;
-    const inPhase = (this.step - this.phaseStartStep) * PHYSICS.dt;
-    let effort = 1;
-    let blend = 1;
-    let from = this.crouch;
-    let to = this.stance;
-    let rise: RiseBlends | null = null;
-    switch (this.mode) {
-      case 'gather':
-        effort = t!.gatherEffort;
-        blend = smoothstep(inPhase / t!.gatherSeconds);
-        from = this.blendFrom;
-        to = this.gather;
-        break;
-      case 'crouch':
-        effort = t!.crouchEffort;
-        blend = smoothstep(inPhase / t!.crouchSeconds);
-        from = this.blendFrom;
-        to = this.crouch;
-        break;
-      case 'rise':
-        effort = t!.riseEffort;
-        // The legs and the trunk blend in the order the genes give, the arms over the whole rise.
-        rise = riseBlends(this.riseProgress, t!.riseTrunkLag, t!.riseLegLag);
-        break;
-      default:
-        break;
-    }
-    if (this.mode === 'gather') this.error.fill(0);
-    else this.balanceError();
+    const aim = this.controller.aim(this.aim);
+    const effort = aim.effort;
+    const blend = aim.blend;
+    const from = aim.from < 0 ? this.blendFrom : this.keyPoses[aim.from]!;
+    const to = this.keyPoses[aim.to]!;
+    const rise = aim.rise;
+    const riseLean = aim.riseLean;
+    if (aim.balance) this.balanceError();
+    else this.error.fill(0);
     const sagittal = this.error[0]!;
     const lateral = this.error[1]!;
     const b = PHYSICS.balance;
     // Centre of mass ahead: plantar flex (x > 0) to push it back; standing, not so far that the
     // body tips onto its toes (PHYSICS.balance.ankleSagittalMax). One correction for both ankles.
-    const ankleSagittal =
-      this.mode === 'stand'
-        ? Math.max(-b.ankleSagittalMax, Math.min(b.ankleSagittalMax, b.ankleSagittal * sagittal))
-        : b.ankleSagittal * sagittal;
-    // Seated, the hip strategy waits for the rise (see `seated`).
-    const hipsWait = this.seated && this.mode === 'crouch';
+    const standing = this.controller.standing;
+    const ankleSagittal = standing
+      ? Math.max(-b.ankleSagittalMax, Math.min(b.ankleSagittalMax, b.ankleSagittal * sagittal))
+      : b.ankleSagittal * sagittal;
+    // Seated, the hip strategy waits for the rise (see `seated`): in the crouch, a balanced approach.
+    const hipsWait = this.seated && aim.balance && rise === null && !standing;
     for (let a = 0; a < this.anchor.length; a++) {
       let target: number;
       if (rise === null) target = from[a]! * (1 - blend) + to[a]! * blend;
       else {
         const w = this.riseWeight(rise, this.riseGroup[a] as RiseGroup);
-        target = from[a]! * (1 - w) + to[a]! * w + this.leanSign[a]! * t!.riseLean * rise.lean;
+        target = from[a]! * (1 - w) + to[a]! * w + this.leanSign[a]! * riseLean * rise.lean;
       }
       switch (this.role[a] as BalanceRole) {
         case BalanceRole.AnkleSagittal:

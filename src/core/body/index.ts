@@ -12,5 +12,6 @@ export * from './joints';
 export * from './kinematics';
 export * from './math';
 export * from './motion';
+export * from './phases';
 export * from './poses';
 export * from './posture';
