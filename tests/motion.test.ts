@@ -297,6 +297,10 @@ describe('motion diversity', () => {
     riseSeconds,
     seatOffToUprightSeconds: riseSeconds,
     peakTrunkFlexionRad: seed / 100,
+    // Seed 3's moments were not measured (it never got up in this made-up set).
+    peakHipExtensionNmPerKg: seed === 3 ? null : seed / 2,
+    peakKneeExtensionNmPerKg: seed === 3 ? null : seed / 4,
+    peakHipPlusKneeNmPerKg: seed === 3 ? null : seed,
     finalPosture: final,
     risePostures: [final, final],
     liftPostures: [lift, lift],
@@ -319,6 +323,10 @@ describe('motion diversity', () => {
     expect(d.staticStabilityShare).toBeCloseTo(6 / 12, 12);
     expect(d.pausedStabilityShare).toBeCloseTo(9 / 12, 12);
     expect(d.peakMotorPowerBoundW).toBe(3000);
+    // The moments' medians leave out the stander that has none: seeds 1 and 2.
+    expect(d.peakHipExtensionMedianNmPerKg).toBeCloseTo(0.75, 12);
+    expect(d.peakKneeExtensionMedianNmPerKg).toBeCloseTo(0.375, 12);
+    expect(d.peakHipPlusKneeMedianNmPerKg).toBeCloseTo(1.5, 12);
   });
 
   it('per block of ten seeds: each block compares only its own seeds, in the order the seeds ran', () => {

@@ -315,7 +315,7 @@ const inSeconds = (v: number | null) => (v === null ? '-' : `${v.toFixed(2)} s`)
  */
 function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly motion: MotionDiversity }[]): string {
   const header =
-    'strategy | standers | final pose: median [max] | rise: median | lift: median | rise takes: min-max (span) | seat-off to upright: median | peak trunk flexion: median | airborne: median | impulse: median | statically stable: frozen, paused | motor power bound: max';
+    'strategy | standers | final pose: median [max] | rise: median | lift: median | rise takes: min-max (span) | seat-off to upright: median | peak trunk flexion: median | hip + knee extension moments: medians | airborne: median | impulse: median | statically stable: frozen, paused | motor power bound: max';
   const lines = rows.map(({ arm, motion: m }) =>
     [
       arm.label,
@@ -326,6 +326,9 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
       m.riseSecondsSpan === null ? '-' : `${inSeconds(m.riseSecondsMin)}-${inSeconds(m.riseSecondsMax)} (${inSeconds(m.riseSecondsSpan)})`,
       inSeconds(m.seatOffToUprightMedianSeconds),
       m.peakTrunkFlexionMedianRad === null ? '-' : `${((m.peakTrunkFlexionMedianRad * 180) / Math.PI).toFixed(0)}°`,
+      m.peakHipPlusKneeMedianNmPerKg === null
+        ? '-'
+        : `${m.peakHipExtensionMedianNmPerKg!.toFixed(2)} + ${m.peakKneeExtensionMedianNmPerKg!.toFixed(2)} (${m.peakHipPlusKneeMedianNmPerKg.toFixed(2)} together) N m/kg`,
       inSeconds(m.airborneMedianSeconds),
       m.impulseMedianNs === null ? '-' : `${m.impulseMedianNs.toFixed(0)} N s`,
       m.staticStabilityShare === null ? '-' : `${percent(m.staticStabilityShare)}, ${percent(m.pausedStabilityShare!)}`,
@@ -338,7 +341,9 @@ function formatMotionDiversity(rows: readonly { readonly arm: Arm; readonly moti
     'and over 1.5 s of the lift from where the hip centre first passes 0.5 m (the bursts lifting the body, then the crouch); rise takes: ' +
     'from that first pass to the hips at their final height; seat-off to upright: from the hip centre first 2 cm above its start ' +
     '(from a chair, the thighs leaving the seat) to the hips at their final height; peak trunk flexion: the largest angle from the ' +
-    'vertical of the line from the hip centre to the base of the neck; ' +
+    'vertical of the line from the hip centre to the base of the neck; hip + knee extension moments: from seat-off to upright, the ' +
+    "larger leg's peak hip and knee extension moments of the muscles' motors and the peak of the two in one leg at once (together), " +
+    'per kg of body mass; ' +
     'airborne: time with no part touching the ground; statically stable: share of the points every 0.25 s of the get-up at which ' +
     'frozen muscle targets hold the body still for 3 s (frozen), and at which the motion paused there (its key poses held, from the ' +
     'crouch on the balance reflex balancing) comes to rest within 3 s, its hips less than 10 cm lower (paused).';

@@ -107,6 +107,13 @@ function motionOf(v: Json, path: string): StanderMotion {
     riseSeconds: nullable(m.riseSeconds, () => n('riseSeconds')),
     seatOffToUprightSeconds: nullable(m.seatOffToUprightSeconds, () => n('seatOffToUprightSeconds')),
     peakTrunkFlexionRad: n('peakTrunkFlexionRad'),
+    // Measured since 2026-12-25: a progress file from before has none.
+    peakHipExtensionNmPerKg:
+      m.peakHipExtensionNmPerKg === undefined ? null : nullable(m.peakHipExtensionNmPerKg, () => n('peakHipExtensionNmPerKg')),
+    peakKneeExtensionNmPerKg:
+      m.peakKneeExtensionNmPerKg === undefined ? null : nullable(m.peakKneeExtensionNmPerKg, () => n('peakKneeExtensionNmPerKg')),
+    peakHipPlusKneeNmPerKg:
+      m.peakHipPlusKneeNmPerKg === undefined ? null : nullable(m.peakHipPlusKneeNmPerKg, () => n('peakHipPlusKneeNmPerKg')),
     finalPosture: numberArray(m.finalPosture, `${path}.finalPosture`),
     risePostures: arr(m.risePostures, `${path}.risePostures`).map((p, i) => numberArray(p, `${path}.risePostures[${i}]`)),
     liftPostures: arr(m.liftPostures, `${path}.liftPostures`).map((p, i) => numberArray(p, `${path}.liftPostures[${i}]`)),

@@ -34,6 +34,7 @@ import {
   totalImpulse,
   transformPoint,
   noImpulseGenome,
+  TOTAL_MASS,
 } from '../core/body';
 import type { Propagation } from '../core/run';
 import { PHYSICS } from './model';
@@ -255,6 +256,16 @@ export interface MotionReport {
   readonly seatOffToUprightSeconds: number | null;
   /** The trunk's largest angle from the vertical (rad): the line from the hip centre to the base of the neck (Spine3's end). */
   readonly peakTrunkFlexionRad: number;
+  /**
+   * Peak joint moments from seat-off to upright (N m per kg of body mass; null: it never left
+   * its seat or never got up), each averaged over MOMENT_AVERAGE_SECONDS: the larger leg's hip
+   * extension, its knee extension, and the largest sum of the two in one leg at once. The
+   * moments are the muscles' motors' (MuscleModel.momentAfterStep), as a sit-to-stand study's
+   * net joint moments are the muscles'.
+   */
+  readonly peakHipExtensionNmPerKg: number | null;
+  readonly peakKneeExtensionNmPerKg: number | null;
+  readonly peakHipPlusKneeNmPerKg: number | null;
   /** Posture at the end of the evaluation (src/core/body/posture.ts). */
   readonly finalPosture: readonly number[];
   /** Postures every RISE_SAMPLE_SECONDS over RISE_COMPARE_SECONDS from the start of the muscles' rise (empty: it never rose). */
@@ -486,6 +497,9 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
   let seatOffAt: number | null = null;
   let peakTrunkFlexionRad = 0;
   const neckBase = bone('Spine3').tail;
+  // Extension moments per step (N m): hip flexion is a negative angle, knee flexion a positive one.
+  const extension: { hip: number; knee: number }[][] = [[], []];
+  let momentAxes: { hip: number; knee: number }[] | null = null;
   const frozen: { readonly world: WorldSnapshot; readonly muscles: MuscleSnapshot }[] = [];
   const result = evaluateGenome(rapier, start, genome, {
     ...options,
@@ -507,6 +521,13 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
       const trunk = sub(boneWorldPoint('Spine3', pose, neckBase), fitnessPoints(pose).hipCenter);
       const flexion = Math.acos(trunk[1] / Math.hypot(trunk[0], trunk[1], trunk[2]));
       if (flexion > peakTrunkFlexionRad) peakTrunkFlexionRad = flexion;
+      momentAxes ??= (['L', 'R'] as const).map((side) => ({
+        hip: sw.muscles.axisIndex(`${side}-Hip`, 0),
+        knee: sw.muscles.axisIndex(`${side}-Knee`, 0),
+      }));
+      momentAxes.forEach((axes, leg) => {
+        extension[leg]!.push({ hip: sw.muscles.momentAfterStep(axes.hip), knee: -sw.muscles.momentAfterStep(axes.knee) });
+      });
       if (stoodAt === null && sw.musclePhase === 'stand') stoodAt = step;
       if (liftedAt !== null && stoodAt === null && (step - liftedAt) % sampleSteps === 0) {
         frozen.push({ world: sw.snapshot(), muscles: sw.muscles.save() });
@@ -525,6 +546,7 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
   };
   const riseSeconds = toFinalHeight(alignedAt);
   const seatOffToUprightSeconds = toFinalHeight(seatOffAt);
+  const moments = peakRiseMoments(extension, seatOffAt, seatOffToUprightSeconds);
   const stablePoints = frozen.filter((point) => holdsStill(SkeletonWorld.restoreFrozen(rapier, point.world))).length;
   const pausedStablePoints = frozen.filter((point) => holdsPaused(SkeletonWorld.restorePaused(rapier, point.world, point.muscles))).length;
   const report: MotionReport = {
@@ -535,6 +557,7 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
     riseSeconds,
     seatOffToUprightSeconds,
     peakTrunkFlexionRad,
+    ...moments,
     finalPosture: [...postureOf(poseMap(result.bodies))],
     risePostures: risePostures.length > riseSamples ? risePostures : [],
     liftPostures: liftPostures.length > riseSamples ? liftPostures : [],
@@ -544,6 +567,57 @@ function motion(rapier: Rapier, start: StartState, genome: Genome, options: Prob
     peakMotorPowerBoundW,
   };
   return { result, report };
+}
+
+/**
+ * The span (s) the motion report's moments are averaged over before their peak is taken: the
+ * motors' moments spike from one 1/60 s step to the next (a stiff position motor meeting a new
+ * target), which a sit-to-stand study's inverse dynamics, low-pass filtered at about 6 Hz, would
+ * not see; a 0.1 s mean passes about as much (half its power at 4.4 Hz). At seat-off in the best
+ * stander of the chair's seed 3 the raw per-leg sum peaks at 3.1 N m/kg for one step, its 0.1 s
+ * mean at 1.9.
+ */
+export const MOMENT_AVERAGE_SECONDS = 0.1;
+
+/**
+ * The motion report's peak moments (N m/kg) over the steps from seat-off (a step index) for
+ * `seconds`, from each leg's extension moments per step, each averaged over
+ * MOMENT_AVERAGE_SECONDS first; null when seat-off or the upright is.
+ */
+function peakRiseMoments(
+  extension: readonly (readonly { readonly hip: number; readonly knee: number }[])[],
+  seatOffAt: number | null,
+  seconds: number | null,
+): Pick<MotionReport, 'peakHipExtensionNmPerKg' | 'peakKneeExtensionNmPerKg' | 'peakHipPlusKneeNmPerKg'> {
+  if (seatOffAt === null || seconds === null) {
+    return { peakHipExtensionNmPerKg: null, peakKneeExtensionNmPerKg: null, peakHipPlusKneeNmPerKg: null };
+  }
+  // Observer steps count from 1, the per-step arrays from 0.
+  const first = seatOffAt - 1;
+  const last = first + Math.round(seconds / PHYSICS.dt);
+  const span = Math.max(1, Math.min(last - first + 1, Math.round(MOMENT_AVERAGE_SECONDS / PHYSICS.dt)));
+  let hip = Number.NEGATIVE_INFINITY;
+  let knee = Number.NEGATIVE_INFINITY;
+  let sum = Number.NEGATIVE_INFINITY;
+  for (const leg of extension) {
+    const steps = leg.slice(first, last + 1);
+    for (let i = 0; i + span <= steps.length; i++) {
+      let h = 0;
+      let k = 0;
+      for (let j = i; j < i + span; j++) {
+        h += steps[j]!.hip / span;
+        k += steps[j]!.knee / span;
+      }
+      hip = Math.max(hip, h);
+      knee = Math.max(knee, k);
+      sum = Math.max(sum, h + k);
+    }
+  }
+  return {
+    peakHipExtensionNmPerKg: hip / TOTAL_MASS,
+    peakKneeExtensionNmPerKg: knee / TOTAL_MASS,
+    peakHipPlusKneeNmPerKg: sum / TOTAL_MASS,
+  };
 }
 
 /** Whether a restored body, its muscle targets frozen, holds still for STABILITY_HOLD_SECONDS. Frees the world. */

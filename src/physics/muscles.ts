@@ -175,6 +175,8 @@ export class MuscleModel {
   private readonly firstAxis: readonly number[];
   private readonly angles: Float64Array;
   private readonly previousAngles: Float64Array;
+  /** One joint's angles after the step (momentAfterStep). */
+  private readonly momentAngles = new Float64Array(3);
   private readonly com = new Float64Array(6);
   private readonly point = new Float64Array(3);
   /** Balance error [forward, left] (m), see balanceError. */
@@ -337,6 +339,33 @@ export class MuscleModel {
   /** The per-axis arrays a MuscleSnapshot's `targets` holds, in its order. */
   private motionTargets(): Float64Array[] {
     return [...this.keyPoses, this.blendFrom, this.anchor];
+  }
+
+  /** The index of motor axis `axis` of the joint named `name` (see momentAfterStep). */
+  axisIndex(name: JointDef['name'], axis: number): number {
+    const a = this.axisJoints.findIndex((j) => j.name === name && j.axis === axis);
+    if (a < 0) throw new Error(`no motor axis ${axis} on joint ${name}`);
+    return a;
+  }
+
+  /**
+   * The moment (N m, in the joint's frame, positive turning the axis's angle up) that motor axis
+   * `a` applied over the step just taken, from the state read after it. Rapier's position motor
+   * is an implicit spring-damper: its torque is k (target − θ) − d θ̇ with θ at the step's end and
+   * θ̇ over the step, clamped at the cap last sent, which the engine applies both ways. It is what
+   * the muscles (and the passive friction within the cap) exert; a joint's limit is a constraint
+   * of its own and not in it. For the joint moments of the experiment's sit-to-stand figures.
+   */
+  momentAfterStep(a: number): number {
+    const i = this.angleIndex[a]!;
+    const joint = Math.floor(i / 3);
+    this.state.jointAngles(this.jointParents[joint]!, this.jointChildren[joint]!, this.momentAngles, 0, this.jointFrames[joint]);
+    const angle = this.momentAngles[i - joint * 3]!;
+    const c = a * 4;
+    const cfg = this.configured;
+    const torque = cfg[c + 1]! * (cfg[c]! - angle) - (cfg[c + 2]! * (angle - this.angles[i]!)) / PHYSICS.dt;
+    const cap = cfg[c + 3]!;
+    return torque > cap ? cap : torque < -cap ? -cap : torque;
   }
 
   /** Runs the model for the coming step from the state read after the last one. */

@@ -16,6 +16,10 @@ export interface StanderMotion {
   /** From seat-off (the hip centre 2 cm above its start) to upright (s), and the trunk's largest angle from the vertical (rad). */
   readonly seatOffToUprightSeconds: number | null;
   readonly peakTrunkFlexionRad: number;
+  /** Peak extension moments from seat-off to upright (N m/kg; null: not measured): hip, knee, and the two in one leg at once. */
+  readonly peakHipExtensionNmPerKg: number | null;
+  readonly peakKneeExtensionNmPerKg: number | null;
+  readonly peakHipPlusKneeNmPerKg: number | null;
   readonly finalPosture: Posture;
   /** Postures over the first 1.5 s of the rise (from where the muscles begin it) and of the lift (from where the hips first pass 0.5 m). */
   readonly risePostures: readonly Posture[];
@@ -44,6 +48,10 @@ export interface MotionDiversity {
   /** Median time from seat-off to upright (s) and median peak trunk flexion (rad): sit-to-stand's figures. */
   readonly seatOffToUprightMedianSeconds: number | null;
   readonly peakTrunkFlexionMedianRad: number | null;
+  /** Medians of the standers' peak hip and knee extension moments and of their sum in one leg (N m/kg). */
+  readonly peakHipExtensionMedianNmPerKg: number | null;
+  readonly peakKneeExtensionMedianNmPerKg: number | null;
+  readonly peakHipPlusKneeMedianNmPerKg: number | null;
   /** Median time with no part touching the ground (s) and median total impulse (N s). */
   readonly airborneMedianSeconds: number | null;
   readonly impulseMedianNs: number | null;
@@ -62,6 +70,13 @@ function pairwise<T>(items: readonly T[], measure: (a: T, b: T) => number): numb
 }
 
 const medianOrNull = (values: readonly number[]) => (values.length ? median(values) : null);
+
+/** The values `read` gives of the standers, leaving out those it has none of. */
+const measured = (standers: readonly StanderMotion[], read: (s: StanderMotion) => number | null): number[] =>
+  standers.flatMap((s) => {
+    const v = read(s);
+    return v === null ? [] : [v];
+  });
 
 export function motionDiversity(standers: readonly StanderMotion[]): MotionDiversity {
   const finals = pairwise(standers, (a, b) => postureDistance(a.finalPosture, b.finalPosture));
@@ -82,10 +97,11 @@ export function motionDiversity(standers: readonly StanderMotion[]): MotionDiver
     riseSecondsMin: durations.length ? Math.min(...durations) : null,
     riseSecondsMax: durations.length ? Math.max(...durations) : null,
     riseSecondsSpan: durations.length ? Math.max(...durations) - Math.min(...durations) : null,
-    seatOffToUprightMedianSeconds: medianOrNull(
-      standers.flatMap((s) => (s.seatOffToUprightSeconds === null ? [] : [s.seatOffToUprightSeconds])),
-    ),
+    seatOffToUprightMedianSeconds: medianOrNull(measured(standers, (s) => s.seatOffToUprightSeconds)),
     peakTrunkFlexionMedianRad: medianOrNull(standers.map((s) => s.peakTrunkFlexionRad)),
+    peakHipExtensionMedianNmPerKg: medianOrNull(measured(standers, (s) => s.peakHipExtensionNmPerKg)),
+    peakKneeExtensionMedianNmPerKg: medianOrNull(measured(standers, (s) => s.peakKneeExtensionNmPerKg)),
+    peakHipPlusKneeMedianNmPerKg: medianOrNull(measured(standers, (s) => s.peakHipPlusKneeNmPerKg)),
     airborneMedianSeconds: medianOrNull(standers.map((s) => s.airborneSeconds)),
     impulseMedianNs: medianOrNull(standers.map((s) => s.totalImpulseNs)),
     staticStabilityShare: points ? stable / points : null,
