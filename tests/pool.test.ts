@@ -140,7 +140,7 @@ function scriptedPool(size: number, options: { startFails?: (n: number) => boole
       made.push(worker);
       return worker;
     },
-    { size, ...SETUP, simd: true, frameStride: 1, simulatedEngineFailures: options.simulatedEngineFailures ?? 0 },
+    { size, ...SETUP, simd: true, simulatedEngineFailures: options.simulatedEngineFailures ?? 0 },
   );
   pool.onWorkerLost = (reason, jobRunAgain) => lost.push({ reason, jobRunAgain });
   return { pool, made, lost };
@@ -170,8 +170,13 @@ describe('the evaluator pool, against scripted workers', () => {
       expect(await pool.evaluate(requests(genomes))).toEqual(genomes.map(fakeOutcome));
       expect(made).toHaveLength(size);
       for (const worker of made) expect(evaluations(worker).length).toBeGreaterThan(0);
-      expect(pool.motions.get(4)!.frames[0]).toBe(7);
       expect(pool.steps).toBe(10 * genomes.length);
+      // Recorded: each outcome with its frames, in request order, the stride sent to the workers.
+      const recorded = await pool.evaluateRecorded(requests(genomes), 3);
+      expect(recorded.map((r) => r.outcome)).toEqual(genomes.map(fakeOutcome));
+      expect(recorded[4]!.motion.frames[0]).toBe(7);
+      expect(made.flatMap(evaluations).every((m) => m.jobs[0]!.recording.stride === 3 || m.jobs[0]!.recording.stride === 0)).toBe(true);
+      expect(made.flatMap(evaluations).filter((m) => m.jobs[0]!.recording.stride === 3)).toHaveLength(genomes.length);
       expect(pool.engineHeapBytes()).toEqual(made.map(() => 1234));
       pool.close();
     }
@@ -284,13 +289,14 @@ describe('the evaluator pool, against scripted workers', () => {
     const { pool, made, running: old } = await poolWithHeldJob(1, [[5]]);
     pool.invalidate();
     await expect(old).rejects.toThrow('cancelled');
-    const fresh = pool.evaluate(requests([[9]]));
+    const fresh = pool.evaluateRecorded(requests([[9]]), 1);
     await settle();
     // The worker answers the old request first, then the new one.
     expect(evaluations(made[0]!)).toHaveLength(2);
     made[0]!.release();
-    expect(await fresh).toEqual([fakeOutcome([9])]);
-    expect(pool.motions.get(0)!.frames[0]).toBe(9);
+    const [result] = await fresh;
+    expect(result!.outcome).toEqual(fakeOutcome([9]));
+    expect(result!.motion.frames[0]).toBe(9);
     expect(pool.steps).toBe(10);
     pool.close();
   });

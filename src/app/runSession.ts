@@ -71,6 +71,8 @@ export class RunSession implements RunFacts, FrameContent {
   private isPaused = false;
   private stepping = false;
   private resumeWaiters: (() => void)[] = [];
+  /** The packed frames of each skeleton's last evaluation, by index (none at skip speed). */
+  private readonly motions = new Map<number, PackedFrames>();
   /** The generation being played back, with its motions. */
   private playback: (Playing & { readonly generation: number; readonly motions: ReadonlyMap<number, PackedFrames> }) | null = null;
   /** Resolves when the playback in progress (if any) has ended. */
@@ -197,7 +199,7 @@ export class RunSession implements RunFacts, FrameContent {
     evaluator.task = task;
     evaluator.strength = run.strength;
     ui.setIntroAvailable(task.start.intro);
-    evaluator.motions.clear();
+    this.motions.clear();
     ui.pauseButton.textContent = 'Pause';
     ui.reset(run.populationSize, run.strategy);
     this.setPicked(null);
@@ -287,8 +289,12 @@ export class RunSession implements RunFacts, FrameContent {
     };
     // Read per generation: playback speed applies live, "skip" records no frames.
     const speed = this.deps.settings().speed;
-    evaluator.frameStride = speed === 'skip' ? 0 : FRAME_STRIDE;
-    const outcomes = await this.live(evaluator.evaluate(requests));
+    const results = await this.live(evaluator.evaluateRecorded(requests, speed === 'skip' ? 0 : FRAME_STRIDE));
+    const outcomes = results.map((r) => r.outcome);
+    // A skeleton not simulated again keeps its last motion, as it keeps its result.
+    requests.forEach((r, k) => {
+      this.motions.set(r.index, results[k]!.motion);
+    });
     this.simulation = null;
     this.simulatedGenerations = generation;
     // One playback at a time: the previous generation plays to its end first.
@@ -302,11 +308,11 @@ export class RunSession implements RunFacts, FrameContent {
       this.rested[r.index] = outcomes[k]!.status === 'rest';
     });
     let frames = 0;
-    for (const m of evaluator.motions.values()) frames = Math.max(frames, m.frameCount);
+    for (const m of this.motions.values()) frames = Math.max(frames, m.frameCount);
     const playSpeed = this.deps.settings().speed;
     if (playSpeed !== 'skip' && frames > 0) {
-      // A copy: the pool overwrites its motions as the next generation's results arrive.
-      const motions = new Map(evaluator.motions);
+      // A copy: the next generation's results overwrite this.motions while this one plays.
+      const motions = new Map(this.motions);
       this.recordings.add(generation, { motions, rested: [...this.rested] });
       const still = stillPartOf(motions, (i) => this.rested[i] === true, FRAME_SECONDS);
       this.playbackEnded = this.playGeneration(generation, frames * FRAME_SECONDS, still, motions);

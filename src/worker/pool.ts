@@ -58,8 +58,6 @@ export interface PoolOptions {
   readonly task: Task;
   /** The body's strength (1: full). */
   readonly strength: number;
-  /** Physics steps per recorded pose frame (0, the default: record none). */
-  readonly frameStride?: number;
   /** Test hook: the first N workers the pool starts report an engine-start failure. */
   readonly simulatedEngineFailures?: number;
 }
@@ -69,7 +67,7 @@ export type WorkerMemory = Omit<MemoryReply, 'type'>;
 
 /** What a job is for: a skeleton of the run's generation (its frames kept by index), a recording of one genome again, or a probe. */
 type Purpose =
-  | { readonly kind: 'skeleton'; readonly index: number }
+  | { readonly kind: 'skeleton'; readonly index: number; readonly stride: number }
   | { readonly kind: 'record'; readonly recording: EvaluationJob['recording'] }
   | { readonly kind: 'probe'; readonly probe: Probe };
 
@@ -80,6 +78,12 @@ interface Job {
   readonly purpose: Purpose;
   /** Workers that died while simulating this job. */
   deaths: number;
+}
+
+/** An evaluation with the pose frames it recorded (none at stride 0). */
+export interface RecordedOutcome {
+  readonly outcome: EvaluationOutcome;
+  readonly motion: PackedFrames;
 }
 
 /** What came back for one job. */
@@ -156,14 +160,10 @@ export class EvaluatorPool implements Evaluator {
   propagation: Propagation;
   task: Task;
   strength: number;
-  /** Physics steps per recorded pose frame of the next evaluations (0: none). */
-  frameStride: number;
   /** Workers replaced so far (after dying or failing to start their engine). */
   restarts = 0;
   /** Physics steps simulated so far (for benchmarks). */
   steps = 0;
-  /** Packed frames of the last evaluation of each skeleton index. */
-  readonly motions = new Map<number, PackedFrames>();
   /** Called when a worker was replaced: why, and whether its job is simulated again. */
   onWorkerLost: (reason: string, jobRunAgain: boolean) => void = () => {};
   /** Called whenever a result of the batch in progress arrives: results so far, and the batch's size. */
@@ -193,7 +193,6 @@ export class EvaluatorPool implements Evaluator {
     this.propagation = options.propagation;
     this.task = options.task;
     this.strength = options.strength;
-    this.frameStride = options.frameStride ?? 0;
     this.simulatedEngineFailures = options.simulatedEngineFailures ?? 0;
   }
 
@@ -238,7 +237,15 @@ export class EvaluatorPool implements Evaluator {
 
   /** Simulates the requests (after any batch already queued); outcomes in request order. */
   evaluate(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
-    return this.enqueue(() => this.evaluateNow(requests));
+    return this.enqueue(async () => (await this.evaluateNow(requests, 0)).map((r) => r.outcome));
+  }
+
+  /**
+   * The same, each evaluation with a pose frame every `stride` physics steps (the page's
+   * playback of a generation): outcomes and their frames in request order.
+   */
+  evaluateRecorded(requests: readonly EvaluationRequest[], stride: number): Promise<RecordedOutcome[]> {
+    return this.enqueue(() => this.evaluateNow(requests, stride));
   }
 
   /**
@@ -326,14 +333,10 @@ export class EvaluatorPool implements Evaluator {
     return run;
   }
 
-  private async evaluateNow(requests: readonly EvaluationRequest[]): Promise<EvaluationOutcome[]> {
-    const jobs = requests.map((r) => this.job(r.genome, { kind: 'skeleton', index: r.index }));
+  private async evaluateNow(requests: readonly EvaluationRequest[], stride: number): Promise<RecordedOutcome[]> {
+    const jobs = requests.map((r) => this.job(r.genome, { kind: 'skeleton', index: r.index, stride }));
     const results = await this.run(jobs);
-    return results.map((result, k) => {
-      // The run's playback reads a generation's frames by skeleton index.
-      this.motions.set(requests[k]!.index, result.motion);
-      return result.outcome;
-    });
+    return results.map((result) => ({ outcome: result.outcome, motion: result.motion }));
   }
 
   private job(genome: Genome, purpose: Purpose): Job {
@@ -438,7 +441,7 @@ export class EvaluatorPool implements Evaluator {
             recording:
               job.purpose.kind === 'record'
                 ? job.purpose.recording
-                : { stride: job.purpose.kind === 'skeleton' ? this.frameStride : 0, holdSeconds: 0, exact: false },
+                : { stride: job.purpose.kind === 'skeleton' ? job.purpose.stride : 0, holdSeconds: 0, exact: false },
           },
         ],
       });
