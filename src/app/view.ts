@@ -7,7 +7,7 @@
  */
 import * as THREE from 'three';
 import type { BodyPose, BoneName, Box, FitnessBoxes, PoseFrame } from '../core/body';
-import { POSE_FLOATS, createFrameFitness, createPoseFrame, frameFitness, poseFrameFrom } from '../core/body';
+import { FLOATS_PER_FRAME, POSE_FLOATS, createFrameFitness, createPoseFrame, frameFitness, poseFrameFrom } from '../core/body';
 import { Balloons } from './balloons';
 import type { HorizontalReach } from './camera';
 import { CameraRig } from './camera';
@@ -34,6 +34,11 @@ interface Row {
   readonly labels: THREE.Mesh;
   /** The task's seats, or null (the floor alone). */
   readonly seats: SeatMeshes | null;
+  /** The seat the row was built for (null: none), to build it again for another aspect. */
+  readonly seat: Box | null;
+  /** Every skeleton's pose frame as last drawn (FLOATS_PER_FRAME each), and which have one. */
+  readonly frames: Float64Array<ArrayBuffer>;
+  readonly posed: boolean[];
 }
 
 /** Where skeleton number labels sit: on the ground in front of the feet box's left corner. */
@@ -79,6 +84,8 @@ export class StandupView {
   private readonly reach: HorizontalReach = { minX: 0, maxX: 0, minZ: 0, maxZ: 0 };
   /** The one skeleton shown during a replay of it alone, or null: every skeleton shown. */
   private solo: number | null = null;
+  /** The tinted skeleton (setHighlight), or null. */
+  private highlighted: number | null = null;
   /**
    * Something drawn changed since the last render other than the camera (a pose, a box's colour,
    * the highlight, the balloons, the row, the canvas's size): render draws only then or when the
@@ -140,6 +147,13 @@ export class StandupView {
     this.renderer.setSize(w, h, false);
     this.rig.setAspect(w / h);
     this.changed = true;
+    // A row laid out for another shape (a phone turned, a window resized) is laid out again, as
+    // many skeletons a row as a page opened at this size puts there, each in the pose it had.
+    const row = this.row;
+    if (row) {
+      const layout = layoutRow(row.layout.count, w / h, row.layout.boxes);
+      if (layout.perRow !== row.layout.perRow) this.buildRow(layout, row.seat, row);
+    }
   }
 
   /** Follows the best skeleton (true) or stops following (false). */
@@ -179,6 +193,17 @@ export class StandupView {
    * wraps into several rows (numbering continues left to right, front row first).
    */
   setPopulation(count: number, boxes: FitnessBoxes, seat: Box | null = null): void {
+    this.highlighted = null;
+    this.buildRow(layoutRow(count, this.rig.camera.aspect, boxes), seat, null);
+  }
+
+  /**
+   * Builds the row of `layout` (and its seats), in place of the one drawn; with `keep`, that row
+   * laid out again: its skeletons in the poses they had, the highlight and a solo replay kept.
+   */
+  private buildRow(layout: RowLayout, seat: Box | null, keep: Row | null): void {
+    const count = layout.count;
+    const boxes = layout.boxes;
     const old = this.row;
     if (old) {
       this.scene.remove(old.group);
@@ -187,7 +212,6 @@ export class StandupView {
       old.seats?.dispose();
       disposeNumberLabels(old.labels);
     }
-    const layout = layoutRow(count, this.rig.camera.aspect, boxes);
     const skeletons = new SkeletonMeshes(this.parts, count);
     const boxLines = new FitnessBoxLines(boxes, layout.offsets);
     const labels = numberLabels(layout.offsets.map((o) => labelPosition(o, boxes)));
@@ -195,7 +219,8 @@ export class StandupView {
     const group = new THREE.Group();
     group.add(...skeletons.meshes, ...boxLines.lines, labels, ...(seats?.meshes ?? []));
     this.scene.add(group);
-    this.row = { layout, group, skeletons, boxes: boxLines, labels, seats };
+    const frames = new Float64Array(count * FLOATS_PER_FRAME);
+    this.row = { layout, group, skeletons, boxes: boxLines, labels, seats, seat, frames, posed: new Array<boolean>(count).fill(false) };
     this.heads.length = 0;
     for (const o of layout.offsets) this.heads.push(new THREE.Vector3(o.x, 1, o.z));
     this.tops.length = 0;
@@ -217,6 +242,11 @@ export class StandupView {
     this.sun.position.set(-6, 14, 8 + middle);
     this.rig.setLayout(layout);
     this.changed = true;
+    if (!keep) return;
+    for (let i = 0; i < count; i++)
+      if (keep.posed[i]) this.setPoseFrame(i, keep.frames.subarray(i * FLOATS_PER_FRAME, (i + 1) * FLOATS_PER_FRAME));
+    skeletons.setHighlight(this.highlighted);
+    if (this.solo !== null) this.setSolo(this.solo);
   }
 
   /** How many of the task's seats (props) are drawn: one per skeleton, or 0 for a task without one. */
@@ -337,6 +367,8 @@ export class StandupView {
     if (!row || !offset) return;
     if (!row.skeletons.setPose(index, frame, offset.x, offset.z, this.isShown(index))) return;
     this.changed = true;
+    row.frames.set(frame, index * FLOATS_PER_FRAME);
+    row.posed[index] = true;
     const f = frameFitness(frame, row.layout.boxes, _fitness);
     row.boxes.show(index, (f.feet === 0 ? FEET_HOLD : 0) | (f.hips === 0 ? HIPS_HOLD : 0) | (f.head === 0 ? HEAD_HOLD : 0));
     const head = f.headCenter;
@@ -394,6 +426,7 @@ export class StandupView {
 
   /** Tints skeleton `index` (0-based), the one the export and replay panel acts on; null: none. */
   setHighlight(index: number | null): void {
+    this.highlighted = index;
     this.row?.skeletons.setHighlight(index);
     this.changed = true;
   }

@@ -9,6 +9,7 @@ import * as THREE from 'three';
 import { DEFAULT_BURST, KEY_POSES, MOTION_GENES, geneBounds, impulseGeneCount } from '../../src/core/body';
 import { DEFAULT_SETTINGS, evolutionSettings, parseRunFile } from '../../src/core/run';
 import { STRATEGY_DESCRIPTIONS, createStrategy } from '../../src/core/search';
+import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 import { openPage as open, waitForPage } from '../../src/cli/browser';
 import {
@@ -94,35 +95,51 @@ describe('the scene and the controls', { timeout: 900_000 }, () => {
     await page.context().close();
   });
 
-  it('frames the row to fill the stage at every population and aspect: big skeletons, little empty ground, all inside', async () => {
-    // Framed as laid out, before generation 1 is simulated: the framing is that of standing
-    // skeletons from the start (it never frames lower than the head boxes and the balloons).
-    const seen: string[] = [];
-    for (const viewport of [
+  it('frames the row to fill the stage at every population and aspect, laid out again on a resize as a page opened at that size', async () => {
+    // Framed as laid out: each page is paused as generation 1 starts simulating, so that its
+    // result is not shown while the framing is read (the framing is that of standing skeletons
+    // from the start: it never frames lower than the head boxes and the balloons). One page a
+    // population, resized from a phone to a laptop to a wide screen.
+    type Reading = { sized: boolean; rows: { bottom: number; top: number; left: number; right: number }[]; standing: number[] };
+    // Read once the canvas's drawing buffer matches its box on the page (a resize the page has
+    // not handled yet would frame for the old shape), the camera has settled and two reads two
+    // frames apart agree.
+    const read = `new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => {
+      const c = document.querySelector('#scene canvas');
+      resolve({ sized: c.width === Math.round(c.clientWidth * devicePixelRatio) && c.height === Math.round(c.clientHeight * devicePixelRatio)
+          && window.standup.cameraSettled(),
+        rows: window.standup.rowExtentsInView(), standing: window.standup.standingHeightsInView() });
+    })))`;
+    const framing = async (page: Page): Promise<Reading> => {
+      let m = (await page.evaluate(read)) as Reading;
+      for (let tries = 0; tries < 40; tries++) {
+        const again = (await page.evaluate(read)) as Reading;
+        if (again.sized && JSON.stringify(again) === JSON.stringify(m)) break;
+        m = again;
+      }
+      return m;
+    };
+    const held = async (population: number, viewport: { width: number; height: number }) => {
+      const opened = await openPage(browser, `${served.url}?seed=2&population=${population}&max-generations=1&speed=skip`, { viewport });
+      await waitFor(opened.page, "document.body.dataset.activity === 'simulating'");
+      await opened.page.locator('#pause').click();
+      await waitFor(opened.page, "document.body.dataset.state === 'paused'");
+      return opened;
+    };
+    const viewports = [
       { width: 390, height: 844 },
       { width: 1280, height: 800 },
       { width: 2560, height: 1080 },
-    ]) {
-      // 100 (a phone's 7 rows, a laptop's 5) is framed in the next test, which loads it anyway.
-      for (const population of [2, 10, 13]) {
-        const { page, errors } = await openPage(browser, `${served.url}?seed=2&population=${population}&max-generations=1&speed=skip`, {
-          viewport,
-        });
-        await waitFor(page, "document.body.dataset.activity === 'simulating'");
-        // Read once the canvas's drawing buffer matches its box on the page (a resize the page
-        // has not handled yet would frame for the old shape) and two reads two frames apart agree.
-        const read = `new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => {
-          const c = document.querySelector('#scene canvas');
-          resolve({ sized: c.width === Math.round(c.clientWidth * devicePixelRatio) && c.height === Math.round(c.clientHeight * devicePixelRatio),
-            rows: window.standup.rowExtentsInView(), standing: window.standup.standingHeightsInView() });
-        })))`;
-        type Reading = { sized: boolean; rows: { bottom: number; top: number; left: number; right: number }[]; standing: number[] };
-        let m = (await page.evaluate(read)) as Reading;
-        for (let tries = 0; tries < 20; tries++) {
-          const again = (await page.evaluate(read)) as Reading;
-          if (again.sized && JSON.stringify(again) === JSON.stringify(m)) break;
-          m = again;
-        }
+    ];
+    const seen: string[] = [];
+    const resized = new Map<string, Reading>();
+    // 100 (a phone's 7 rows, a laptop's 5) is framed in the next test, which loads it anyway.
+    for (const population of [2, 10, 13]) {
+      const { page, errors } = await held(population, viewports[0]!);
+      for (const viewport of viewports) {
+        await page.setViewportSize(viewport);
+        const m = await framing(page);
+        resized.set(`${population} at ${viewport.width}x${viewport.height}`, m);
         // Shares of the view (normalised device coordinates span 2).
         const width = Math.max(...m.rows.map((r) => (r.right - r.left) / 2));
         const height = (m.rows.at(-1)!.top - m.rows[0]!.bottom) / 2;
@@ -144,11 +161,23 @@ describe('the scene and the controls', { timeout: 900_000 }, () => {
           expect(tallest).toBeGreaterThanOrEqual(0.22);
           expect(width).toBeGreaterThanOrEqual(0.9);
         }
-        expect(errors).toEqual([]);
-        await page.context().close();
       }
+      expect(errors).toEqual([]);
+      await page.context().close();
     }
     progress(seen.join('; '));
+    // 13 on a phone are three rows, on a laptop two: the resized page laid them out again, as a
+    // page opened at the laptop's size does, and frames them the same.
+    expect(resized.get('13 at 390x844')!.rows).toHaveLength(3);
+    const { page, errors } = await held(13, viewports[1]!);
+    const opened = await framing(page);
+    const after = resized.get('13 at 1280x800')!;
+    expect(after.rows).toHaveLength(opened.rows.length);
+    after.rows.forEach((r, k) => {
+      for (const side of ['bottom', 'top', 'left', 'right'] as const) expect(r[side]).toBeCloseTo(opened.rows[k]![side], 3);
+    });
+    expect(errors).toEqual([]);
+    await page.context().close();
   });
 
   it('keeps rows of skeletons apart in the picture at the largest population, on a phone and a laptop; the chart a scroll away', async () => {
