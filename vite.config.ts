@@ -80,9 +80,10 @@ export default defineConfig({
   test: {
     root: '.',
     // Vitest's default is one worker fewer than the cores, which on a 2-core machine runs every
-    // file in turn (705 s measured); two let the physics files run beside the browser files (773 s
-    // in all on 2026-12-24, the two browser files 469 and 360 s of it). Three were slower (785 s):
-    // the tests are bound by the two cores, not by their waits.
+    // file in turn (705 s measured); two let the physics files run beside the browser files (719 s
+    // in all on 2026-12-25). Three were slower (776 s the same day; set here, as the projects
+    // take it from this config and not from the command line's --maxWorkers): the tests are bound
+    // by the two cores, not by their waits.
     maxWorkers: Math.max(2, availableParallelism() - 1),
     testTimeout: 120_000,
     hookTimeout: 120_000,

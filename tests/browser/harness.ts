@@ -2,7 +2,7 @@
  * What the browser test files share: one Chromium and one `vite preview` of the built app per
  * file (opened before its tests, closed after them), the page's state read through its
  * automation hooks, waits on that state that print what they see, and the helpers that read
- * Table 2, the balloons and the canvas. Two files, so that vitest runs them side by side.
+ * Table 2, the balloons and the canvas. Three files, so that vitest can run them side by side.
  */
 import { execFile } from 'node:child_process';
 import { mkdtempSync } from 'node:fs';
