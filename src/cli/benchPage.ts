@@ -198,6 +198,8 @@ runMain(USAGE, async () => {
         backend: string;
       };
       const replayStart = await measureReplayStart(page);
+      // This page's run goes on simulating: closed, so that the still picture is measured alone.
+      await page.close();
       const still = await measureStill(app.browser, app.url, population, seconds);
       const { frames, scriptMsPerFrame: scriptMs, taskMsPerFrame: taskMs } = measured;
       const figures = {
