@@ -98,6 +98,8 @@ function outcomeOf(v: Json, path: string): RunOutcome {
 function motionOf(v: Json, path: string): StanderMotion {
   const m = obj(v, path);
   const n = (key: string) => num(m[key], `${path}.${key}`);
+  // Measured since 2026-12-25: a progress file from before has none.
+  const since = (key: string) => (m[key] === undefined ? null : nullable(m[key], () => n(key)));
   // What else the probe reported stays as it was (the report's JSON shows it), in its order.
   return {
     ...(m as object),
@@ -107,13 +109,9 @@ function motionOf(v: Json, path: string): StanderMotion {
     riseSeconds: nullable(m.riseSeconds, () => n('riseSeconds')),
     seatOffToUprightSeconds: nullable(m.seatOffToUprightSeconds, () => n('seatOffToUprightSeconds')),
     peakTrunkFlexionRad: n('peakTrunkFlexionRad'),
-    // Measured since 2026-12-25: a progress file from before has none.
-    peakHipExtensionNmPerKg:
-      m.peakHipExtensionNmPerKg === undefined ? null : nullable(m.peakHipExtensionNmPerKg, () => n('peakHipExtensionNmPerKg')),
-    peakKneeExtensionNmPerKg:
-      m.peakKneeExtensionNmPerKg === undefined ? null : nullable(m.peakKneeExtensionNmPerKg, () => n('peakKneeExtensionNmPerKg')),
-    peakHipPlusKneeNmPerKg:
-      m.peakHipPlusKneeNmPerKg === undefined ? null : nullable(m.peakHipPlusKneeNmPerKg, () => n('peakHipPlusKneeNmPerKg')),
+    peakHipExtensionNmPerKg: since('peakHipExtensionNmPerKg'),
+    peakKneeExtensionNmPerKg: since('peakKneeExtensionNmPerKg'),
+    peakHipPlusKneeNmPerKg: since('peakHipPlusKneeNmPerKg'),
     finalPosture: numberArray(m.finalPosture, `${path}.finalPosture`),
     risePostures: arr(m.risePostures, `${path}.risePostures`).map((p, i) => numberArray(p, `${path}.risePostures[${i}]`)),
     liftPostures: arr(m.liftPostures, `${path}.liftPostures`).map((p, i) => numberArray(p, `${path}.liftPostures[${i}]`)),

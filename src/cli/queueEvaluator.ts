@@ -14,13 +14,13 @@
 import { hostname } from 'node:os';
 import { Queue, QueueEvents } from 'bullmq';
 import { Redis } from 'ioredis';
-import type { BodyPose, Genome, PackedFrames } from '../core/body';
+import type { BodyPose, Genome } from '../core/body';
 import type { Task } from '../core/task';
 import { EvaluationError, errorMessage } from '../core/run';
 import type { EngineBuild, EvaluationOutcome, EvaluationRequest, Evaluator, RunSettings } from '../core/run';
 import type { Probe, ProbeReport } from '../physics/audit';
 import type { InProcessEvaluator } from '../physics/inProcessEvaluator';
-import type { Deferred, RecordExtras } from '../worker/pool';
+import type { Deferred, RecordExtras, RecordedOutcome } from '../worker/pool';
 import { deferred } from '../worker/pool';
 import { UsageError } from './args';
 import type { CliEvaluator, PoolSetup } from './nodePool';
@@ -339,7 +339,7 @@ export class QueueEvaluator implements CliEvaluator {
   }
 
   /** Records a genome again in this process (exports need its pose frames). */
-  record(genome: Genome, stride: number, options?: RecordExtras): Promise<{ outcome: EvaluationOutcome; motion: PackedFrames }> {
+  record(genome: Genome, stride: number, options?: RecordExtras): Promise<RecordedOutcome> {
     return this.local.record(genome, stride, options);
   }
 

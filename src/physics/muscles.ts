@@ -47,16 +47,6 @@ import type { BodySense } from './bodySense';
 import { PELVIS } from './bodySense';
 export type { MusclePhase };
 
-/** The phase controller's thresholds, PHYSICS's (src/core/body/phases.ts). */
-const PHASE_THRESHOLDS: PhaseThresholds = {
-  dt: PHYSICS.dt,
-  reflexHipHeight: PHYSICS.reflexHipHeight,
-  reflexSupportRadius: PHYSICS.reflexSupportRadius,
-  footContactHeight: PHYSICS.footContactHeight,
-  riseMinHipHeight: PHYSICS.riseMinHipHeight,
-  fallenHipHeight: PHYSICS.fallenHipHeight,
-};
-
 /** Which balance term moves an axis's target (docs/model.md, "Muscles", Balance). */
 enum BalanceRole {
   None,
@@ -118,7 +108,7 @@ export class MuscleModel {
    */
   private paused = false;
   /** Which key pose the muscles aim at, step by step (src/core/body/phases.ts). */
-  private readonly controller = new PhaseController(GET_UP_STEPS, PHASE_THRESHOLDS);
+  private readonly controller = new PhaseController(GET_UP_STEPS, PHYSICS satisfies PhaseThresholds);
   /** What the controller's triggers read of the body. */
   private readonly phaseSense: PhaseSense;
   private readonly aim = createPhaseAim();

@@ -87,9 +87,7 @@ export interface RecordedOutcome {
 }
 
 /** What came back for one job. */
-interface JobResult {
-  readonly outcome: EvaluationOutcome;
-  readonly motion: PackedFrames;
+interface JobResult extends RecordedOutcome {
   readonly report?: ProbeReport;
 }
 
@@ -253,7 +251,7 @@ export class EvaluatorPool implements Evaluator {
    * queued like a batch; `options.exact` packs the frames at 64 bits (exports), and
    * `options.holdSeconds` goes on past the end of the evaluation.
    */
-  record(genome: Genome, stride: number, options: RecordExtras = {}): Promise<{ outcome: EvaluationOutcome; motion: PackedFrames }> {
+  record(genome: Genome, stride: number, options: RecordExtras = {}): Promise<RecordedOutcome> {
     return this.enqueue(async () => {
       const recording = { stride, holdSeconds: options.holdSeconds ?? 0, exact: options.exact ?? false };
       const [result] = await this.run([this.job(genome, { kind: 'record', recording })]);

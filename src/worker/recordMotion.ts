@@ -4,15 +4,14 @@
  * process, packed at the engine's full precision, and prefixed with the seated start (and, if
  * asked, the stored intro). So the two exports of one skeleton are the same file.
  */
-import type { BodyPose, Genome, Motion, PackedFrames } from '../core/body';
+import type { BodyPose, Genome, Motion } from '../core/body';
 import { STEP_SECONDS, decodeFrames, motionFromStart, poseMap } from '../core/body';
-import type { EvaluationOutcome } from '../core/run';
-import type { RecordExtras } from './pool';
+import type { RecordExtras, RecordedOutcome } from './pool';
 import type { Task } from '../core/task';
 
 /** What can record a genome again: the evaluator pool, or the command line's in-process evaluator. */
 export interface MotionRecorder {
-  record(genome: Genome, stride: number, options?: RecordExtras): Promise<{ outcome: EvaluationOutcome; motion: PackedFrames }>;
+  record(genome: Genome, stride: number, options?: RecordExtras): Promise<RecordedOutcome>;
   /** The settled start every evaluation begins from, in BODY_BONES order. */
   startBodies(): Promise<readonly BodyPose[]>;
   /** The task the recordings get up from. */
